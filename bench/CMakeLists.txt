@@ -1,0 +1,15 @@
+# Google Benchmark targets, one per *_bench.cpp file. Not run by ctest: run them by hand
+# (see bench/README.md for the figures and the commands that produced them).
+find_package(benchmark REQUIRED)
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(src ${bench_sources})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE flocsim_core benchmark::benchmark flocsim_warnings)
+  if(TARGET flocsim_io)
+    target_link_libraries(${name} PRIVATE flocsim_io)
+  endif()
+  if(TARGET flocsim_render)
+    target_link_libraries(${name} PRIVATE flocsim_render)
+  endif()
+endforeach()

@@ -1,0 +1,1 @@
+# Placeholder until the renderer lands: the folder must configure.

@@ -1,0 +1,20 @@
+# The engine: model, dynamics, metrics (flocsim_core) and file I/O (flocsim_io).
+# One .h/.cpp pair per concept; new files in these folders are picked up automatically.
+file(GLOB flocsim_core_sources CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/model/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/dynamics/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/metrics/*.cpp)
+add_library(flocsim_core STATIC ${flocsim_core_sources})
+target_include_directories(flocsim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(flocsim_core PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads flocsim_options
+                                   PRIVATE flocsim_warnings)
+
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(tomlplusplus REQUIRED)
+file(GLOB flocsim_io_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
+if(flocsim_io_sources)
+  add_library(flocsim_io STATIC ${flocsim_io_sources})
+  target_include_directories(flocsim_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
+  target_link_libraries(flocsim_io PUBLIC flocsim_core ${HDF5_C_LIBRARIES} tomlplusplus::tomlplusplus
+                                   PRIVATE flocsim_warnings)
+endif()

@@ -1,0 +1,51 @@
+// Lees–Edwards periodic box (DESIGN §4.8): cube [0, side)^3, flow x, gradient z, vorticity y.
+// The z+ image is shifted by delta = (gamma mod 1) side in x and moves at +side in x.
+#pragma once
+
+#include <cmath>
+
+#include "model/state.h"
+
+namespace flocsim {
+
+struct LeesEdwardsBox {
+  double side = 1.0;    // [b]
+  double offset = 0.0;  // delta: x shift of the z+ image [b], in [0, side)
+
+  static LeesEdwardsBox at_strain(double side, double strain) {
+    return {side, (strain - std::floor(strain)) * side};
+  }
+
+  // Minimum-image separation. `nz` receives the number of z images crossed (the image of the
+  // far point sits at d + nz*(delta, 0, side) relative to the raw separation d).
+  Vec3 minimum_image(Vec3 d, int* nz = nullptr) const {
+    const double kz = std::round(d.z() / side);
+    d.x() -= kz * offset;
+    d.z() -= kz * side;
+    d.x() -= side * std::round(d.x() / side);
+    d.y() -= side * std::round(d.y() / side);
+    if (nz) *nz = static_cast<int>(kz);
+    return d;
+  }
+
+  // Velocity that the minimum-image convention adds to a relative velocity when the
+  // separation crossed `nz` z images (in units of gammadot b): -nz * side in x.
+  Vec3 image_velocity(int nz) const { return Vec3(-nz * side, 0.0, 0.0); }
+
+  // Shift that brings point c into [0, side)^3 (apply to every segment of the fiber).
+  Vec3 wrap_shift(const Vec3& c) const {
+    Vec3 s = Vec3::Zero();
+    const double kz = std::floor(c.z() / side);
+    s.z() = -kz * side;
+    s.x() = -kz * offset;
+    const double x = c.x() + s.x();
+    s.x() -= side * std::floor(x / side);
+    s.y() = -side * std::floor(c.y() / side);
+    return s;
+  }
+};
+
+// Keeps every fiber whole and moves it by a lattice shift when its centre of mass leaves the box.
+void wrap_fibers(const LeesEdwardsBox& box, State& s);
+
+}  // namespace flocsim

@@ -1,0 +1,99 @@
+// Model parameters: the paper's dimensionless groups (DESIGN §3) and every derived quantity.
+//
+// Internal units: fiber radius b = 1, time 1/gammadot = 1 (time == strain), eta0 = 1.
+// Lengths in b, forces in eta0 gammadot b^2, torques in eta0 gammadot b^3.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace flocsim {
+
+enum class JointType { ball, pin };
+enum class Integrator { euler, heun };
+
+// What a user chooses. Defaults are the paper's Fig. 3(a) values where it gives them.
+struct ModelSpec {
+  // [fiber]
+  int segments = 5;              // N_seg; 1 = rigid fiber
+  double aspect_ratio = 75.0;    // r_p = L/d
+  double stiffness = 0.05;       // S_eff = E_Y I/(eta0 gammadot L^4); easy axis when anisotropic
+  double stiffness_hard = 0.0;   // (S_eff)_hard; 0 = isotropic (same as stiffness)
+  double twist_ratio = 0.67;     // kappa_t / (kappa_b)_easy
+  double theta_eq = 0.8;         // equilibrium bend angle at every joint (rad)
+  double phi_eq = 0.7;           // equilibrium twist angle at every joint (rad)
+  JointType joint = JointType::ball;
+  double equivalent_aspect_ratio = 0.0;  // r_e override; 0 = 0.7 r_p / N_seg (paper)
+
+  // [suspension]
+  double concentration = 20.0;   // nL^3
+  double box = 1.5;              // zeta = box side / L
+  int fibers = 0;                // N_fib; 0 = round(nL^3 zeta^3)
+
+  // [contact]
+  double mu_stat = 20.0;
+  double mu_kin = 0.0;
+  double repulsion = 150.0;        // F/(6 pi eta0 l b gammadot)
+  double decay = 20.0;             // a b
+  double range = 0.33;             // h_c / b
+  double attraction = 0.0;         // A_N
+  double attraction_decay = 35.0;  // a_A b^2
+
+  // [run]
+  double dt = 2e-4;               // gammadot dt
+  double strain = 10.0;           // total strain gamma
+  Integrator integrator = Integrator::euler;
+  double drift_beta = 0.2;        // fraction of a constraint violation removed per step
+  std::uint64_t seed = 1;
+};
+
+// Validation error: names the key, the offending value and what is allowed.
+class ParamError : public std::runtime_error {
+ public:
+  ParamError(std::string key, std::string value, std::string allowed)
+      : std::runtime_error(key + " = " + value + ": " + allowed),
+        key_(std::move(key)), value_(std::move(value)), allowed_(std::move(allowed)) {}
+  const std::string& key() const { return key_; }
+  const std::string& value() const { return value_; }
+  const std::string& allowed() const { return allowed_; }
+
+ private:
+  std::string key_, value_, allowed_;
+};
+
+// Resistance functions of an isolated prolate spheroid (Kim & Karrila 1991, ch. 3).
+struct ResistanceFunctions {
+  double XA, YA, XC, YC, YH;
+};
+ResistanceFunctions spheroid_resistance(double r_e);
+
+// Validated, read-only parameters with all derived quantities. Build with make_params().
+struct Params {
+  ModelSpec spec;
+
+  int N_seg;           // segments per fiber
+  int N_fib;           // fibers in the box
+  double l;            // segment half-length [b]
+  double L;            // fiber length 2 l N_seg [b]
+  double EI;           // bending stiffness (easy axis) [eta0 gammadot b^4]
+  double kappa_b;      // (kappa_b)_easy = EI/(2l) [eta0 gammadot b^3]
+  double kappa_hard;   // (kappa_b)_hard; == kappa_b when isotropic; unused for pin joints
+  double kappa_t;      // twist_ratio * kappa_b
+  double r_e;          // equivalent spheroid aspect ratio
+  double box_side;     // zeta L [b]
+  double number_density;       // n = N_fib / V [b^-3]
+  double F_rep;        // repulsion magnitude F = 6 pi l * repulsion [eta0 gammadot b^2]
+  double h_c;          // contact range [b]
+  ResistanceFunctions res;
+
+  bool anisotropic() const { return spec.joint == JointType::pin || kappa_hard != kappa_b; }
+};
+
+// Validates `spec` (throws ParamError) and computes every derived quantity.
+Params make_params(const ModelSpec& spec);
+
+// Radius of curvature of a U fiber, Eq. 9: R_U = (l/sin(theta/2) + l/tan(theta/2))/2 [b].
+double u_fiber_radius(double l, double theta_eq);
+
+}  // namespace flocsim

@@ -1,0 +1,28 @@
+# One GoogleTest executable per *_test.cpp file, named after it; ctest runs them all.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(flocsim_add_tests folder)
+  file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
+  foreach(src ${test_sources})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main flocsim_warnings)
+    target_compile_definitions(${name} PRIVATE
+        FLOCSIM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+        FLOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+        FLOCSIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})
+  endforeach()
+endfunction()
+
+flocsim_add_tests(model flocsim_core)
+flocsim_add_tests(dynamics flocsim_core)
+flocsim_add_tests(metrics flocsim_core)
+if(TARGET flocsim_io)
+  flocsim_add_tests(io flocsim_io)
+endif()
+if(TARGET flocsim_render)
+  flocsim_add_tests(render flocsim_render)
+endif()
