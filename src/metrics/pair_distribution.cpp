@@ -1,0 +1,122 @@
+#include "metrics/pair_distribution.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace flocsim {
+
+std::vector<Vec3> fiber_centers(const State& s) {
+  std::vector<Vec3> c(static_cast<std::size_t>(s.fibers()));
+  for (int f = 0; f < s.fibers(); ++f) c[f] = fiber_center(s, f);
+  return c;
+}
+
+PairDistributionAccumulator::PairDistributionAccumulator(double side, double fiber_length,
+                                                         double bin_width_over_L)
+    : side_(side), fiber_length_(fiber_length), bin_width_(bin_width_over_L * fiber_length) {
+  if (!(side > 0.0) || !(fiber_length > 0.0) || !(bin_width_over_L > 0.0)) {
+    throw std::invalid_argument(fmt::format(
+        "pair distribution: side = {}, fiber_length = {}, bin_width_over_L = {}: all must be > 0",
+        side, fiber_length, bin_width_over_L));
+  }
+  // Relative slack so that side/2 an exact multiple of the bin width keeps its last shell.
+  const double shells = std::floor(0.5 * side / bin_width_ * (1.0 + 1e-12));
+  if (shells < 1.0) {
+    throw std::invalid_argument(fmt::format(
+        "pair distribution: bin width {} b exceeds side/2 = {} b", bin_width_, 0.5 * side));
+  }
+  const auto n = static_cast<std::size_t>(shells);
+  counts_.assign(n, 0);
+  ideal_counts_.assign(n, 0.0);
+  g_mean_.assign(n, 0.0);
+  g_m2_.assign(n, 0.0);
+  frame_counts_.assign(n, 0);
+}
+
+void PairDistributionAccumulator::add_frame(std::span<const Vec3> centers,
+                                            const LeesEdwardsBox& box) {
+  if (std::abs(box.side - side_) > 1e-12 * side_) {
+    throw std::invalid_argument(fmt::format(
+        "pair distribution: frame box side {} b differs from the accumulator's {} b", box.side,
+        side_));
+  }
+  const std::size_t N = centers.size();
+  if (N < 2) {
+    throw std::invalid_argument(
+        fmt::format("pair distribution: {} centres in a frame; need at least 2", N));
+  }
+
+  std::fill(frame_counts_.begin(), frame_counts_.end(), 0);
+  const double r_max = bin_width_ * static_cast<double>(bins());
+  const double r_max2 = r_max * r_max;
+  for (std::size_t i = 0; i + 1 < N; ++i) {
+    for (std::size_t j = i + 1; j < N; ++j) {
+      const Vec3 d = box.minimum_image(centers[j] - centers[i]);
+      const double r2 = d.squaredNorm();
+      if (r2 >= r_max2) continue;
+      // min(): r just below r_max may round to r/Delta r == bins.
+      const auto k = std::min(static_cast<std::size_t>(std::sqrt(r2) / bin_width_),
+                              frame_counts_.size() - 1);
+      ++frame_counts_[k];
+    }
+  }
+
+  // Ideal-gas count in shell k: pairs * V_k / V.
+  const double pairs = 0.5 * static_cast<double>(N) * static_cast<double>(N - 1);
+  const double V = side_ * side_ * side_;
+  ++frames_;
+  for (std::size_t k = 0; k < frame_counts_.size(); ++k) {
+    const double r_in = bin_width_ * static_cast<double>(k);
+    const double r_out = r_in + bin_width_;
+    const double V_k = 4.0 / 3.0 * std::numbers::pi * (r_out * r_out * r_out - r_in * r_in * r_in);
+    const double ideal = pairs * V_k / V;
+    const double g_frame = static_cast<double>(frame_counts_[k]) / ideal;
+
+    counts_[k] += frame_counts_[k];
+    ideal_counts_[k] += ideal;
+    const double delta = g_frame - g_mean_[k];
+    g_mean_[k] += delta / static_cast<double>(frames_);
+    g_m2_[k] += delta * (g_frame - g_mean_[k]);
+  }
+}
+
+PairDistribution PairDistributionAccumulator::result() const {
+  PairDistribution out;
+  out.fiber_length = fiber_length_;
+  out.bin_width = bin_width_;
+  out.frames = frames_;
+  const std::size_t n = g_mean_.size();
+  out.r_over_L.resize(n);
+  out.g.assign(n, 0.0);
+  out.g_error.assign(n, 0.0);
+  for (std::size_t k = 0; k < n; ++k) {
+    out.r_over_L[k] = (static_cast<double>(k) + 0.5) * bin_width_ / fiber_length_;
+  }
+  if (frames_ == 0) return out;
+
+  const auto frames = static_cast<double>(frames_);
+  for (std::size_t k = 0; k < n; ++k) {
+    out.g[k] = g_mean_[k];
+    if (frames_ >= 2) {
+      out.g_error[k] = std::sqrt(g_m2_[k] / (frames - 1.0) / frames);
+    } else {
+      out.g_error[k] = std::sqrt(static_cast<double>(counts_[k])) / ideal_counts_[k];
+    }
+  }
+  return out;
+}
+
+double g_first_bin(const PairDistribution& g) {
+  if (g.g.empty()) throw std::invalid_argument("pair distribution: no bins");
+  return g.g.front();
+}
+
+bool is_flocculated(const PairDistribution& g, double threshold) {
+  return g_first_bin(g) >= threshold;
+}
+
+}  // namespace flocsim

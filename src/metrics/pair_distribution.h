@@ -1,0 +1,74 @@
+// Pair distribution function g(r) of fiber centres of mass (DESIGN §5, paper Sec. 3.1, Fig. 4a).
+//
+//   g(r_k) = n_k / (N (N - 1)/2 * V_k / V),   V_k = 4/3 pi (r_{k+1}^3 - r_k^3),   V = side^3
+//
+// n_k is the number of centre pairs whose Lees–Edwards minimum-image separation falls in shell
+// k, so an ideal gas gives g = 1 in every bin. The shells stop at side/2: the shortest vector
+// of the sheared image lattice has length `side`, so every separation below side/2 has exactly
+// one image and every shell is whole. g is angle averaged and averaged over frames.
+//
+// The paper's floc criterion: a suspension is flocculated iff g(r = 0.01 L) >= 3, where
+// g(0.01 L) is the first bin of width 0.02 L.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "dynamics/box.h"
+#include "model/state.h"
+
+namespace flocsim {
+
+inline constexpr double kDefaultBinWidthOverL = 0.02;   // Delta r / L (paper Fig. 4a)
+inline constexpr double kFlocculatedThreshold = 3.0;    // g(0.01 L) at and above: flocculated
+
+// Fiber centres of mass, one per fiber, in fiber order [b].
+std::vector<Vec3> fiber_centers(const State& s);
+
+// Frame-averaged g(r), one entry per shell [r_k, r_k + Delta r).
+struct PairDistribution {
+  double fiber_length = 0.0;     // L [b]
+  double bin_width = 0.0;        // Delta r [b]
+  std::int64_t frames = 0;       // frames averaged
+  std::vector<double> r_over_L;  // bin centres r/L
+  std::vector<double> g;         // mean over frames
+  // Standard error of g: the spread of the per-frame values over sqrt(frames), which treats
+  // frames as independent (space them beyond the correlation strain, or read it as a lower
+  // bound). With a single frame: the counting estimate sqrt(n_k) / (ideal-gas count).
+  std::vector<double> g_error;
+};
+
+// Accumulates per-frame g(r) over frames of one box side.
+class PairDistributionAccumulator {
+ public:
+  // side: box side [b]; fiber_length: L [b]; bin_width_over_L: Delta r / L. Throws
+  // std::invalid_argument unless all are positive and at least one shell fits below side/2.
+  PairDistributionAccumulator(double side, double fiber_length,
+                              double bin_width_over_L = kDefaultBinWidthOverL);
+
+  // Adds one frame: centres [b] (any periodic image) and the box at that frame's strain. Throws
+  // std::invalid_argument for a box of a different side or fewer than two centres.
+  void add_frame(std::span<const Vec3> centers, const LeesEdwardsBox& box);
+
+  PairDistribution result() const;
+
+  int bins() const { return static_cast<int>(g_mean_.size()); }
+  std::int64_t frames() const { return frames_; }
+
+ private:
+  double side_, fiber_length_, bin_width_;
+  std::int64_t frames_ = 0;
+  std::vector<std::int64_t> counts_;  // n_k summed over frames
+  std::vector<double> ideal_counts_;  // ideal-gas n_k summed over frames
+  std::vector<double> g_mean_, g_m2_; // running mean and sum of squared deviations (Welford)
+  std::vector<std::int64_t> frame_counts_;  // scratch: n_k of the frame being added
+};
+
+// g(r = Delta r / 2): g(0.01 L) with the default bins. Throws std::invalid_argument when empty.
+double g_first_bin(const PairDistribution& g);
+
+// The paper's verdict: g(0.01 L) >= 3.
+bool is_flocculated(const PairDistribution& g, double threshold = kFlocculatedThreshold);
+
+}  // namespace flocsim
