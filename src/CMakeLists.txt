@@ -6,7 +6,7 @@ file(GLOB flocsim_core_sources CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/metrics/*.cpp)
 add_library(flocsim_core STATIC ${flocsim_core_sources})
 target_include_directories(flocsim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(flocsim_core PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads flocsim_options
+target_link_libraries(flocsim_core PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads OpenMP::OpenMP_CXX flocsim_options
                                    PRIVATE flocsim_warnings)
 
 find_package(HDF5 REQUIRED COMPONENTS C)

@@ -1,0 +1,52 @@
+#include "dynamics/constraints.h"
+
+namespace flocsim {
+
+namespace {
+
+// Row of J for the velocity of the body point at offset G from the centre, along direction t:
+// t . (v + w x G) = t . v + (G x t) . w.
+Vec6 point_velocity_row(const Vec3& t, const Vec3& G) {
+  Vec6 J;
+  J.head<3>() = t;
+  J.tail<3>() = G.cross(t);
+  return J;
+}
+
+}  // namespace
+
+int rows_per_joint(const Params& P) { return P.spec.joint == JointType::pin ? 4 : 3; }
+
+void append_joint_rows(const Params& P, const State& s, int fiber, double dt,
+                       std::vector<ConstraintRow>& rows) {
+  const double beta_over_dt = P.spec.drift_beta / dt;
+  const int first = s.first_segment(fiber);
+  for (int i = first; i + 1 < first + s.segments_per_fiber; ++i) {
+    const Vec3 p_i = axis(s.q[i]), p_n = axis(s.q[i + 1]);
+    const Vec3 G_i = P.l * p_i, G_n = -P.l * p_n;  // joint point relative to each centre
+    const Vec3 g = s.r[i] + G_i - (s.r[i + 1] + G_n);
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 t = Vec3::Unit(k);
+      ConstraintRow row;
+      row.seg_a = i;
+      row.seg_b = i + 1;
+      row.J_a = point_velocity_row(t, G_i);
+      row.J_b = -point_velocity_row(t, G_n);
+      row.target = -beta_over_dt * g[k];
+      rows.push_back(row);
+    }
+    if (P.spec.joint == JointType::pin) {
+      const Vec3 e2_i = s.q[i] * Vec3::UnitY();
+      const Vec3 n = e2_i.cross(p_n);
+      ConstraintRow row;
+      row.seg_a = i;
+      row.seg_b = i + 1;
+      row.J_a.tail<3>() = n;
+      row.J_b.tail<3>() = -n;
+      row.target = -beta_over_dt * e2_i.dot(p_n);
+      rows.push_back(row);
+    }
+  }
+}
+
+}  // namespace flocsim

@@ -1,0 +1,32 @@
+// Velocity constraint rows of the solver (DESIGN §4.7).
+//
+// Every row couples two segments a, b:  J_a . V_a + J_b . V_b = target, with V = (v, w).
+//  - joint (3 rows, Eq. 5): g = r_i + l p_i - r_{i+1} + l p_{i+1},
+//        dg/dt = v_i - l [p_i]x w_i - v_{i+1} - l [p_{i+1}]x w_{i+1},  target = -beta g / dt;
+//    the multiplier is the joint force X: +X on i, -X on i+1 (Newton's third law by construction).
+//  - pin (1 row, Eq. 4 with theta' = pi/2): g = e2_i . p_{i+1},
+//        dg/dt = (e2_i x p_{i+1}) . (w_i - w_{i+1}),  target = -beta g / dt.
+//  - stuck contact (2 rows, Eq. 6): t_m . du = 0 for the two tangents t_m of the contact plane,
+//        du = v_b + w_b x G_b - v_a - w_a x G_a + (Lees–Edwards image velocity).
+// Rows are plain data so that new kinds (implicit stiffness, later) add rows, not code paths.
+#pragma once
+
+#include <vector>
+
+#include "model/params.h"
+#include "model/state.h"
+
+namespace flocsim {
+
+struct ConstraintRow {
+  int seg_a = -1, seg_b = -1;
+  Vec6 J_a = Vec6::Zero(), J_b = Vec6::Zero();
+  double target = 0.0;  // required value of J V [b gammadot or gammadot]
+};
+
+// Rows of one fiber's joints, in joint order (rows_per_joint(P) rows each).
+int rows_per_joint(const Params& P);
+void append_joint_rows(const Params& P, const State& s, int fiber, double dt,
+                       std::vector<ConstraintRow>& rows);
+
+}  // namespace flocsim

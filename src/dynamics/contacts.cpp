@@ -1,0 +1,13 @@
+#include "dynamics/contacts.h"
+
+#include <cmath>
+
+namespace flocsim {
+
+double normal_force(const Params& P, double h) {
+  const ModelSpec& s = P.spec;
+  return 6.0 * M_PI * P.l *
+         (s.repulsion * std::exp(-s.decay * h) - s.attraction * std::exp(-s.attraction_decay * h * h));
+}
+
+}  // namespace flocsim

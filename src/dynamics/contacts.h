@@ -1,0 +1,32 @@
+// Contacts between segments (DESIGN §4.5; paper Sec. 2 and Sec. 3.5).
+//
+// Gap h = d_min(axis of a, axis of b) - 2b. Contact when h < h_c (0.33 b), between segments of
+// different fibers and between non-adjacent segments of one fiber. Normal force on a:
+//     F_a = -6 pi l [ F exp(-a h) - A_N exp(-a_A h^2) ] n,   (F = 150, a = 20/b, a_A = 35/b^2)
+// n the unit vector from a's closest axis point to b's; -F_a on b. The contact point is midway
+// between the two closest surface points; G_a, G_b run from each centre to it.
+#pragma once
+
+#include <vector>
+
+#include "dynamics/box.h"
+#include "model/params.h"
+#include "model/state.h"
+
+namespace flocsim {
+
+struct Contact {
+  int seg_a = -1, seg_b = -1;
+  int nz = 0;           // z images crossed from a to the image of b used
+  double h = 0.0;       // surface gap [b]
+  Vec3 n;               // unit normal from a to b
+  Vec3 G_a, G_b;        // contact point relative to the centres of a and (the image of) b [b]
+  double F_N = 0.0;     // normal force magnitude, > 0 repulsive: force on a is -F_N n
+  bool stuck = false;   // static friction holds this step
+  Vec3 friction = Vec3::Zero();  // friction force on a (static or kinetic); -friction on b
+};
+
+// Normal force magnitude at gap h: 6 pi l [F exp(-a h) - A_N exp(-a_A h^2)] [eta0 gammadot b^2].
+double normal_force(const Params& P, double h);
+
+}  // namespace flocsim

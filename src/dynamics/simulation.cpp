@@ -1,0 +1,260 @@
+#include "dynamics/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include "dynamics/elastic.h"
+#include "dynamics/friction.h"
+#include "dynamics/neighbor_search.h"
+#include "model/fiber_geometry.h"
+
+namespace flocsim {
+
+void SegmentLoads::reset(int segments) {
+  for (auto* term : {&elastic, &contact, &friction_kinetic, &joint, &friction_static})
+    term->assign(segments, Vec6::Zero());
+}
+
+class ContactFinder : public NeighborSearch {
+  using NeighborSearch::NeighborSearch;
+};
+
+Simulation::Simulation(const Params& P, State initial, int threads)
+    : P_(P), s_(std::move(initial)), threads_(std::max(1, threads)) {
+  if (s_.segments_per_fiber != P_.N_seg)
+    throw std::invalid_argument(fmt::format("state has {} segments per fiber, parameters {}",
+                                            s_.segments_per_fiber, P_.N_seg));
+  for (int t = 0; t < threads_; ++t) solvers_.push_back(std::make_unique<RowSystemSolver>());
+  finder_ = std::make_unique<ContactFinder>(P_);
+  contacts_of_fiber_.resize(s_.fibers());
+}
+
+Simulation::~Simulation() = default;
+
+void Simulation::step() {
+  evaluate();
+  integrate_euler(P_.spec.dt);
+  wrap();
+}
+
+void Simulation::evaluate() {
+  const int n = s_.segments();
+  loads_.reset(n);
+  M_.resize(n);
+  V_inf_.resize(n);
+  V_.resize(n);
+  diag_ = {};
+  find_contacts();
+  add_contact_forces();
+  add_bending();
+  solve_constraints();
+}
+
+void Simulation::find_contacts() {
+  finder_->find(s_, box(), contacts_);
+  for (auto& list : contacts_of_fiber_) list.clear();
+  for (int c = 0; c < static_cast<int>(contacts_.size()); ++c) {
+    Contact& k = contacts_[c];
+    k.F_N = normal_force(P_, k.h);
+    k.stuck = P_.spec.mu_stat > 0.0;
+    k.friction.setZero();
+    const int fa = s_.fiber_of(k.seg_a), fb = s_.fiber_of(k.seg_b);
+    contacts_of_fiber_[fa].push_back(c);
+    if (fb != fa) contacts_of_fiber_[fb].push_back(c);
+  }
+  diag_.contacts = static_cast<int>(contacts_.size());
+}
+
+void Simulation::add_contact_forces() {
+  for (const Contact& c : contacts_) {
+    const Vec3 F_a = -c.F_N * c.n;
+    loads_.contact[c.seg_a].head<3>() += F_a;
+    loads_.contact[c.seg_a].tail<3>() += c.G_a.cross(F_a);
+    loads_.contact[c.seg_b].head<3>() -= F_a;
+    loads_.contact[c.seg_b].tail<3>() -= c.G_b.cross(F_a);
+  }
+}
+
+void Simulation::add_bending() {
+  std::vector<Vec3> torque(s_.segments(), Vec3::Zero());
+  add_bending_torques(P_, s_, torque);
+  for (int i = 0; i < s_.segments(); ++i) loads_.elastic[i].tail<3>() = torque[i];
+}
+
+void Simulation::set_free_velocity(int seg) {
+  const Vec6 f = loads_.elastic[seg] + loads_.contact[seg] + loads_.friction_kinetic[seg];
+  V_[seg] = V_inf_[seg] + apply_mobility(M_[seg], f);
+}
+
+Vec3 Simulation::contact_slip_velocity(const Contact& c) const {
+  const Vec3 u_a = V_[c.seg_a].head<3>() + V_[c.seg_a].tail<3>().cross(c.G_a);
+  const Vec3 u_b = V_[c.seg_b].head<3>() + V_[c.seg_b].tail<3>().cross(c.G_b) +
+                   box().image_velocity(c.nz);
+  const Vec3 du = u_b - u_a;
+  return du - du.dot(c.n) * c.n;  // tangential part
+}
+
+bool Simulation::contact_couples(const Contact& c) const {
+  return c.stuck || P_.spec.mu_kin > 0.0;
+}
+
+void Simulation::solve_constraints() {
+  const int n = s_.segments();
+  const double dt = P_.spec.dt;
+  for (int i = 0; i < n; ++i) {
+    const Vec3 p = axis(s_.q[i]);
+    M_[i] = segment_mobility(P_, p);
+    V_inf_[i] = free_segment_velocity(P_, s_.r[i], p);
+    set_free_velocity(i);
+  }
+
+  // Joint rows of every fiber, contiguous per fiber, then two rows per stuck contact.
+  rows_.clear();
+  for (int f = 0; f < s_.fibers(); ++f) append_joint_rows(P_, s_, f, dt, rows_);
+  joint_rows_ = static_cast<int>(rows_.size());
+  const LeesEdwardsBox b = box();
+  contact_row_.assign(contacts_.size(), -1);
+  for (int c = 0; c < static_cast<int>(contacts_.size()); ++c) {
+    if (!contacts_[c].stuck) continue;
+    contact_row_[c] = static_cast<int>(rows_.size());
+    append_stuck_contact_rows(contacts_[c], b, rows_);
+  }
+  lambda_.assign(rows_.size(), 0.0);
+
+  // Clusters: fibers connected by contacts that couple their solves (union–find).
+  const int nf = s_.fibers();
+  std::vector<int> parent(nf);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto root = [&](int f) {
+    while (parent[f] != f) f = parent[f] = parent[parent[f]];
+    return f;
+  };
+  for (const Contact& c : contacts_) {
+    if (!contact_couples(c)) continue;
+    const int ra = root(s_.fiber_of(c.seg_a)), rb = root(s_.fiber_of(c.seg_b));
+    if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+  }
+  std::vector<std::vector<int>> clusters;
+  std::vector<int> cluster_of_root(nf, -1);
+  for (int f = 0; f < nf; ++f) {
+    const int r = root(f);
+    if (cluster_of_root[r] < 0) {
+      cluster_of_root[r] = static_cast<int>(clusters.size());
+      clusters.emplace_back();
+    }
+    clusters[cluster_of_root[r]].push_back(f);
+  }
+
+  // Largest clusters first so that threads finish together. Each cluster writes only its own
+  // segments, rows and contacts: the result does not depend on the thread count.
+  const int nc = static_cast<int>(clusters.size());
+  std::vector<int> order(nc);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int x, int y) { return clusters[x].size() > clusters[y].size(); });
+  std::vector<int> iterations(nc, 0), failures(nc, 0);
+#pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
+  for (int k = 0; k < nc; ++k) {
+    const int cluster = order[k];
+    if (!solve_cluster(clusters[cluster], *solvers_[omp_get_thread_num()], iterations[cluster]))
+      failures[cluster] = 1;
+  }
+
+  for (int k = 0; k < nc; ++k) {
+    diag_.coulomb_iterations += iterations[k];
+    diag_.solver_failures += failures[k];
+    if (clusters[k].size() > 1) {
+      ++diag_.clusters;
+      diag_.largest_cluster = std::max(diag_.largest_cluster, static_cast<int>(clusters[k].size()));
+    }
+  }
+
+  // Loads of the constraint rows, by term.
+  for (int r = 0; r < static_cast<int>(rows_.size()); ++r) {
+    auto& term = r < joint_rows_ ? loads_.joint : loads_.friction_static;
+    term[rows_[r].seg_a] += lambda_[r] * rows_[r].J_a;
+    term[rows_[r].seg_b] += lambda_[r] * rows_[r].J_b;
+  }
+  for (const Contact& c : contacts_) (c.stuck ? diag_.stuck : diag_.sliding)++;
+}
+
+bool Simulation::solve_cluster(const std::vector<int>& fibers, RowSystemSolver& solver,
+                               int& iterations) {
+  const int rpj = rows_per_joint(P_);
+  const int rows_per_fiber = rpj * (P_.N_seg - 1);
+  std::vector<int> cluster_contacts;  // contacts whose friction this cluster decides
+  for (int f : fibers)
+    for (int c : contacts_of_fiber_[f])
+      if (contact_couples(contacts_[c]) && s_.fiber_of(contacts_[c].seg_a) == f)
+        cluster_contacts.push_back(c);
+  std::sort(cluster_contacts.begin(), cluster_contacts.end());
+
+  const double mu_stat = P_.spec.mu_stat, mu_kin = P_.spec.mu_kin;
+  std::vector<int> row_ids;
+  for (int direction_passes = 0;;) {
+    row_ids.clear();
+    for (int f : fibers)
+      for (int k = 0; k < rows_per_fiber; ++k) row_ids.push_back(f * rows_per_fiber + k);
+    for (int c : cluster_contacts)
+      if (contacts_[c].stuck) {
+        row_ids.push_back(contact_row_[c]);
+        row_ids.push_back(contact_row_[c] + 1);
+      }
+    const bool chain = row_ids.size() == static_cast<std::size_t>(rows_per_fiber);
+    if (!solver.solve(rows_, row_ids, M_, V_, lambda_, chain ? 2 * rpj - 1 : -1)) return false;
+
+    // Coulomb law (Eq. 7): a stuck contact over mu_stat |F_N| slides, first along the static
+    // force (the direction of impending slip), then along its slip velocity.
+    bool released = false, redirected = false;
+    for (int c : cluster_contacts) {
+      Contact& k = contacts_[c];
+      if (k.stuck) {
+        const int r = contact_row_[c];
+        k.friction = static_friction_force(rows_[r], rows_[r + 1], lambda_[r], lambda_[r + 1]);
+        if (k.friction.norm() > mu_stat * std::abs(k.F_N)) {
+          k.stuck = false;
+          lambda_[r] = lambda_[r + 1] = 0.0;
+          k.friction = kinetic_friction_force(mu_kin, k.F_N, k.friction);
+          released = true;
+        }
+      } else if (mu_kin > 0.0 && direction_passes < kMaxDirectionPasses) {
+        const Vec3 F = kinetic_friction_force(mu_kin, k.F_N, contact_slip_velocity(k));
+        if ((F - k.friction).norm() > 1e-6 * (1e-12 + F.norm())) redirected = true;
+        k.friction = F;
+      }
+    }
+    if (!released && !redirected) return true;
+    if (!released) ++direction_passes;
+    ++iterations;
+
+    // Solve again from the free velocities with the new kinetic loads.
+    for (int f : fibers)
+      for (int i = 0; i < P_.N_seg; ++i) loads_.friction_kinetic[s_.first_segment(f) + i].setZero();
+    for (int c : cluster_contacts)
+      if (!contacts_[c].stuck) add_friction_load(contacts_[c], loads_.friction_kinetic);
+    for (int f : fibers)
+      for (int i = 0; i < P_.N_seg; ++i) set_free_velocity(s_.first_segment(f) + i);
+  }
+}
+
+void Simulation::integrate_euler(double dt) {
+  for (int i = 0; i < s_.segments(); ++i) {
+    s_.r[i] += dt * V_[i].head<3>();
+    const Vec3 w = V_[i].tail<3>();
+    const double angle = w.norm() * dt;
+    if (angle > 0.0) s_.q[i] = Quat(Eigen::AngleAxisd(angle, w.normalized())) * s_.q[i];
+    s_.q[i].normalize();
+  }
+  s_.strain += dt;
+  ++s_.step;
+}
+
+void Simulation::wrap() { wrap_fibers(box(), s_); }
+
+}  // namespace flocsim

@@ -1,0 +1,95 @@
+// One time step as a list of named stages (DESIGN §4.7):
+//   find_contacts -> add_contact_forces -> add_bending -> solve_constraints (joints + stuck
+//   friction, Coulomb active set) -> integrate -> wrap.
+// Loads are kept by term so that tests and the trajectory can look at each.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "dynamics/box.h"
+#include "dynamics/constraints.h"
+#include "dynamics/contacts.h"
+#include "dynamics/hydrodynamics.h"
+#include "dynamics/solver.h"
+#include "model/params.h"
+#include "model/state.h"
+
+namespace flocsim {
+
+// Generalised loads (force, torque) on every segment, by term [eta0 gammadot b^2, ... b^3].
+struct SegmentLoads {
+  std::vector<Vec6> elastic;           // bending and twisting (Eq. 3)
+  std::vector<Vec6> contact;           // normal repulsion / attraction
+  std::vector<Vec6> friction_kinetic;  // sliding contacts (Eq. 7)
+  std::vector<Vec6> joint;             // J^T lambda of joint and pin rows (X_i, hinge torques)
+  std::vector<Vec6> friction_static;   // J^T lambda of stuck-contact rows (Eq. 6)
+  void reset(int segments);
+};
+
+struct StepDiagnostics {
+  int contacts = 0;             // segment pairs with h < h_c
+  int stuck = 0;                // contacts held by static friction at the end of the step
+  int sliding = 0;              // contacts over the static limit
+  int coulomb_iterations = 0;   // re-solves of the active set, summed over clusters
+  int clusters = 0;             // clusters with stuck contacts (>= 2 fibers or self-contact)
+  int largest_cluster = 0;      // fibers in the largest such cluster
+  int solver_failures = 0;      // singular cluster systems (should stay 0)
+};
+
+class ContactFinder;
+
+class Simulation {
+ public:
+  Simulation(const Params& P, State initial, int threads = 1);
+  ~Simulation();
+
+  void step();
+
+  const Params& params() const { return P_; }
+  const State& state() const { return s_; }
+  State& mutable_state() { return s_; }
+  LeesEdwardsBox box() const { return LeesEdwardsBox::at_strain(P_.box_side, s_.strain); }
+  const std::vector<Vec6>& velocities() const { return V_; }
+  const std::vector<double>& multipliers() const { return lambda_; }
+  const std::vector<ConstraintRow>& rows() const { return rows_; }
+  const std::vector<Contact>& contacts() const { return contacts_; }
+  const SegmentLoads& loads() const { return loads_; }
+  const StepDiagnostics& diagnostics() const { return diag_; }
+
+  // Velocities of every segment for the current state, without advancing (fills the
+  // accessors above). step() calls it.
+  void evaluate();
+
+ private:
+  void find_contacts();
+  void add_contact_forces();
+  void add_bending();
+  void solve_constraints();
+  void integrate_euler(double dt);
+  void wrap();
+
+  bool solve_cluster(const std::vector<int>& fibers, RowSystemSolver& solver, int& iterations);
+  bool contact_couples(const Contact& c) const;
+  void set_free_velocity(int seg);
+  Vec3 contact_slip_velocity(const Contact& c) const;
+
+  Params P_;
+  State s_;
+  int threads_;
+  int joint_rows_ = 0;  // rows_[0, joint_rows_) are joints; the rest stuck-contact pairs
+  std::vector<ConstraintRow> rows_;
+  std::vector<double> lambda_;
+  std::vector<SegmentMobility> M_;
+  std::vector<Vec6> V_inf_, V_;
+  std::vector<Contact> contacts_;
+  std::vector<std::vector<int>> contacts_of_fiber_;
+  std::vector<int> contact_row_;  // first of the two rows of each stuck contact, or -1
+  SegmentLoads loads_;
+  StepDiagnostics diag_;
+  std::vector<std::unique_ptr<RowSystemSolver>> solvers_;  // one per thread
+  std::unique_ptr<ContactFinder> finder_;
+};
+
+}  // namespace flocsim

@@ -1,0 +1,62 @@
+// The constraint solver (DESIGN §4.7; paper Eqs. 1, 2, 8).
+//
+// Inertialess dynamics: for each segment the generalised velocity V = (v, w) is
+//
+//     V = V_inf + M (f + J^T lambda),        M = blockdiag(A^-1, C^-1)  (the mobility),
+//
+// V_inf the free-segment velocity in shear (including C^-1 H:E_inf), f the known loads (normal
+// contact, bending/twisting, sliding friction) and lambda the constraint forces of the rows of
+// constraints.h (joints X_i, pin hinges, stuck contacts). Rows demand J V = target, so
+//
+//     (J M J^T) lambda = target - J (V_inf + M f),        target = -beta g / dt for joints.
+//
+// J M J^T is symmetric positive definite. A fiber without stuck contacts is block tridiagonal in
+// joint order and is solved by a band Cholesky in O(N_seg); fibers coupled by stuck contacts
+// form a cluster solved together by a sparse LDL^T. Solving per cluster keeps the cost linear in
+// the number of fibers when clusters are small and makes each cluster's result independent of
+// the others (and therefore of the thread count).
+#pragma once
+
+#include <vector>
+
+#include <Eigen/SparseCholesky>
+
+#include "dynamics/band_cholesky.h"
+#include "dynamics/constraints.h"
+#include "dynamics/hydrodynamics.h"
+
+namespace flocsim {
+
+inline Vec6 apply_mobility(const SegmentMobility& M, const Vec6& f) {
+  Vec6 V;
+  V.head<3>() = M.A_inv * f.head<3>();
+  V.tail<3>() = M.C_inv * f.tail<3>();
+  return V;
+}
+
+// Per-thread scratch space; reused across solves to avoid allocation in the time step.
+class RowSystemSolver {
+ public:
+  // Solves the rows `row_ids` (of `rows`) for their multipliers and adds M J^T lambda to V.
+  // On entry V holds V_free = V_inf + M f of every segment touched; lambda is indexed like rows.
+  // `band_width` >= 0: the rows are one fiber's joints in chain order with that half-bandwidth
+  // (band Cholesky); -1: general sparse LDL^T. Returns false if the system is singular.
+  bool solve(const std::vector<ConstraintRow>& rows, const std::vector<int>& row_ids,
+             const std::vector<SegmentMobility>& M, std::vector<Vec6>& V,
+             std::vector<double>& lambda, int band_width);
+
+ private:
+  void build_incidence(const std::vector<ConstraintRow>& rows, const std::vector<int>& row_ids,
+                       int segment_count);
+  std::vector<int> local_of_segment_;        // global segment -> local slot (-1 = untouched)
+  std::vector<int> touched_segments_;
+  std::vector<std::vector<int>> incidence_;  // local segment -> local rows (2k + slot)
+  std::vector<Vec6> MJ_;                     // M_a J_a^T, M_b J_b^T per local row (2 per row)
+  std::vector<double> rhs_;
+  BandCholesky band_;
+  std::vector<Eigen::Triplet<double>> triplets_;
+  Eigen::SparseMatrix<double> sparse_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt_;
+};
+
+}  // namespace flocsim
