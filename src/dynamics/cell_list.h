@@ -1,0 +1,69 @@
+// Neighbour search on segment centres in the Lees–Edwards box (DESIGN §4.8).
+//
+// The box is cut into n^3 cubic cells of side w = side / n >= cutoff, so a pair within the
+// cutoff lies in the same or adjacent cells. Across the z faces the neighbouring layer is the
+// sheared image: for a cell in the top layer the cells above it are those of the bottom layer
+// shifted by +offset in x, i.e. x indices from floor(cx - 1 - offset / w) on -- four of them,
+// not three, because the shift is not a whole number of cells (the bottom layer mirrors this
+// with -offset). With fewer than four cells per side these index ranges wrap onto each other;
+// the stencil is then de-duplicated so that every pair is still examined once.
+//
+// The cost of build() and find_pairs() is O(N): the number of cells is capped at about one per
+// segment, and each segment examines the 27 to 36 cells around it.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "dynamics/box.h"
+#include "model/state.h"
+
+namespace flocsim {
+
+struct NeighbourPair {
+  int i = 0;  // segment index, i < j
+  int j = 0;  // segment index
+  // Minimum image of r_j - r_i [b], exactly as box.minimum_image computes it:
+  //   separation = r_j - r_i - nz (offset, 0, side) - (mx side, my side, 0) for integers mx, my,
+  // so the image of j moves at v_j + box.image_velocity(nz) relative to the lab.
+  int nz = 0;
+  Vec3 separation = Vec3::Zero();
+};
+
+class CellList {
+ public:
+  // Bins the centres [b] into cells of side >= cutoff [b] (cutoff > 0). Centres may lie outside
+  // [0, side)^3 (fibers are kept whole); they are wrapped into the box for binning only. The
+  // centres are copied: the list does not refer to the caller's array afterwards. Buffers keep
+  // their capacity from one build to the next.
+  void build(const LeesEdwardsBox& box, std::span<const Vec3> centres, double cutoff);
+
+  // Replaces the contents of `pairs` with every pair i < j whose minimum-image separation d
+  // has d.squaredNorm() <= cutoff^2, each once, sorted by (i, j). When cutoff >= side / 2 a
+  // pair may be within the cutoff through several images; only the minimum image is reported.
+  void find_pairs(std::vector<NeighbourPair>& pairs) const;
+
+  int cells_per_side() const { return cells_per_side_; }
+  double cell_side() const { return cell_side_; }  // [b]
+
+ private:
+  // Distinct cells that may hold a neighbour of a segment in cell (cx, cy, cz), ascending
+  // when the stencil wrapped onto itself. Returns the count written to `cells`.
+  int stencil(int cx, int cy, int cz, int* cells) const;
+  int cell_index(int cx, int cy, int cz) const {
+    return (cz * cells_per_side_ + cy) * cells_per_side_ + cx;
+  }
+
+  LeesEdwardsBox box_;
+  double cutoff_ = 0.0;       // [b]
+  int cells_per_side_ = 0;
+  double cell_side_ = 0.0;    // [b]
+  std::vector<Vec3> centres_;         // copy of the centres as given [b]
+  std::vector<int> cell_of_;          // cell of each segment
+  std::vector<int> cell_start_;       // (n^3 + 1): segments of cell c are [cell_start_[c], cell_start_[c+1])
+  std::vector<int> cell_fill_;        // (n^3): next free slot of each cell during the sort
+  std::vector<int> cell_segments_;    // segment indices grouped by cell, ascending in each cell
+  std::vector<Vec3> cell_centres_;    // centres_ in the order of cell_segments_ (contiguous reads)
+};
+
+}  // namespace flocsim
