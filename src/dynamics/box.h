@@ -11,9 +11,12 @@ namespace flocsim {
 struct LeesEdwardsBox {
   double side = 1.0;    // [b]
   double offset = 0.0;  // delta: x shift of the z+ image [b], in [0, side)
+  double shear_rate = 1.0;  // [gammadot]: 0 for a quiescent (plain periodic) box
 
-  static LeesEdwardsBox at_strain(double side, double strain) {
-    return {side, (strain - std::floor(strain)) * side};
+  // Box at time t (strain units of the reference gammadot).
+  static LeesEdwardsBox at_strain(double side, double t, double shear_rate = 1.0) {
+    const double gamma = shear_rate * t;
+    return {side, (gamma - std::floor(gamma)) * side, shear_rate};
   }
 
   // Minimum-image separation. `nz` receives the number of z images crossed (the image of the
@@ -30,7 +33,7 @@ struct LeesEdwardsBox {
 
   // Velocity that the minimum-image convention adds to a relative velocity when the
   // separation crossed `nz` z images (in units of gammadot b): -nz * side in x.
-  Vec3 image_velocity(int nz) const { return Vec3(-nz * side, 0.0, 0.0); }
+  Vec3 image_velocity(int nz) const { return Vec3(-nz * side * shear_rate, 0.0, 0.0); }
 
   // Shift that brings point c into [0, side)^3 (apply to every segment of the fiber).
   Vec3 wrap_shift(const Vec3& c) const {

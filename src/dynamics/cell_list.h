@@ -47,9 +47,15 @@ class CellList {
   double cell_side() const { return cell_side_; }  // [b]
 
  private:
+  // A cell that may hold a neighbour, and the lattice vector that takes a wrapped position in
+  // it to the image next to the stencil's centre cell [b].
+  struct StencilEntry {
+    int cell;
+    Vec3 image_shift;
+  };
   // Distinct cells that may hold a neighbour of a segment in cell (cx, cy, cz), ascending
-  // when the stencil wrapped onto itself. Returns the count written to `cells`.
-  int stencil(int cx, int cy, int cz, int* cells) const;
+  // when the stencil wrapped onto itself. Returns the count written to `entries`.
+  int stencil(int cx, int cy, int cz, StencilEntry* entries) const;
   int cell_index(int cx, int cy, int cz) const {
     return (cz * cells_per_side_ + cy) * cells_per_side_ + cx;
   }
@@ -59,11 +65,12 @@ class CellList {
   int cells_per_side_ = 0;
   double cell_side_ = 0.0;    // [b]
   std::vector<Vec3> centres_;         // copy of the centres as given [b]
+  std::vector<Vec3> wrapped_;         // the centres wrapped into [0, side)^3 [b]
   std::vector<int> cell_of_;          // cell of each segment
   std::vector<int> cell_start_;       // (n^3 + 1): segments of cell c are [cell_start_[c], cell_start_[c+1])
   std::vector<int> cell_fill_;        // (n^3): next free slot of each cell during the sort
   std::vector<int> cell_segments_;    // segment indices grouped by cell, ascending in each cell
-  std::vector<Vec3> cell_centres_;    // centres_ in the order of cell_segments_ (contiguous reads)
+  std::vector<Vec3> cell_wrapped_;    // wrapped_ in the order of cell_segments_ (contiguous reads)
 };
 
 }  // namespace flocsim

@@ -25,14 +25,15 @@ Vec6 free_segment_velocity(const Params& P, const Vec3& r, const Vec3& p) {
   V.head<3>() = shear_velocity(r);
   // p x (E p) is perpendicular to p, where C^-1 = 1/(8 pi a^3 YC).
   V.tail<3>() = shear_vorticity() + (P.res.YH / P.res.YC) * p.cross(shear_strain_rate_times(p));
-  return V;
+  return P.spec.shear_rate * V;
 }
 
 Vec6 hydrodynamic_load(const Params& P, const Vec3& r, const Vec3& p, const Vec6& velocity) {
+  const double g = P.spec.shear_rate;
   Vec6 load;
-  load.head<3>() = translational_resistance(P, p) * (shear_velocity(r) - velocity.head<3>());
-  load.tail<3>() = rotational_resistance(P, p) * (shear_vorticity() - velocity.tail<3>()) +
-                   strain_torque(P, p);
+  load.head<3>() = translational_resistance(P, p) * (g * shear_velocity(r) - velocity.head<3>());
+  load.tail<3>() = rotational_resistance(P, p) * (g * shear_vorticity() - velocity.tail<3>()) +
+                   g * strain_torque(P, p);
   return load;
 }
 

@@ -39,7 +39,10 @@ Simulation::~Simulation() = default;
 
 void Simulation::step() {
   evaluate();
-  integrate_euler(P_.spec.dt);
+  switch (P_.spec.integrator) {
+    case Integrator::euler: integrate_euler(P_.spec.dt); break;
+    case Integrator::heun: integrate_heun(P_.spec.dt); break;
+  }
   wrap();
 }
 
@@ -253,6 +256,18 @@ void Simulation::integrate_euler(double dt) {
   }
   s_.strain += dt;
   ++s_.step;
+}
+
+// Heun (explicit trapezoidal rule): V1 at x, V2 at x + dt V1, then x + dt (V1 + V2)/2.
+// Each stage is a full constrained solve, so the joint rows hold at both.
+void Simulation::integrate_heun(double dt) {
+  stage_start_ = s_;
+  V_stage_ = V_;
+  integrate_euler(dt);
+  evaluate();
+  s_ = stage_start_;
+  for (int i = 0; i < s_.segments(); ++i) V_[i] = 0.5 * (V_stage_[i] + V_[i]);
+  integrate_euler(dt);
 }
 
 void Simulation::wrap() { wrap_fibers(box(), s_); }

@@ -50,7 +50,9 @@ class Simulation {
   const Params& params() const { return P_; }
   const State& state() const { return s_; }
   State& mutable_state() { return s_; }
-  LeesEdwardsBox box() const { return LeesEdwardsBox::at_strain(P_.box_side, s_.strain); }
+  LeesEdwardsBox box() const {
+    return LeesEdwardsBox::at_strain(P_.box_side, s_.strain, P_.spec.shear_rate);
+  }
   const std::vector<Vec6>& velocities() const { return V_; }
   const std::vector<double>& multipliers() const { return lambda_; }
   const std::vector<ConstraintRow>& rows() const { return rows_; }
@@ -68,6 +70,7 @@ class Simulation {
   void add_bending();
   void solve_constraints();
   void integrate_euler(double dt);
+  void integrate_heun(double dt);
   void wrap();
 
   bool solve_cluster(const std::vector<int>& fibers, RowSystemSolver& solver, int& iterations);
@@ -83,6 +86,8 @@ class Simulation {
   std::vector<double> lambda_;
   std::vector<SegmentMobility> M_;
   std::vector<Vec6> V_inf_, V_;
+  State stage_start_;           // Heun: state at the start of the step
+  std::vector<Vec6> V_stage_;   // Heun: velocities of the first stage
   std::vector<Contact> contacts_;
   std::vector<std::vector<int>> contacts_of_fiber_;
   std::vector<int> contact_row_;  // first of the two rows of each stuck contact, or -1

@@ -76,6 +76,9 @@ Params make_params(const ModelSpec& s) {
   require(std::isfinite(s.drift_beta) && s.drift_beta >= 0.0 && s.drift_beta <= 1.0,
           "run.drift_beta", s.drift_beta, "a number in [0, 1]");
 
+  require(s.shear_rate == 0.0 || s.shear_rate == 1.0, "run.flow", s.shear_rate,
+          "\"shear\" (1) or \"quiescent\" (0)");
+
   Params p{};
   p.spec = s;
   p.N_seg = s.segments;

@@ -45,6 +45,7 @@ struct ModelSpec {
   double strain = 10.0;           // total strain gamma
   Integrator integrator = Integrator::euler;
   double drift_beta = 0.2;        // fraction of a constraint violation removed per step
+  double shear_rate = 1.0;        // ambient shear rate / gammadot: 1 = simple shear, 0 = quiescent
   std::uint64_t seed = 1;
 };
 

@@ -1,0 +1,65 @@
+#include "dynamics/hydrodynamics.h"
+
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
+
+#include "test_util.h"
+
+namespace flocsim {
+namespace {
+
+TEST(Resistance, TendsToOneForASphere) {
+  // As e -> 0 every function -> 1 (YH -> 0) with corrections O(e^2) = O(1 - 1/r_e^2).
+  for (double r_e : {1.001, 1.0001}) {
+    const ResistanceFunctions r = spheroid_resistance(r_e);
+    const double e2 = 1.0 - 1.0 / (r_e * r_e);
+    for (double v : {r.XA, r.YA, r.XC, r.YC}) EXPECT_NEAR(v, 1.0, 2.0 * e2);
+    EXPECT_NEAR(r.YH, 0.0, 2.0 * e2);
+  }
+}
+
+TEST(Resistance, StrainRatioIsJefferyLambda) {
+  // YH/YC = (r_e^2 - 1)/(r_e^2 + 1) exactly; tolerance is round-off of the closed forms.
+  for (double r_e : {1.5, 2.0, 5.0, 10.5, 20.0, 100.0}) {
+    const ResistanceFunctions r = spheroid_resistance(r_e);
+    EXPECT_REL_NEAR(r.YH / r.YC, (r_e * r_e - 1.0) / (r_e * r_e + 1.0), 1e-10) << "r_e " << r_e;
+  }
+}
+
+TEST(Resistance, SlenderBodyLimit) {
+  // Slender-body drag (Batchelor 1970): axial 2 pi L/(ln 2r_e - 1/2), transverse
+  // 4 pi L/(ln 2r_e + 1/2), L = 2a. Both are the e -> 1 limit of the closed forms, which differ
+  // from them by O(1/r_e^2) = 1e-8 at r_e = 1e4; 1e-6 leaves room for round-off in Lg.
+  const double r_e = 1e4;
+  const ResistanceFunctions r = spheroid_resistance(r_e);
+  const double lg = std::log(2.0 * r_e);
+  EXPECT_REL_NEAR(r.XA, 2.0 / (3.0 * (lg - 0.5)), 1e-6);
+  EXPECT_REL_NEAR(r.YA, 4.0 / (3.0 * (lg + 0.5)), 1e-6);
+}
+
+TEST(Resistance, TensorsAreSymmetricPositiveDefinite) {
+  const Params P = make_params(ModelSpec{});
+  const Vec3 p = Vec3(0.3, -0.5, 0.8).normalized();
+  for (const Mat3& T : {translational_resistance(P, p), rotational_resistance(P, p)}) {
+    EXPECT_LE((T - T.transpose()).norm(), 1e-12 * T.norm());
+    const Eigen::SelfAdjointEigenSolver<Mat3> eig(T);
+    EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0);
+  }
+  // Mobility is the inverse of the resistance.
+  const SegmentMobility M = segment_mobility(P, p);
+  EXPECT_LE((M.A_inv * translational_resistance(P, p) - Mat3::Identity()).norm(), 1e-12);
+  EXPECT_LE((M.C_inv * rotational_resistance(P, p) - Mat3::Identity()).norm(), 1e-12);
+}
+
+TEST(Resistance, FreeSegmentFeelsNoLoad) {
+  // The free velocity is the one at which force and torque vanish (round-off tolerance).
+  const Params P = make_params(ModelSpec{});
+  const Vec3 r(3.0, -2.0, 40.0), p = Vec3(0.6, 0.2, -0.7).normalized();
+  const Vec6 load = hydrodynamic_load(P, r, p, free_segment_velocity(P, r, p));
+  EXPECT_LE(load.norm(), 1e-9 * rotational_resistance(P, p).norm());
+}
+
+}  // namespace
+}  // namespace flocsim
