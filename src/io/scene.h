@@ -1,0 +1,109 @@
+// Scene files: TOML (toml++) documents holding every user parameter of a run (DESIGN §3, §6).
+//
+//   name = "fig3a"                 # top level: name and description of the case
+//   description = "..."
+//   [fiber]       segments, aspect_ratio, stiffness, stiffness_hard, twist_ratio,
+//                 theta_eq, phi_eq, joint, equivalent_aspect_ratio
+//   [suspension]  concentration, box, fibers
+//   [contact]     mu_stat, mu_kin, repulsion, decay, range, attraction, attraction_decay
+//   [run]         dt, strain, frame_every, checkpoint_every, threads, integrator, seed, drift_beta
+//   [analysis]    from_strain, bin_width, g_threshold
+//   [render]      snapshots, view, color, width, height, out_dir
+//
+// default_scene_text() prints every key with its default and meaning. Integers are accepted
+// wherever a number is expected. Overrides "section.key=value" (from `--set`) are parsed as TOML
+// values (a bare word is taken as a string) and applied before validation. Every problem throws
+// SceneError naming where (file:line, "--set ...", or "default"), the key, the value and what is
+// allowed; the model parameters are validated by make_params() and its ParamError is reported at
+// the line where the key was written.
+#pragma once
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "model/params.h"
+
+namespace flocsim {
+
+// [run] keys that steer the run loop; dt, strain, integrator, seed and drift_beta live in ModelSpec.
+struct RunConfig {
+  double frame_every = 1.0;        // strain between trajectory frames
+  double checkpoint_every = 10.0;  // strain between checkpoints
+  int threads = 1;                 // worker threads
+};
+
+// [analysis]: the steady-state window and the floc criterion (DESIGN §5).
+struct AnalysisConfig {
+  std::optional<double> from_strain;  // start of the averaging window; unset = last third
+  double bin_width = 0.02;            // g(r) bin width [L]
+  double g_threshold = 3.0;           // flocculated <=> g(0.01 L) >= g_threshold
+};
+
+enum class SnapshotPolicy { none, last, all };
+enum class View { iso, flow_gradient, flow_vorticity };
+enum class ColorBy { fiber, floc, single };
+
+// [render]: PNG snapshots drawn after a run.
+struct RenderConfig {
+  SnapshotPolicy snapshots = SnapshotPolicy::last;
+  View view = View::iso;             // iso: perspective corner; flow-gradient: along -y; ...
+  ColorBy color = ColorBy::floc;
+  int width = 1024;                  // [pixels]
+  int height = 1024;                 // [pixels]
+  std::string out_dir;               // empty = beside the trajectory, named after it
+};
+
+struct Scene {
+  std::string name;                    // defaults to the file's stem
+  std::string description;
+  std::string path;                    // where it was read from ("" for a string)
+  std::string text;                    // the source text, verbatim (overrides not applied)
+  std::vector<std::string> overrides;  // "section.key=value", in the order applied
+  ModelSpec model;
+  RunConfig run;
+  AnalysisConfig analysis;
+  RenderConfig render;
+};
+
+// A scene problem. what() reads "<where>: <key> = <value>: <problem>; allowed: <allowed>".
+class SceneError : public std::runtime_error {
+ public:
+  SceneError(std::string where, std::string key, std::string value, std::string problem,
+             std::string allowed);
+  const std::string& where() const { return where_; }  // "file:line", "--set k=v", "file (default)"
+  const std::string& key() const { return key_; }      // "section.key"
+  const std::string& value() const { return value_; }  // as TOML
+  const std::string& problem() const { return problem_; }
+  const std::string& allowed() const { return allowed_; }
+
+ private:
+  std::string where_, key_, value_, problem_, allowed_;
+};
+
+// Reads, overrides and validates a scene file (including make_params()).
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// Same for text already in memory; `source_name` is used in messages in place of a path.
+Scene parse_scene(std::string_view text, std::string_view source_name,
+                  const std::vector<std::string>& overrides = {});
+
+// The complete scene with every key and a comment per key; parse_scene() of it gives back the
+// same parameters. Use it to record a run whose scene had overrides.
+std::string format_scene(const Scene& scene);
+
+// Every key with its default value and meaning (for `flocsim run --help`).
+std::string default_scene_text();
+
+// Start of the steady-state window [strain]: analysis.from_strain, or the last third of the run.
+double analysis_from_strain(const Scene& scene);
+
+std::string_view to_string(SnapshotPolicy p);
+std::string_view to_string(View v);
+std::string_view to_string(ColorBy c);
+std::string_view to_string(JointType j);
+std::string_view to_string(Integrator i);
+
+}  // namespace flocsim

@@ -1,0 +1,322 @@
+// Scene files: defaults, overrides, every class of error message, and the shipped scenes.
+#include "io/scene.h"
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace flocsim {
+namespace {
+
+// Runs `parse` and returns the SceneError it throws; fails the test if it does not throw.
+template <class F>
+SceneError error_of(F parse) {
+  try {
+    parse();
+  } catch (const SceneError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no SceneError thrown";
+  return SceneError("", "", "", "", "");
+}
+
+// The message names where, which key, which value and what is allowed.
+void expect_message(const SceneError& e, const std::string& where, const std::string& key,
+                    const std::string& value, const std::string& allowed) {
+  const std::string m = e.what();
+  EXPECT_EQ(e.where(), where) << m;
+  EXPECT_EQ(e.key(), key) << m;
+  EXPECT_EQ(e.value(), value) << m;
+  EXPECT_NE(m.find(where + ": "), std::string::npos) << m;
+  if (!key.empty()) {
+    EXPECT_NE(m.find(key), std::string::npos) << m;
+  }
+  if (!value.empty()) {
+    EXPECT_NE(m.find(value), std::string::npos) << m;
+  }
+  EXPECT_NE(m.find("allowed: "), std::string::npos) << m;
+  EXPECT_NE(m.find(allowed), std::string::npos) << m;
+}
+
+TEST(Scene, EmptyTextGivesTheDocumentedDefaults) {
+  const Scene s = parse_scene("", "cases/empty.toml");
+  const ModelSpec d;
+  EXPECT_EQ(s.name, "empty");
+  EXPECT_EQ(s.model.segments, d.segments);
+  EXPECT_EQ(s.model.aspect_ratio, d.aspect_ratio);
+  EXPECT_EQ(s.model.stiffness, d.stiffness);
+  EXPECT_EQ(s.model.joint, d.joint);
+  EXPECT_EQ(s.model.concentration, d.concentration);
+  EXPECT_EQ(s.model.mu_stat, d.mu_stat);
+  EXPECT_EQ(s.model.dt, d.dt);
+  EXPECT_EQ(s.model.seed, d.seed);
+  EXPECT_EQ(s.run.frame_every, 1.0);
+  EXPECT_EQ(s.run.checkpoint_every, 10.0);
+  EXPECT_EQ(s.run.threads, 1);
+  EXPECT_FALSE(s.analysis.from_strain.has_value());
+  EXPECT_DOUBLE_EQ(analysis_from_strain(s), d.strain * 2.0 / 3.0);
+  EXPECT_EQ(s.analysis.bin_width, 0.02);
+  EXPECT_EQ(s.analysis.g_threshold, 3.0);
+  EXPECT_EQ(s.render.snapshots, SnapshotPolicy::last);
+  EXPECT_EQ(s.render.view, View::iso);
+}
+
+TEST(Scene, DefaultSceneTextListsEveryKeyAndParsesToTheDefaults) {
+  const std::string text = default_scene_text();
+  for (const char* key :
+       {"segments", "aspect_ratio", "stiffness", "stiffness_hard", "twist_ratio", "theta_eq",
+        "phi_eq", "joint", "equivalent_aspect_ratio", "concentration", "box", "fibers", "mu_stat",
+        "mu_kin", "repulsion", "decay", "range", "attraction", "attraction_decay", "dt", "strain",
+        "frame_every", "checkpoint_every", "threads", "integrator", "seed", "drift_beta",
+        "from_strain", "bin_width", "g_threshold", "snapshots", "view", "color", "width",
+        "height", "out_dir", "[fiber]", "[suspension]", "[contact]", "[run]", "[analysis]",
+        "[render]"}) {
+    const std::string k = key;
+    EXPECT_TRUE(text.find("\n" + k + " = ") != std::string::npos ||
+                text.find("\n# " + k + " = ") != std::string::npos || text.find(k + "\n") != std::string::npos)
+        << key;
+  }
+  const Scene parsed = parse_scene(text, "defaults.toml");
+  const Scene empty = parse_scene("name = \"default\"", "defaults.toml");
+  EXPECT_EQ(format_scene(parsed), format_scene(empty));
+}
+
+TEST(Scene, FormatSceneRoundTripsEveryValue) {
+  const Scene s = parse_scene(R"(
+name = "odd \"case\""
+description = "two\nlines"
+[fiber]
+segments = 7
+aspect_ratio = 80.5
+stiffness = 1e-5
+joint = "pin"
+theta_eq = 0.1
+[suspension]
+fibers = 12
+[run]
+dt = 0.000123456789
+strain = 3
+integrator = "heun"
+seed = 1234567890123
+[analysis]
+from_strain = 1.5
+[render]
+view = "flow-vorticity"
+color = "single"
+out_dir = "pics"
+)",
+                              "odd.toml");
+  const Scene back = parse_scene(format_scene(s), "formatted.toml");
+  EXPECT_EQ(format_scene(back), format_scene(s));
+  EXPECT_EQ(back.name, "odd \"case\"");
+  EXPECT_EQ(back.description, "two\nlines");
+  EXPECT_EQ(back.model.dt, 0.000123456789);
+  EXPECT_EQ(back.model.stiffness, 1e-5);
+  EXPECT_EQ(back.model.joint, JointType::pin);
+  EXPECT_EQ(back.model.integrator, Integrator::heun);
+  EXPECT_EQ(back.model.seed, 1234567890123u);
+  EXPECT_EQ(back.analysis.from_strain, 1.5);
+  EXPECT_EQ(back.render.view, View::flow_vorticity);
+  EXPECT_EQ(back.render.out_dir, "pics");
+}
+
+TEST(Scene, IntegersAreAcceptedWhereNumbersAreExpected) {
+  const Scene s = parse_scene("[fiber]\nstiffness = 1\n[run]\nstrain = 20\n", "int.toml");
+  EXPECT_EQ(s.model.stiffness, 1.0);
+  EXPECT_EQ(s.model.strain, 20.0);
+}
+
+TEST(Scene, OverridesReplaceFileValuesAndAddMissingKeys) {
+  const Scene s = parse_scene("[fiber]\nstiffness = 0.05\njoint = \"ball\"\n", "o.toml",
+                              {"fiber.stiffness=0.0005", "fiber.joint=pin", "run.seed = 7",
+                               "render.view=\"flow-gradient\"", "name=my run",
+                               "analysis.from_strain=4"});
+  EXPECT_EQ(s.model.stiffness, 0.0005);
+  EXPECT_EQ(s.model.joint, JointType::pin);
+  EXPECT_EQ(s.model.seed, 7u);
+  EXPECT_EQ(s.render.view, View::flow_gradient);
+  EXPECT_EQ(s.name, "my run");
+  EXPECT_EQ(s.analysis.from_strain, 4.0);
+  EXPECT_EQ(s.overrides.size(), 6u);
+  EXPECT_EQ(s.text, "[fiber]\nstiffness = 0.05\njoint = \"ball\"\n");
+
+  const Scene quoted = parse_scene("", "o.toml", {"fiber.joint=\"pin\""});
+  EXPECT_EQ(quoted.model.joint, JointType::pin);
+  const Scene later_wins = parse_scene("", "o.toml", {"run.seed=3", "run.seed=4"});
+  EXPECT_EQ(later_wins.model.seed, 4u);
+}
+
+TEST(SceneError, UnknownKeyNamesLineKeyValueAndTheKeysOfItsSection) {
+  const SceneError e = error_of(
+      [] { parse_scene("[fiber]\nsegments = 5\nstifness = 0.1\n", "cases/typo.toml"); });
+  expect_message(e, "cases/typo.toml:3", "fiber.stifness", "0.1", "keys of [fiber]: segments");
+  EXPECT_NE(std::string(e.what()).find("did you mean fiber.stiffness?"), std::string::npos)
+      << e.what();
+}
+
+TEST(SceneError, KeyInTheWrongSectionSuggestsTheRightOne) {
+  const SceneError e =
+      error_of([] { parse_scene("[fiber]\nconcentration = 20\n", "wrong.toml"); });
+  expect_message(e, "wrong.toml:2", "fiber.concentration", "20", "stiffness");
+  EXPECT_NE(std::string(e.what()).find("did you mean suspension.concentration?"),
+            std::string::npos)
+      << e.what();
+}
+
+TEST(SceneError, UnknownSectionNamesItsLineAndTheSections) {
+  const SceneError e = error_of(
+      [] { parse_scene("name = \"x\"\n\n[fibre]\nsegments = 5\n", "cases/section.toml"); });
+  expect_message(e, "cases/section.toml:3", "[fibre]", "", "[fiber], [suspension], [contact]");
+  EXPECT_NE(std::string(e.what()).find("unknown section"), std::string::npos) << e.what();
+}
+
+TEST(SceneError, WrongTypeNamesTheTypeAndWhatIsAllowed) {
+  const SceneError number = error_of(
+      [] { parse_scene("[fiber]\n\nstiffness = \"soft\"\n", "type.toml"); });
+  expect_message(number, "type.toml:3", "fiber.stiffness", "\"soft\"", "a number");
+  EXPECT_NE(std::string(number.what()).find("wrong type (a string)"), std::string::npos);
+
+  const SceneError integer =
+      error_of([] { parse_scene("[fiber]\nsegments = 5.5\n", "type.toml"); });
+  expect_message(integer, "type.toml:2", "fiber.segments", "5.5", "an integer");
+
+  const SceneError choice = error_of([] { parse_scene("[fiber]\njoint = 2\n", "type.toml"); });
+  expect_message(choice, "type.toml:2", "fiber.joint", "2", "one of \"ball\", \"pin\"");
+
+  const SceneError section = error_of([] { parse_scene("fiber = 3\n", "type.toml"); });
+  expect_message(section, "type.toml:1", "fiber", "3", "a table [fiber]");
+}
+
+TEST(SceneError, OutOfRangeNamesLineKeyValueAndRange) {
+  const SceneError frame =
+      error_of([] { parse_scene("[run]\nframe_every = -1\n", "range.toml"); });
+  expect_message(frame, "range.toml:2", "run.frame_every", "-1", "a strain > 0");
+
+  const SceneError choice =
+      error_of([] { parse_scene("[fiber]\njoint = \"hinge\"\n", "range.toml"); });
+  expect_message(choice, "range.toml:2", "fiber.joint", "\"hinge\"", "one of \"ball\", \"pin\"");
+
+  const SceneError threads = error_of([] { parse_scene("[run]\nthreads = 0\n", "range.toml"); });
+  expect_message(threads, "range.toml:2", "run.threads", "0", "an integer in [1, 1024]");
+
+  const SceneError window = error_of(
+      [] { parse_scene("[run]\nstrain = 10\n[analysis]\nfrom_strain = 12\n", "range.toml"); });
+  expect_message(window, "range.toml:4", "analysis.from_strain", "12.0",
+                 "a strain in [0, run.strain = 10.0]");
+}
+
+TEST(SceneError, ParamErrorIsReportedAtTheLineOfItsKey) {
+  const SceneError e = error_of(
+      [] { parse_scene("[fiber]\nsegments = 5\n\nstiffness = -1\n", "cases/param.toml"); });
+  expect_message(e, "cases/param.toml:4", "fiber.stiffness", "-1", "a number >= 0");
+
+  const SceneError dt = error_of([] { parse_scene("[run]\ndt = 0.5\n", "cases/param.toml"); });
+  expect_message(dt, "cases/param.toml:2", "run.dt", "0.5", "a number in (0, 0.1]");
+}
+
+TEST(SceneError, ParamErrorOnAKeyNotWrittenSaysDefault) {
+  // 100 segments of an r_p = 75 fiber are too squat (r_e < 1); aspect_ratio keeps its default.
+  const SceneError e =
+      error_of([] { parse_scene("[fiber]\nsegments = 100\n", "cases/squat.toml"); });
+  expect_message(e, "cases/squat.toml (default)", "fiber.aspect_ratio", "75",
+                 "r_e = 0.7 r_p / N_seg > 1");
+}
+
+TEST(SceneError, ParamErrorFromAnOverrideNamesTheOverride) {
+  const SceneError e =
+      error_of([] { parse_scene("[contact]\nmu_stat = 20\n", "o.toml", {"contact.mu_stat=-2"}); });
+  expect_message(e, "--set contact.mu_stat=-2", "contact.mu_stat", "-2", "a number >= 0");
+}
+
+TEST(SceneError, BadOverrideSyntax) {
+  const SceneError no_equals =
+      error_of([] { parse_scene("", "o.toml", {"fiber.stiffness"}); });
+  EXPECT_EQ(no_equals.where(), "--set fiber.stiffness");
+  EXPECT_NE(std::string(no_equals.what()).find("bad override syntax"), std::string::npos);
+  EXPECT_NE(std::string(no_equals.what()).find("allowed: section.key=value"), std::string::npos)
+      << no_equals.what();
+
+  const SceneError no_value = error_of([] { parse_scene("", "o.toml", {"fiber.stiffness="}); });
+  expect_message(no_value, "--set fiber.stiffness=", "fiber.stiffness", "", "section.key=value");
+
+  const SceneError bad_key = error_of([] { parse_scene("", "o.toml", {"fiber..x=1"}); });
+  expect_message(bad_key, "--set fiber..x=1", "fiber..x", "1", "section.key=value");
+
+  const SceneError bad_value = error_of([] { parse_scene("", "o.toml", {"fiber.stiffness=.5"}); });
+  expect_message(bad_value, "--set fiber.stiffness=.5", "fiber.stiffness", "\".5\"", "a number");
+}
+
+TEST(SceneError, OverrideOfAnUnknownKeyOrSectionNamesTheOverride) {
+  const SceneError key = error_of([] { parse_scene("", "o.toml", {"fiber.bogus=1"}); });
+  expect_message(key, "--set fiber.bogus=1", "fiber.bogus", "1", "keys of [fiber]");
+
+  const SceneError top = error_of([] { parse_scene("", "o.toml", {"stiffness=1"}); });
+  expect_message(top, "--set stiffness=1", "stiffness", "1", "top-level keys name, description");
+  EXPECT_NE(std::string(top.what()).find("did you mean fiber.stiffness?"), std::string::npos);
+
+  const SceneError section = error_of([] { parse_scene("", "o.toml", {"fibre.segments=5"}); });
+  EXPECT_EQ(section.where(), "--set fibre.segments=5");
+  EXPECT_NE(std::string(section.what()).find("unknown section"), std::string::npos);
+}
+
+TEST(SceneError, TomlSyntaxErrorNamesLineAndColumn) {
+  const SceneError e = error_of([] { parse_scene("[fiber]\nsegments = = 5\n", "syntax.toml"); });
+  EXPECT_EQ(e.where().rfind("syntax.toml:2:", 0), 0u) << e.what();
+  EXPECT_NE(std::string(e.what()).find("TOML syntax error"), std::string::npos) << e.what();
+}
+
+TEST(SceneError, LoadSceneNamesTheFile) {
+  const std::string path = std::string(FLOCSIM_TEST_DATA_DIR) + "/io/negative_stiffness.toml";
+  const SceneError e = error_of([&] { load_scene(path); });
+  expect_message(e, path + ":5", "fiber.stiffness", "-0.5", "a number >= 0");
+
+  const SceneError missing = error_of([] { load_scene("/nonexistent/scene.toml"); });
+  EXPECT_EQ(missing.where(), "/nonexistent/scene.toml");
+}
+
+TEST(Scene, ShippedScenesParseAndValidate) {
+  const std::filesystem::path dir = std::filesystem::path(FLOCSIM_SOURCE_DIR) / "scenes";
+  for (const char* name : {"quick", "fig3a", "fig3b", "fig3c", "fig3d"}) {
+    SCOPED_TRACE(name);
+    const Scene s = load_scene((dir / (std::string(name) + ".toml")).string());
+    EXPECT_EQ(s.name, name);
+    EXPECT_FALSE(s.description.empty());
+    EXPECT_EQ(s.model.segments, 5);
+    EXPECT_EQ(s.model.aspect_ratio, 75.0);
+    EXPECT_EQ(s.model.dt, 2e-4);
+    EXPECT_EQ(s.model.mu_kin, 0.0);
+    const Params p = make_params(s.model);
+    if (std::string(name) == "quick") {
+      EXPECT_EQ(p.N_fib, 30);
+      EXPECT_LE(s.model.strain, 10.0);
+      continue;
+    }
+    EXPECT_EQ(s.model.concentration, 20.0);
+    EXPECT_EQ(s.model.box, 1.5);
+    EXPECT_EQ(p.N_fib, 68);
+    EXPECT_EQ(s.model.strain, 1500.0);
+    EXPECT_EQ(s.run.frame_every, 5.0);
+    EXPECT_NE(s.text.find("Switzer & Klingenberg"), std::string::npos);
+    EXPECT_NE(s.text.find("Fig. 3"), std::string::npos);
+  }
+  const Scene a = load_scene((dir / "fig3a.toml").string());
+  EXPECT_EQ(a.model.mu_stat, 20.0);
+  EXPECT_EQ(a.model.stiffness, 0.05);
+  EXPECT_EQ(a.model.theta_eq, 0.8);
+  EXPECT_EQ(a.model.phi_eq, 0.7);
+  const Scene b = load_scene((dir / "fig3b.toml").string());
+  EXPECT_EQ(b.model.theta_eq, 0.0);
+  EXPECT_EQ(b.model.phi_eq, 0.0);
+  EXPECT_EQ(b.model.mu_stat, 20.0);
+  const Scene c = load_scene((dir / "fig3c.toml").string());
+  EXPECT_EQ(c.model.mu_stat, 0.0);
+  EXPECT_EQ(c.model.stiffness, 0.05);
+  const Scene d = load_scene((dir / "fig3d.toml").string());
+  EXPECT_EQ(d.model.stiffness, 0.0005);
+  EXPECT_EQ(d.model.theta_eq, 0.8);
+}
+
+}  // namespace
+}  // namespace flocsim
