@@ -104,10 +104,11 @@ TEST(CellList, MatchesBruteForceForRandomSuspensions) {
 }
 
 TEST(CellList, MatchesBruteForceInSmallBoxes) {
-  // side / cutoff from 1.5 to 4.5: one to four cells per side, where the stencil wraps onto
-  // itself (and below 2, where a pair may be within the cutoff through two images).
+  // side / cutoff from 1.5 to 4.5. Below four cells per side the list falls back to one cell
+  // (all pairs); below 2 a pair may be within the cutoff through two images, and both sides
+  // keep the minimum image. At 4.5 the sheared stencil's four columns are the whole row.
   std::mt19937_64 rng(7);
-  const int expected_cells[] = {1, 1, 2, 2, 3, 4};
+  const int expected_cells[] = {1, 1, 1, 1, 1, 4};
   const double ratios[] = {1.5, 2.0, 2.5, 3.0, 3.5, 4.5};
   for (int r = 0; r < 6; ++r) {
     for (const double offset_fraction : {0.0, 0.3, 0.999}) {
@@ -218,9 +219,9 @@ TEST(CellList, CellsAreNoSmallerThanTheCutoff) {
   list.build(LeesEdwardsBox{side, 0.0}, random_fibers(200, 5, 15.0, side, rng), kCutoff);
   EXPECT_EQ(list.cells_per_side(), 6);
   EXPECT_GE(list.cell_side(), kCutoff);
-  // Few segments: the cell count is capped near one per segment, still correct.
-  list.build(LeesEdwardsBox{side, 0.0}, random_fibers(2, 5, 15.0, side, rng), kCutoff);
-  EXPECT_EQ(list.cells_per_side(), 3);  // floor(cube root of 10 segments) + 1
+  // Few segments: the cell count is capped near one per segment: floor(cbrt(100)) + 1 = 5.
+  list.build(LeesEdwardsBox{side, 0.0}, random_fibers(20, 5, 15.0, side, rng), kCutoff);
+  EXPECT_EQ(list.cells_per_side(), 5);
   EXPECT_THROW(list.build(LeesEdwardsBox{side, 0.0}, std::vector<Vec3>{}, 0.0),
                std::invalid_argument);
 }
