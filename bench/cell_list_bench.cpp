@@ -4,11 +4,11 @@
 // keep the density, so the cost per segment should stay flat (linear scaling).
 //
 //   cmake --build build --target cell_list_bench && ./build/bench/cell_list_bench
+#include <benchmark/benchmark.h>
+
 #include <cmath>
 #include <random>
 #include <vector>
-
-#include <benchmark/benchmark.h>
 
 #include "dynamics/cell_list.h"
 
@@ -19,9 +19,9 @@ using flocsim::LeesEdwardsBox;
 using flocsim::NeighbourPair;
 using flocsim::Vec3;
 
-constexpr double kHalfLength = 15.0;                    // l [b]
+constexpr double kHalfLength = 15.0;  // l [b]
 constexpr int kSegmentsPerFiber = 5;
-constexpr double kPaperSide = 225.0;                    // [b], holding 800 segments
+constexpr double kPaperSide = 225.0;  // [b], holding 800 segments
 constexpr double kPaperSegments = 800.0;
 constexpr double kCutoff = 2.0 * kHalfLength + 2.0 + 0.33;  // [b]
 
@@ -58,8 +58,8 @@ void BM_CellListBuildAndFindPairs(benchmark::State& state) {
   state.counters["pairs"] = static_cast<double>(pairs.size());
   // Time per segment: flat when the search is O(N).
   state.counters["per_segment"] = benchmark::Counter(
-      static_cast<double>(segments), benchmark::Counter::kIsIterationInvariantRate |
-                                         benchmark::Counter::kInvert);
+      static_cast<double>(segments),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_CellListBuildAndFindPairs)
     ->Arg(800)

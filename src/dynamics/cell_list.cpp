@@ -14,7 +14,9 @@ int wrap_index(int k, int n) {
   return m < 0 ? m + n : m;
 }
 
-int floor_div(int k, int n) { return (k - wrap_index(k, n)) / n; }
+int floor_div(int k, int n) {
+  return (k - wrap_index(k, n)) / n;
+}
 
 int clamped_cell(double coordinate, double cell_side, int n) {
   // A wrapped coordinate can round up to exactly `side`; it belongs to the last cell.
@@ -78,10 +80,9 @@ int CellList::half_stencil(int cx, int cy, int cz, StencilEntry* entries) const 
   const double side = box_.side;
   int written = 0;
   const auto add = [&](int x, int y, int z, int images_up) {
-    entries[written++] = {
-        cell_index(wrap_index(x, n), wrap_index(y, n), z),
-        Vec3(floor_div(x, n) * side + images_up * box_.offset, floor_div(y, n) * side,
-             images_up * side)};
+    entries[written++] = {cell_index(wrap_index(x, n), wrap_index(y, n), z),
+                          Vec3(floor_div(x, n) * side + images_up * box_.offset,
+                               floor_div(y, n) * side, images_up * side)};
   };
   add(cx + 1, cy, cz, 0);
   for (int dx = -1; dx <= 1; ++dx) add(cx + dx, cy + 1, cz, 0);
@@ -105,7 +106,8 @@ void CellList::add_if_within_cutoff(int p, int q) {
   const int i = std::min(p, q), j = std::max(p, q);
   int nz = 0;
   const Vec3 separation = box_.minimum_image(centres_[j] - centres_[i], &nz);
-  if (separation.squaredNorm() <= cutoff_ * cutoff_) unsorted_pairs_.push_back({i, j, nz, separation});
+  if (separation.squaredNorm() <= cutoff_ * cutoff_)
+    unsorted_pairs_.push_back({i, j, nz, separation});
 }
 
 void CellList::find_all_pairs(std::vector<NeighbourPair>& pairs) const {

@@ -70,21 +70,22 @@ class CellList {
   }
 
   LeesEdwardsBox box_;
-  double cutoff_ = 0.0;       // [b]
+  double cutoff_ = 0.0;  // [b]
   int cells_per_side_ = 0;
-  double cell_side_ = 0.0;    // [b]
-  std::vector<Vec3> centres_;         // copy of the centres as given [b]
-  std::vector<Vec3> wrapped_;         // the centres wrapped into [0, side)^3 [b]
-  std::vector<int> cell_of_;          // cell of each segment
-  std::vector<int> cell_start_;       // (n^3 + 1): segments of cell c are [cell_start_[c], cell_start_[c+1])
-  std::vector<int> cell_fill_;        // (n^3): next free slot of each cell during the sort
-  std::vector<int> cell_segments_;    // segment indices grouped by cell
-  std::vector<Vec3> cell_wrapped_;    // wrapped centres in the order of cell_segments_ [b]
+  double cell_side_ = 0.0;     // [b]
+  std::vector<Vec3> centres_;  // copy of the centres as given [b]
+  std::vector<Vec3> wrapped_;  // the centres wrapped into [0, side)^3 [b]
+  std::vector<int> cell_of_;   // cell of each segment
+  std::vector<int>
+      cell_start_;  // (n^3 + 1): segments of cell c are [cell_start_[c], cell_start_[c+1])
+  std::vector<int> cell_fill_;      // (n^3): next free slot of each cell during the sort
+  std::vector<int> cell_segments_;  // segment indices grouped by cell
+  std::vector<Vec3> cell_wrapped_;  // wrapped centres in the order of cell_segments_ [b]
   // Images of the segments in one cell's half stencil, as flat arrays [b].
   std::vector<double> candidate_x_, candidate_y_, candidate_z_, candidate_distance2_;
   std::vector<int> candidate_segment_;
   std::vector<NeighbourPair> unsorted_pairs_;  // pairs in cell order, before the (i, j) sort
-  std::vector<int> pair_start_;       // (N + 1): counting sort of the pairs by i
+  std::vector<int> pair_start_;                // (N + 1): counting sort of the pairs by i
 };
 
 }  // namespace flocsim

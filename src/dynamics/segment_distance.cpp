@@ -36,7 +36,9 @@ struct Endpoint {
   enum class Edge { s0, s1, t0, t1 } edge;
 };
 
-double clamp01(double x) { return std::clamp(x, 0.0, 1.0); }
+double clamp01(double x) {
+  return std::clamp(x, 0.0, 1.0);
+}
 
 }  // namespace
 
@@ -152,14 +154,14 @@ Vec3 normal_from_axes(const Vec3& p_a, const Vec3& p_b, const Vec3& centre_separ
 
 SpherocylinderContact spherocylinder_contact(const Vec3& centre_a, const Vec3& p_a,
                                              double half_length_a, const Vec3& centre_b,
-                                             const Vec3& p_b, double half_length_b,
-                                             double radius) {
+                                             const Vec3& p_b, double half_length_b, double radius) {
   // Work relative to a's centre: the closest-point arithmetic then sees coordinates of the
   // size of the segments, not of the box.
   const Vec3 separation = centre_b - centre_a;
   const Vec3 half_a = half_length_a * p_a;
   const Vec3 half_b = half_length_b * p_b;
-  const SegmentClosest c = closest_points(-half_a, half_a, separation - half_b, separation + half_b);
+  const SegmentClosest c =
+      closest_points(-half_a, half_a, separation - half_b, separation + half_b);
 
   SpherocylinderContact out;
   out.distance = std::sqrt(c.distance2);

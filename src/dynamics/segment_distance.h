@@ -15,11 +15,11 @@
 namespace flocsim {
 
 struct SegmentClosest {
-  double s = 0.0;            // parameter on segment a, in [0, 1]: point_a = a0 + s (a1 - a0)
-  double t = 0.0;            // parameter on segment b, in [0, 1]: point_b = b0 + t (b1 - b0)
+  double s = 0.0;  // parameter on segment a, in [0, 1]: point_a = a0 + s (a1 - a0)
+  double t = 0.0;  // parameter on segment b, in [0, 1]: point_b = b0 + t (b1 - b0)
   Vec3 point_a = Vec3::Zero();
   Vec3 point_b = Vec3::Zero();
-  double distance2 = 0.0;    // |point_b - point_a|^2 [b^2]
+  double distance2 = 0.0;  // |point_b - point_a|^2 [b^2]
 };
 
 // Closest points of segments [a0, a1] and [b0, b1]. When the minimiser is not unique (parallel
@@ -31,8 +31,8 @@ SegmentClosest closest_points(const Vec3& a0, const Vec3& a1, const Vec3& b0, co
 // centre + l p. `centre_b` must be the image of b nearest to a (apply the box's minimum image
 // to centre_b - centre_a first); every output point is in a's frame.
 struct SpherocylinderContact {
-  double gap = 0.0;           // h = distance between axes - 2 radius [b]; negative on overlap
-  double distance = 0.0;      // distance between the two axis segments [b]
+  double gap = 0.0;             // h = distance between axes - 2 radius [b]; negative on overlap
+  double distance = 0.0;        // distance between the two axis segments [b]
   Vec3 normal = Vec3::UnitX();  // unit vector from a's closest axis point towards b's
   Vec3 contact_point = Vec3::Zero();  // midway between the two closest surface points [b]
   Vec3 closest_a = Vec3::Zero();      // closest point on a's axis [b]

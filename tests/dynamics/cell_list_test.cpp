@@ -6,6 +6,8 @@
 // missed or duplicated pair is a stencil error, not rounding.
 #include "dynamics/cell_list.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -13,8 +15,6 @@
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 namespace flocsim {
 namespace {
@@ -177,8 +177,8 @@ TEST(CellList, PairsAreUniqueSortedAndCarryTheirImage) {
     if (k > 0) {
       ASSERT_LT(std::make_pair(pairs[k - 1].i, pairs[k - 1].j), std::make_pair(p.i, p.j));
     }
-    const Vec3 lattice = centres[p.j] - centres[p.i] - p.separation -
-                         p.nz * Vec3(box.offset, 0.0, side);
+    const Vec3 lattice =
+        centres[p.j] - centres[p.i] - p.separation - p.nz * Vec3(box.offset, 0.0, side);
     ASSERT_NEAR(lattice.z(), 0.0, 1e-9);
     ASSERT_NEAR(lattice.x() / side, std::round(lattice.x() / side), 1e-9);
     ASSERT_NEAR(lattice.y() / side, std::round(lattice.y() / side), 1e-9);

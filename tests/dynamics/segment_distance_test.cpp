@@ -2,6 +2,8 @@
 // geometry built on them (DESIGN §4.5).
 #include "dynamics/segment_distance.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -9,8 +11,6 @@
 #include <functional>
 #include <random>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "dynamics/box.h"
 
@@ -63,8 +63,12 @@ class PairGenerator {
  public:
   explicit PairGenerator(unsigned seed) : rng_(seed) {}
 
-  double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng_); }
-  Vec3 point(double extent) { return Vec3(uniform(-extent, extent), uniform(-extent, extent), uniform(-extent, extent)); }
+  double uniform(double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng_);
+  }
+  Vec3 point(double extent) {
+    return Vec3(uniform(-extent, extent), uniform(-extent, extent), uniform(-extent, extent));
+  }
   Vec3 direction() {
     std::normal_distribution<double> normal;
     return Vec3(normal(rng_), normal(rng_), normal(rng_)).normalized();
@@ -316,8 +320,10 @@ TEST(SpherocylinderContact, CoincidentParallelAxesGiveAFixedPerpendicular) {
   // Same line, overlapping: no direction from the points or the centres; the normal must still
   // be a unit vector perpendicular to the axis, and the same on every call.
   const Vec3 p = Vec3(1, 2, 2) / 3.0;
-  const SpherocylinderContact c1 = spherocylinder_contact({5, 5, 5}, p, 4.0, Vec3(5, 5, 5) + p, p, 4.0);
-  const SpherocylinderContact c2 = spherocylinder_contact({5, 5, 5}, p, 4.0, Vec3(5, 5, 5) + p, p, 4.0);
+  const SpherocylinderContact c1 =
+      spherocylinder_contact({5, 5, 5}, p, 4.0, Vec3(5, 5, 5) + p, p, 4.0);
+  const SpherocylinderContact c2 =
+      spherocylinder_contact({5, 5, 5}, p, 4.0, Vec3(5, 5, 5) + p, p, 4.0);
   EXPECT_NEAR(c1.normal.norm(), 1.0, 1e-15);
   EXPECT_NEAR(c1.normal.dot(p), 0.0, 1e-15);
   EXPECT_EQ(c1.normal, c2.normal);
