@@ -8,8 +8,8 @@
 // because the shift is not a whole number of cells.
 //
 // With fewer than four cells per side the stencil would wrap onto itself (a cell reached twice,
-// or standing for two images); such boxes hold few cells' worth of segments and use one cell,
-// i.e. all pairs.
+// or standing for two images). There the 27 cells around a cell are already all the cells, so
+// such boxes use one cell, i.e. all pairs, at no extra cost.
 //
 // build() and find_pairs() cost O(N): the number of cells is capped at about one per segment,
 // each segment meets the ~14 half-stencil cells around it, and the pairs are put in (i, j) order
