@@ -79,7 +79,20 @@ Camera fit_camera(View view, const Eigen::Vector3d& box_edges, const Eigen::Alig
     camera.projection(2, 2) = -(z_far + z_near) / (z_far - z_near);
     camera.projection(2, 3) = -2.0f * z_far * z_near / (z_far - z_near);
     camera.projection(3, 2) = -1.0f;
-    camera.pixel_size = 2.0f * distance * tan_y / float(height);
+    // Perspective makes the near half of the box look larger: shift and scale the window (an
+    // off-axis frustum) so the projected box is centred and touches the margin.
+    Eigen::AlignedBox2f window;
+    for (int i = 0; i < 8; ++i) {
+      const Eigen::Vector3f corner =
+          Eigen::AlignedBox3f(Eigen::Vector3f::Zero(), edges).corner(Eigen::AlignedBox3f::CornerType(i));
+      const Eigen::Vector4f clip = camera.projection * camera.view * corner.homogeneous();
+      window.extend(Eigen::Vector2f(clip.head<2>() / clip.w()));
+    }
+    const float zoom = std::min(2.0f * fill / window.sizes().x(), 2.0f * fill / window.sizes().y());
+    const Eigen::Vector2f shift = window.center();
+    for (int row = 0; row < 2; ++row)
+      camera.projection.row(row) = zoom * (camera.projection.row(row) - shift[row] * camera.projection.row(3));
+    camera.pixel_size = 2.0f * distance * tan_y / (zoom * float(height));
     return camera;
   }
 

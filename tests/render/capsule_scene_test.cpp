@@ -1,0 +1,108 @@
+// Frame -> capsules: validation, colours, and the Lees–Edwards periodic images.
+#include "render/scene.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace flocsim::render {
+namespace {
+
+// One straight fiber of `segments` segments along `axis`, centred at `centre`.
+void add_straight_fiber(Frame& frame, const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
+                        int segments) {
+  const int fiber = frame.fiber_index.empty() ? 0 : frame.fiber_index.back() + 1;
+  const Eigen::Vector3d p = axis.normalized();
+  const Eigen::Quaterniond q = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), p);
+  for (int s = 0; s < segments; ++s) {
+    frame.position.push_back(centre + (2.0 * frame.segment_half_length * (s - 0.5 * (segments - 1))) * p);
+    frame.orientation.push_back(q);
+    frame.fiber_index.push_back(fiber);
+  }
+}
+
+Frame small_box() {
+  Frame frame;
+  frame.box_edges = Eigen::Vector3d(20, 20, 20);
+  frame.segment_half_length = 2.0;
+  return frame;
+}
+
+TEST(CapsuleScene, SegmentEndsFollowTheQuaternion) {
+  Frame frame = small_box();
+  add_straight_fiber(frame, {10, 10, 10}, {1, 0, 0}, 1);
+  const std::vector<Capsule> capsules = fiber_capsules(frame, ColorMode::single, {1, 0, 0}, false);
+  ASSERT_EQ(capsules.size(), 1u);
+  EXPECT_LT((capsules[0].a - Eigen::Vector3f(8, 10, 10)).norm(), 1e-5f);
+  EXPECT_LT((capsules[0].b - Eigen::Vector3f(12, 10, 10)).norm(), 1e-5f);
+  EXPECT_FLOAT_EQ(capsules[0].radius, 1.0f);
+}
+
+TEST(CapsuleScene, MalformedFramesAreRejected) {
+  Frame frame = small_box();
+  add_straight_fiber(frame, {10, 10, 10}, {1, 0, 0}, 2);
+  Frame gap = frame;
+  gap.fiber_index = {1, 1};  // fibers must be numbered from 0
+  EXPECT_THROW(validate_frame(gap), std::invalid_argument);
+  Frame sizes = frame;
+  sizes.orientation.pop_back();
+  EXPECT_THROW(validate_frame(sizes), std::invalid_argument);
+  Frame flocs = frame;
+  flocs.floc_id = {0, 1};  // one fiber, two ids
+  EXPECT_THROW(validate_frame(flocs), std::invalid_argument);
+  EXPECT_THROW(fiber_capsules(frame, ColorMode::per_floc, {}, false), std::invalid_argument);
+  EXPECT_EQ(validate_frame(frame), 1);
+}
+
+TEST(CapsuleScene, PaletteKeepsNeighboursApart) {
+  // Consecutive indices (and those two apart) differ clearly in colour.
+  for (int i = 0; i < 200; ++i) {
+    EXPECT_GT((palette_color(i) - palette_color(i + 1)).norm(), 0.2f) << i;
+    EXPECT_GT((palette_color(i) - palette_color(i + 2)).norm(), 0.1f) << i;
+  }
+}
+
+TEST(CapsuleScene, FlocColoursShareWithinAFlocAndIsolatedIsGrey) {
+  Frame frame = small_box();
+  for (double y : {4.0, 8.0, 12.0}) add_straight_fiber(frame, {10, y, 10}, {1, 0, 0}, 1);
+  frame.floc_id = {3, 3, -1};
+  const std::vector<Capsule> capsules = fiber_capsules(frame, ColorMode::per_floc, {}, false);
+  EXPECT_EQ(capsules[0].color, capsules[1].color);
+  EXPECT_EQ(capsules[2].color, isolated_color);
+}
+
+TEST(CapsuleScene, FiberAcrossTheTopFaceHasALeesEdwardsShiftedImage) {
+  Frame frame = small_box();
+  frame.le_offset = 5.0;
+  add_straight_fiber(frame, {10, 10, 18}, {0, 0, 1}, 2);  // spans z in [13, 23]: crosses z = 20
+  const std::vector<Capsule> capsules = fiber_capsules(frame, ColorMode::per_fiber, {}, true);
+  // The only image reaching into the box is the z- one, shifted by (-le_offset, 0, -Lz).
+  ASSERT_EQ(capsules.size(), 4u);
+  for (int s = 0; s < 2; ++s) {
+    EXPECT_FALSE(capsules[std::size_t(s)].clip_to_box);
+    EXPECT_TRUE(capsules[std::size_t(2 + s)].clip_to_box);
+    const Eigen::Vector3f shift = capsules[std::size_t(2 + s)].a - capsules[std::size_t(s)].a;
+    EXPECT_LT((shift - Eigen::Vector3f(-5, 0, -20)).norm(), 1e-5f);
+  }
+}
+
+TEST(CapsuleScene, FiberInsideTheBoxHasNoImages) {
+  Frame frame = small_box();
+  add_straight_fiber(frame, {10, 10, 10}, {1, 1, 0}, 2);
+  EXPECT_EQ(fiber_capsules(frame, ColorMode::per_fiber, {}, true).size(), 2u);
+}
+
+TEST(CapsuleScene, BoxEdgesAreTheTwelveEdges) {
+  const std::vector<Capsule> edges = box_edge_capsules({1, 2, 3}, 0.1f, {0, 0, 0});
+  ASSERT_EQ(edges.size(), 12u);
+  float total_length = 0;
+  for (const Capsule& e : edges) total_length += (e.b - e.a).norm();
+  EXPECT_FLOAT_EQ(total_length, 4.0f * (1 + 2 + 3));
+  const Eigen::AlignedBox3f box = bounds(edges);
+  EXPECT_LT((box.min() - Eigen::Vector3f::Constant(-0.1f)).norm(), 1e-6f);
+  EXPECT_LT((box.max() - Eigen::Vector3f(1.1f, 2.1f, 3.1f)).norm(), 1e-6f);
+}
+
+}  // namespace
+}  // namespace flocsim::render
