@@ -1,5 +1,8 @@
 #include "io/scene.h"
 
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
 #include <algorithm>
 #include <climits>
 #include <cmath>
@@ -9,9 +12,6 @@
 #include <map>
 #include <sstream>
 #include <utility>
-
-#include <fmt/format.h>
-#include <toml++/toml.h>
 
 namespace flocsim {
 
@@ -32,38 +32,54 @@ std::string compose_message(const std::string& where, const std::string& key,
 SceneError::SceneError(std::string where, std::string key, std::string value, std::string problem,
                        std::string allowed)
     : std::runtime_error(compose_message(where, key, value, problem, allowed)),
-      where_(std::move(where)), key_(std::move(key)), value_(std::move(value)),
-      problem_(std::move(problem)), allowed_(std::move(allowed)) {}
+      where_(std::move(where)),
+      key_(std::move(key)),
+      value_(std::move(value)),
+      problem_(std::move(problem)),
+      allowed_(std::move(allowed)) {}
 
 std::string_view to_string(SnapshotPolicy p) {
   switch (p) {
-    case SnapshotPolicy::none: return "none";
-    case SnapshotPolicy::last: return "last";
-    case SnapshotPolicy::all: return "all";
+    case SnapshotPolicy::none:
+      return "none";
+    case SnapshotPolicy::last:
+      return "last";
+    case SnapshotPolicy::all:
+      return "all";
   }
   return "?";
 }
 
 std::string_view to_string(View v) {
   switch (v) {
-    case View::iso: return "iso";
-    case View::flow_gradient: return "flow-gradient";
-    case View::flow_vorticity: return "flow-vorticity";
+    case View::iso:
+      return "iso";
+    case View::flow_gradient:
+      return "flow-gradient";
+    case View::flow_vorticity:
+      return "flow-vorticity";
   }
   return "?";
 }
 
 std::string_view to_string(ColorBy c) {
   switch (c) {
-    case ColorBy::fiber: return "fiber";
-    case ColorBy::floc: return "floc";
-    case ColorBy::single: return "single";
+    case ColorBy::fiber:
+      return "fiber";
+    case ColorBy::floc:
+      return "floc";
+    case ColorBy::single:
+      return "single";
   }
   return "?";
 }
 
-std::string_view to_string(JointType j) { return j == JointType::pin ? "pin" : "ball"; }
-std::string_view to_string(Integrator i) { return i == Integrator::heun ? "heun" : "euler"; }
+std::string_view to_string(JointType j) {
+  return j == JointType::pin ? "pin" : "ball";
+}
+std::string_view to_string(Integrator i) {
+  return i == Integrator::heun ? "heun" : "euler";
+}
 
 namespace {
 
@@ -74,11 +90,21 @@ std::string quote(std::string_view s) {
   std::string out = "\"";
   for (const char c : s) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           out += fmt::format("\\u{:04X}", static_cast<unsigned>(c));
@@ -108,16 +134,24 @@ std::string node_text(const toml::node& n) {
 
 std::string_view type_name(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a float";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a float";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
     case toml::node_type::date:
     case toml::node_type::time:
-    case toml::node_type::date_time: return "a date/time";
-    case toml::node_type::none: break;
+    case toml::node_type::date_time:
+      return "a date/time";
+    case toml::node_type::none:
+      break;
   }
   return "nothing";
 }
@@ -130,7 +164,8 @@ struct KeyContext {
   std::string key;    // "section.key"
 };
 
-[[noreturn]] void wrong_type(const KeyContext& at, const toml::node& v, const std::string& allowed) {
+[[noreturn]] void wrong_type(const KeyContext& at, const toml::node& v,
+                             const std::string& allowed) {
   throw SceneError(at.where, at.key, node_text(v), fmt::format("wrong type ({})", type_name(v)),
                    allowed);
 }
@@ -143,9 +178,10 @@ struct KeyContext {
 struct KeyDef {
   std::string section;  // "" = top level
   std::string name;
-  std::string doc;      // comment printed above the key by format_scene()
+  std::string doc;  // comment printed above the key by format_scene()
   std::function<void(Scene&, const toml::node&, const KeyContext&)> read;
-  std::function<std::optional<std::string>(const Scene&)> show;  // nullopt: unset, printed commented
+  std::function<std::optional<std::string>(const Scene&)>
+      show;  // nullopt: unset, printed commented
 
   std::string full() const { return section.empty() ? name : section + "." + name; }
 };
@@ -153,7 +189,8 @@ struct KeyDef {
 // `in_range` null: the range is make_params()'s business (model keys).
 template <class Field>
 KeyDef number_key(std::string section, std::string name, std::string doc, Field field,
-                  std::function<bool(double)> in_range = nullptr, std::string allowed = "a number") {
+                  std::function<bool(double)> in_range = nullptr,
+                  std::string allowed = "a number") {
   KeyDef k{std::move(section), std::move(name), std::move(doc), {}, {}};
   k.read = [field, in_range, allowed](Scene& s, const toml::node& v, const KeyContext& at) {
     double x = 0.0;
@@ -239,91 +276,115 @@ KeyDef choice_key(std::string section, std::string name, std::string doc, Field 
   return k;
 }
 
-bool positive(double x) { return std::isfinite(x) && x > 0.0; }
+bool positive(double x) {
+  return std::isfinite(x) && x > 0.0;
+}
 
 const std::vector<KeyDef>& schema() {
   static const std::vector<KeyDef> keys = [] {
     std::vector<KeyDef> k;
-    k.push_back(string_key("", "name", "Name of the case (default: the file's stem).",
-                           [](auto& s) -> auto& { return s.name; }));
-    k.push_back(string_key("", "description", "One line on what the case shows.",
-                           [](auto& s) -> auto& { return s.description; }));
+    k.push_back(string_key(
+        "", "name", "Name of the case (default: the file's stem).",
+        [](auto& s) -> auto& { return s.name; }));
+    k.push_back(string_key(
+        "", "description", "One line on what the case shows.",
+        [](auto& s) -> auto& { return s.description; }));
 
-    k.push_back(integer_key("fiber", "segments", "N_seg: segments per fiber (1 = rigid fiber).",
-                            [](auto& s) -> auto& { return s.model.segments; }));
-    k.push_back(number_key("fiber", "aspect_ratio",
-                           "r_p = L/d. Segment half-length l = r_p/N_seg [b], fiber length "
-                           "L = 2 l N_seg [b].",
-                           [](auto& s) -> auto& { return s.model.aspect_ratio; }));
-    k.push_back(number_key("fiber", "stiffness",
-                           "S_eff = E_Y I/(eta0 gammadot L^4); EI = S_eff L^4, kappa_b = EI/(2l). "
-                           "The easy axis when anisotropic.",
-                           [](auto& s) -> auto& { return s.model.stiffness; }));
-    k.push_back(number_key("fiber", "stiffness_hard",
-                           "(S_eff)_hard for anisotropic bending (paper Sec. 3.6); 0 = isotropic.",
-                           [](auto& s) -> auto& { return s.model.stiffness_hard; }));
-    k.push_back(number_key("fiber", "twist_ratio", "kappa_t / (kappa_b)_easy.",
-                           [](auto& s) -> auto& { return s.model.twist_ratio; }));
-    k.push_back(number_key("fiber", "theta_eq", "Equilibrium bend angle at every joint [rad].",
-                           [](auto& s) -> auto& { return s.model.theta_eq; }));
-    k.push_back(number_key("fiber", "phi_eq",
-                           "Equilibrium twist angle at every joint [rad]; 0 = planar shapes.",
-                           [](auto& s) -> auto& { return s.model.phi_eq; }));
-    k.push_back(choice_key("fiber", "joint",
-                           "\"ball\" (ball and socket) or \"pin\" (hinge, paper Eq. 4).",
-                           [](auto& s) -> auto& { return s.model.joint; },
-                           Choices<JointType>{{"ball", JointType::ball}, {"pin", JointType::pin}}));
-    k.push_back(number_key("fiber", "equivalent_aspect_ratio",
-                           "r_e of each segment's hydrodynamic spheroid; 0 = 0.7 r_p/N_seg "
-                           "(paper).",
-                           [](auto& s) -> auto& { return s.model.equivalent_aspect_ratio; }));
+    k.push_back(integer_key(
+        "fiber", "segments", "N_seg: segments per fiber (1 = rigid fiber).",
+        [](auto& s) -> auto& { return s.model.segments; }));
+    k.push_back(number_key(
+        "fiber", "aspect_ratio",
+        "r_p = L/d. Segment half-length l = r_p/N_seg [b], fiber length "
+        "L = 2 l N_seg [b].",
+        [](auto& s) -> auto& { return s.model.aspect_ratio; }));
+    k.push_back(number_key(
+        "fiber", "stiffness",
+        "S_eff = E_Y I/(eta0 gammadot L^4); EI = S_eff L^4, kappa_b = EI/(2l). "
+        "The easy axis when anisotropic.",
+        [](auto& s) -> auto& { return s.model.stiffness; }));
+    k.push_back(number_key(
+        "fiber", "stiffness_hard",
+        "(S_eff)_hard for anisotropic bending (paper Sec. 3.6); 0 = isotropic.",
+        [](auto& s) -> auto& { return s.model.stiffness_hard; }));
+    k.push_back(number_key(
+        "fiber", "twist_ratio", "kappa_t / (kappa_b)_easy.",
+        [](auto& s) -> auto& { return s.model.twist_ratio; }));
+    k.push_back(number_key(
+        "fiber", "theta_eq", "Equilibrium bend angle at every joint [rad].",
+        [](auto& s) -> auto& { return s.model.theta_eq; }));
+    k.push_back(number_key(
+        "fiber", "phi_eq", "Equilibrium twist angle at every joint [rad]; 0 = planar shapes.",
+        [](auto& s) -> auto& { return s.model.phi_eq; }));
+    k.push_back(choice_key(
+        "fiber", "joint", "\"ball\" (ball and socket) or \"pin\" (hinge, paper Eq. 4).",
+        [](auto& s) -> auto& { return s.model.joint; },
+        Choices<JointType>{{"ball", JointType::ball}, {"pin", JointType::pin}}));
+    k.push_back(number_key(
+        "fiber", "equivalent_aspect_ratio",
+        "r_e of each segment's hydrodynamic spheroid; 0 = 0.7 r_p/N_seg "
+        "(paper).",
+        [](auto& s) -> auto& { return s.model.equivalent_aspect_ratio; }));
 
-    k.push_back(number_key("suspension", "concentration", "nL^3, with n = N_fib / V.",
-                           [](auto& s) -> auto& { return s.model.concentration; }));
-    k.push_back(number_key("suspension", "box",
-                           "zeta = box side / L (paper: 1.5..4); N_fib = round(nL^3 zeta^3).",
-                           [](auto& s) -> auto& { return s.model.box; }));
-    k.push_back(integer_key("suspension", "fibers",
-                            "N_fib fixed, overriding the concentration; 0 = from concentration.",
-                            [](auto& s) -> auto& { return s.model.fibers; }));
+    k.push_back(number_key(
+        "suspension", "concentration", "nL^3, with n = N_fib / V.",
+        [](auto& s) -> auto& { return s.model.concentration; }));
+    k.push_back(number_key(
+        "suspension", "box", "zeta = box side / L (paper: 1.5..4); N_fib = round(nL^3 zeta^3).",
+        [](auto& s) -> auto& { return s.model.box; }));
+    k.push_back(integer_key(
+        "suspension", "fibers",
+        "N_fib fixed, overriding the concentration; 0 = from concentration.",
+        [](auto& s) -> auto& { return s.model.fibers; }));
 
-    k.push_back(number_key("contact", "mu_stat", "Coulomb static friction coefficient.",
-                           [](auto& s) -> auto& { return s.model.mu_stat; }));
-    k.push_back(number_key("contact", "mu_kin", "Coulomb kinetic friction coefficient.",
-                           [](auto& s) -> auto& { return s.model.mu_kin; }));
-    k.push_back(number_key("contact", "repulsion",
-                           "F/(6 pi eta0 l b gammadot): magnitude of the normal repulsion.",
-                           [](auto& s) -> auto& { return s.model.repulsion; }));
-    k.push_back(number_key("contact", "decay", "a b: decay rate of the repulsion with the gap.",
-                           [](auto& s) -> auto& { return s.model.decay; }));
-    k.push_back(number_key("contact", "range",
-                           "h_c/b: segments are in contact when their surface gap h < range b.",
-                           [](auto& s) -> auto& { return s.model.range; }));
-    k.push_back(number_key("contact", "attraction", "A_N: magnitude of the attraction (Sec. 3.5).",
-                           [](auto& s) -> auto& { return s.model.attraction; }));
-    k.push_back(number_key("contact", "attraction_decay", "a_A b^2: decay of the attraction.",
-                           [](auto& s) -> auto& { return s.model.attraction_decay; }));
+    k.push_back(number_key(
+        "contact", "mu_stat", "Coulomb static friction coefficient.",
+        [](auto& s) -> auto& { return s.model.mu_stat; }));
+    k.push_back(number_key(
+        "contact", "mu_kin", "Coulomb kinetic friction coefficient.",
+        [](auto& s) -> auto& { return s.model.mu_kin; }));
+    k.push_back(number_key(
+        "contact", "repulsion", "F/(6 pi eta0 l b gammadot): magnitude of the normal repulsion.",
+        [](auto& s) -> auto& { return s.model.repulsion; }));
+    k.push_back(number_key(
+        "contact", "decay", "a b: decay rate of the repulsion with the gap.",
+        [](auto& s) -> auto& { return s.model.decay; }));
+    k.push_back(number_key(
+        "contact", "range", "h_c/b: segments are in contact when their surface gap h < range b.",
+        [](auto& s) -> auto& { return s.model.range; }));
+    k.push_back(number_key(
+        "contact", "attraction", "A_N: magnitude of the attraction (Sec. 3.5).",
+        [](auto& s) -> auto& { return s.model.attraction; }));
+    k.push_back(number_key(
+        "contact", "attraction_decay", "a_A b^2: decay of the attraction.",
+        [](auto& s) -> auto& { return s.model.attraction_decay; }));
 
-    k.push_back(number_key("run", "dt", "gammadot dt: time step [strain].",
-                           [](auto& s) -> auto& { return s.model.dt; }));
-    k.push_back(number_key("run", "strain", "gamma: total strain of the run.",
-                           [](auto& s) -> auto& { return s.model.strain; }));
-    k.push_back(number_key("run", "frame_every", "Strain between trajectory frames.",
-                           [](auto& s) -> auto& { return s.run.frame_every; }, positive,
-                           "a strain > 0"));
-    k.push_back(number_key("run", "checkpoint_every",
-                           "Strain between checkpoints (the points `run --resume` restarts from).",
-                           [](auto& s) -> auto& { return s.run.checkpoint_every; }, positive,
-                           "a strain > 0"));
-    k.push_back(integer_key("run", "threads", "Worker threads.",
-                            [](auto& s) -> auto& { return s.run.threads; },
-                            [](long long n) { return n >= 1 && n <= 1024; },
-                            "an integer in [1, 1024]"));
-    k.push_back(choice_key("run", "integrator",
-                           "\"euler\" (forward Euler) or \"heun\" (2nd-order explicit).",
-                           [](auto& s) -> auto& { return s.model.integrator; },
-                           Choices<Integrator>{{"euler", Integrator::euler},
-                                               {"heun", Integrator::heun}}));
+    k.push_back(number_key(
+        "run", "dt", "gammadot dt: time step [strain].",
+        [](auto& s) -> auto& { return s.model.dt; }));
+    k.push_back(number_key(
+        "run", "strain", "gamma: total strain of the run.",
+        [](auto& s) -> auto& { return s.model.strain; }));
+    k.push_back(choice_key(
+        "run", "flow",
+        "\"shear\" (simple shear) or \"quiescent\" (no ambient flow: a plain "
+        "periodic box, for relaxation studies).",
+        [](auto& s) -> auto& { return s.model.shear_rate; },
+        Choices<double>{{"shear", 1.0}, {"quiescent", 0.0}}));
+    k.push_back(number_key(
+        "run", "frame_every", "Strain between trajectory frames.",
+        [](auto& s) -> auto& { return s.run.frame_every; }, positive, "a strain > 0"));
+    k.push_back(number_key(
+        "run", "checkpoint_every",
+        "Strain between checkpoints (the points `run --resume` restarts from).",
+        [](auto& s) -> auto& { return s.run.checkpoint_every; }, positive, "a strain > 0"));
+    k.push_back(integer_key(
+        "run", "threads", "Worker threads.", [](auto& s) -> auto& { return s.run.threads; },
+        [](long long n) { return n >= 1 && n <= 1024; }, "an integer in [1, 1024]"));
+    k.push_back(choice_key(
+        "run", "integrator", "\"euler\" (forward Euler) or \"heun\" (2nd-order explicit).",
+        [](auto& s) -> auto& { return s.model.integrator; },
+        Choices<Integrator>{{"euler", Integrator::euler}, {"heun", Integrator::heun}}));
     {
       KeyDef seed{"run", "seed", "Seed of the random initial configuration.", {}, {}};
       seed.read = [](Scene& s, const toml::node& v, const KeyContext& at) {
@@ -337,15 +398,18 @@ const std::vector<KeyDef>& schema() {
       };
       k.push_back(std::move(seed));
     }
-    k.push_back(number_key("run", "drift_beta",
-                           "Fraction of a constraint violation removed per step (drift correction).",
-                           [](auto& s) -> auto& { return s.model.drift_beta; }));
+    k.push_back(number_key(
+        "run", "drift_beta",
+        "Fraction of a constraint violation removed per step (drift correction).",
+        [](auto& s) -> auto& { return s.model.drift_beta; }));
 
     {
-      KeyDef from{"analysis", "from_strain",
+      KeyDef from{"analysis",
+                  "from_strain",
                   "Start of the steady-state averaging window [strain]; unset = the last third "
                   "(2/3 of run.strain).",
-                  {}, {}};
+                  {},
+                  {}};
       from.read = [](Scene& s, const toml::node& v, const KeyContext& at) {
         const std::string allowed = "a strain in [0, run.strain]";
         double x = 0.0;
@@ -365,42 +429,45 @@ const std::vector<KeyDef>& schema() {
       };
       k.push_back(std::move(from));
     }
-    k.push_back(number_key("analysis", "bin_width", "Width of the g(r) bins [L].",
-                           [](auto& s) -> auto& { return s.analysis.bin_width; }, positive,
-                           "a number > 0 (units of L)"));
-    k.push_back(number_key("analysis", "g_threshold",
-                           "The suspension is flocculated when g(0.01 L) >= g_threshold.",
-                           [](auto& s) -> auto& { return s.analysis.g_threshold; }, positive,
-                           "a number > 0"));
+    k.push_back(number_key(
+        "analysis", "bin_width", "Width of the g(r) bins [L].",
+        [](auto& s) -> auto& { return s.analysis.bin_width; }, positive,
+        "a number > 0 (units of L)"));
+    k.push_back(number_key(
+        "analysis", "g_threshold", "The suspension is flocculated when g(0.01 L) >= g_threshold.",
+        [](auto& s) -> auto& { return s.analysis.g_threshold; }, positive, "a number > 0"));
 
-    k.push_back(choice_key("render", "snapshots", "PNGs drawn after a run: \"none\", the \"last\" frame, or \"all\" frames.",
-                           [](auto& s) -> auto& { return s.render.snapshots; },
-                           Choices<SnapshotPolicy>{{"none", SnapshotPolicy::none},
-                                                   {"last", SnapshotPolicy::last},
-                                                   {"all", SnapshotPolicy::all}}));
-    k.push_back(choice_key("render", "view",
-                           "\"iso\" (perspective corner), \"flow-gradient\" (looking along -y) "
-                           "or \"flow-vorticity\" (looking along -z).",
-                           [](auto& s) -> auto& { return s.render.view; },
-                           Choices<View>{{"iso", View::iso},
-                                         {"flow-gradient", View::flow_gradient},
-                                         {"flow-vorticity", View::flow_vorticity}}));
-    k.push_back(choice_key("render", "color",
-                           "Colour per \"fiber\", per \"floc\" (contact cluster) or \"single\".",
-                           [](auto& s) -> auto& { return s.render.color; },
-                           Choices<ColorBy>{{"fiber", ColorBy::fiber},
-                                            {"floc", ColorBy::floc},
-                                            {"single", ColorBy::single}}));
+    k.push_back(choice_key(
+        "render", "snapshots",
+        "PNGs drawn after a run: \"none\", the \"last\" frame, or \"all\" frames.",
+        [](auto& s) -> auto& { return s.render.snapshots; },
+        Choices<SnapshotPolicy>{{"none", SnapshotPolicy::none},
+                                {"last", SnapshotPolicy::last},
+                                {"all", SnapshotPolicy::all}}));
+    k.push_back(choice_key(
+        "render", "view",
+        "\"iso\" (perspective corner), \"flow-gradient\" (looking along -y) "
+        "or \"flow-vorticity\" (looking along -z).",
+        [](auto& s) -> auto& { return s.render.view; },
+        Choices<View>{{"iso", View::iso},
+                      {"flow-gradient", View::flow_gradient},
+                      {"flow-vorticity", View::flow_vorticity}}));
+    k.push_back(choice_key(
+        "render", "color", "Colour per \"fiber\", per \"floc\" (contact cluster) or \"single\".",
+        [](auto& s) -> auto& { return s.render.color; },
+        Choices<ColorBy>{
+            {"fiber", ColorBy::fiber}, {"floc", ColorBy::floc}, {"single", ColorBy::single}}));
     const auto pixels = [](long long n) { return n >= 16 && n <= 16384; };
-    k.push_back(integer_key("render", "width", "Image width [pixels].",
-                            [](auto& s) -> auto& { return s.render.width; }, pixels,
-                            "an integer in [16, 16384]"));
-    k.push_back(integer_key("render", "height", "Image height [pixels].",
-                            [](auto& s) -> auto& { return s.render.height; }, pixels,
-                            "an integer in [16, 16384]"));
-    k.push_back(string_key("render", "out_dir",
-                           "Directory for the PNGs; empty = beside the trajectory, named after it.",
-                           [](auto& s) -> auto& { return s.render.out_dir; }));
+    k.push_back(integer_key(
+        "render", "width", "Image width [pixels].", [](auto& s) -> auto& { return s.render.width; },
+        pixels, "an integer in [16, 16384]"));
+    k.push_back(integer_key(
+        "render", "height", "Image height [pixels].",
+        [](auto& s) -> auto& { return s.render.height; }, pixels, "an integer in [16, 16384]"));
+    k.push_back(string_key(
+        "render", "out_dir",
+        "Directory for the PNGs; empty = beside the trajectory, named after it.",
+        [](auto& s) -> auto& { return s.render.out_dir; }));
     return k;
   }();
   return keys;
@@ -485,8 +552,8 @@ constexpr std::string_view kOverrideSyntax =
 
 bool is_bare_key(std::string_view s) {
   return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-           c == '_' || c == '-';
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '-';
   });
 }
 
@@ -511,11 +578,11 @@ toml::table parse_override_value(const std::string& text) {
 }
 
 struct Entry {
-  std::string section;        // "" = top level
+  std::string section;  // "" = top level
   std::string name;
   const toml::node* value;
   std::string where;
-  std::uint64_t order;        // file line; overrides come after the file, in their order
+  std::uint64_t order;  // file line; overrides come after the file, in their order
 };
 
 std::string line_of(std::string_view source, const toml::source_region& region) {
@@ -561,7 +628,8 @@ void apply_overrides(toml::table& doc, const std::vector<std::string>& overrides
       target = doc[section].as_table();
       if (!target) {
         throw SceneError(where, section, node_text(*doc.get(section)),
-                         "cannot override a key inside a non-table value", "a table [" + section + "]");
+                         "cannot override a key inside a non-table value",
+                         "a table [" + section + "]");
       }
     }
     target->insert_or_assign(name, std::move(*parsed.get("v")));
@@ -573,8 +641,8 @@ std::vector<Entry> collect_entries(const toml::table& doc, std::string_view sour
                                    const std::map<std::string, OverrideOrigin>& override_origin) {
   std::vector<Entry> entries;
   const auto add = [&](std::string section, const toml::key& key, const toml::node& value) {
-    const std::string full = section.empty() ? std::string(key.str())
-                                             : section + "." + std::string(key.str());
+    const std::string full =
+        section.empty() ? std::string(key.str()) : section + "." + std::string(key.str());
     Entry e{std::move(section), std::string(key.str()), &value, line_of(source, key.source()),
             key.source().begin.line};
     if (const auto it = override_origin.find(full); it != override_origin.end()) {
@@ -586,7 +654,8 @@ std::vector<Entry> collect_entries(const toml::table& doc, std::string_view sour
   for (const auto& [key, value] : doc) {
     const auto* table = value.as_table();
     if (table && is_section(key.str())) {
-      for (const auto& [inner_key, inner_value] : *table) add(std::string(key.str()), inner_key, inner_value);
+      for (const auto& [inner_key, inner_value] : *table)
+        add(std::string(key.str()), inner_key, inner_value);
     } else {
       add("", key, value);  // a top-level key, an unknown section or a section of the wrong type
     }
@@ -635,10 +704,10 @@ void check_consistency(const Scene& s, const std::map<std::string, std::string>&
   }
   const double half_box = 0.5 * s.model.box;  // [L]
   if (s.analysis.bin_width > half_box) {
-    throw SceneError(where("analysis.bin_width"), "analysis.bin_width",
-                     float_text(s.analysis.bin_width), "out of range",
-                     fmt::format("a number in (0, suspension.box / 2 = {}] (units of L)",
-                                 float_text(half_box)));
+    throw SceneError(
+        where("analysis.bin_width"), "analysis.bin_width", float_text(s.analysis.bin_width),
+        "out of range",
+        fmt::format("a number in (0, suspension.box / 2 = {}] (units of L)", float_text(half_box)));
   }
 }
 
@@ -656,8 +725,9 @@ Scene parse_scene(std::string_view text, std::string_view source_name,
   try {
     doc = toml::parse(text, source_name);
   } catch (const toml::parse_error& e) {
-    throw SceneError(fmt::format("{}:{}:{}", source, e.source().begin.line, e.source().begin.column),
-                     "", "", fmt::format("TOML syntax error: {}", e.description()), "");
+    throw SceneError(
+        fmt::format("{}:{}:{}", source, e.source().begin.line, e.source().begin.column), "", "",
+        fmt::format("TOML syntax error: {}", e.description()), "");
   }
 
   std::map<std::string, OverrideOrigin> override_origin;  // by "section.key"

@@ -6,9 +6,9 @@
 //                 theta_eq, phi_eq, joint, equivalent_aspect_ratio
 //   [suspension]  concentration, box, fibers
 //   [contact]     mu_stat, mu_kin, repulsion, decay, range, attraction, attraction_decay
-//   [run]         dt, strain, frame_every, checkpoint_every, threads, integrator, seed, drift_beta
-//   [analysis]    from_strain, bin_width, g_threshold
-//   [render]      snapshots, view, color, width, height, out_dir
+//   [run]         dt, strain, flow, frame_every, checkpoint_every, threads, integrator, seed,
+//   drift_beta [analysis]    from_strain, bin_width, g_threshold [render]      snapshots, view,
+//   color, width, height, out_dir
 //
 // default_scene_text() prints every key with its default and meaning. Integers are accepted
 // wherever a number is expected. Overrides "section.key=value" (from `--set`) are parsed as TOML
@@ -28,7 +28,8 @@
 
 namespace flocsim {
 
-// [run] keys that steer the run loop; dt, strain, integrator, seed and drift_beta live in ModelSpec.
+// [run] keys that steer the run loop; dt, strain, integrator, seed and drift_beta live in
+// ModelSpec.
 struct RunConfig {
   double frame_every = 1.0;        // strain between trajectory frames
   double checkpoint_every = 10.0;  // strain between checkpoints
@@ -49,15 +50,15 @@ enum class ColorBy { fiber, floc, single };
 // [render]: PNG snapshots drawn after a run.
 struct RenderConfig {
   SnapshotPolicy snapshots = SnapshotPolicy::last;
-  View view = View::iso;             // iso: perspective corner; flow-gradient: along -y; ...
+  View view = View::iso;  // iso: perspective corner; flow-gradient: along -y; ...
   ColorBy color = ColorBy::floc;
-  int width = 1024;                  // [pixels]
-  int height = 1024;                 // [pixels]
-  std::string out_dir;               // empty = beside the trajectory, named after it
+  int width = 1024;     // [pixels]
+  int height = 1024;    // [pixels]
+  std::string out_dir;  // empty = beside the trajectory, named after it
 };
 
 struct Scene {
-  std::string name;                    // defaults to the file's stem
+  std::string name;  // defaults to the file's stem
   std::string description;
   std::string path;                    // where it was read from ("" for a string)
   std::string text;                    // the source text, verbatim (overrides not applied)

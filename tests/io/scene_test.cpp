@@ -1,11 +1,11 @@
 // Scene files: defaults, overrides, every class of error message, and the shipped scenes.
 #include "io/scene.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <filesystem>
 #include <string>
-
-#include <gtest/gtest.h>
 
 namespace flocsim {
 namespace {
@@ -65,17 +65,53 @@ TEST(Scene, EmptyTextGivesTheDocumentedDefaults) {
 
 TEST(Scene, DefaultSceneTextListsEveryKeyAndParsesToTheDefaults) {
   const std::string text = default_scene_text();
-  for (const char* key :
-       {"segments", "aspect_ratio", "stiffness", "stiffness_hard", "twist_ratio", "theta_eq",
-        "phi_eq", "joint", "equivalent_aspect_ratio", "concentration", "box", "fibers", "mu_stat",
-        "mu_kin", "repulsion", "decay", "range", "attraction", "attraction_decay", "dt", "strain",
-        "frame_every", "checkpoint_every", "threads", "integrator", "seed", "drift_beta",
-        "from_strain", "bin_width", "g_threshold", "snapshots", "view", "color", "width",
-        "height", "out_dir", "[fiber]", "[suspension]", "[contact]", "[run]", "[analysis]",
-        "[render]"}) {
+  for (const char* key : {"segments",
+                          "aspect_ratio",
+                          "stiffness",
+                          "stiffness_hard",
+                          "twist_ratio",
+                          "theta_eq",
+                          "phi_eq",
+                          "joint",
+                          "equivalent_aspect_ratio",
+                          "concentration",
+                          "box",
+                          "fibers",
+                          "mu_stat",
+                          "mu_kin",
+                          "repulsion",
+                          "decay",
+                          "range",
+                          "attraction",
+                          "attraction_decay",
+                          "dt",
+                          "strain",
+                          "flow",
+                          "frame_every",
+                          "checkpoint_every",
+                          "threads",
+                          "integrator",
+                          "seed",
+                          "drift_beta",
+                          "from_strain",
+                          "bin_width",
+                          "g_threshold",
+                          "snapshots",
+                          "view",
+                          "color",
+                          "width",
+                          "height",
+                          "out_dir",
+                          "[fiber]",
+                          "[suspension]",
+                          "[contact]",
+                          "[run]",
+                          "[analysis]",
+                          "[render]"}) {
     const std::string k = key;
     EXPECT_TRUE(text.find("\n" + k + " = ") != std::string::npos ||
-                text.find("\n# " + k + " = ") != std::string::npos || text.find(k + "\n") != std::string::npos)
+                text.find("\n# " + k + " = ") != std::string::npos ||
+                text.find(k + "\n") != std::string::npos)
         << key;
   }
   const Scene parsed = parse_scene(text, "defaults.toml");
@@ -99,6 +135,7 @@ fibers = 12
 dt = 0.000123456789
 strain = 3
 integrator = "heun"
+flow = "quiescent"
 seed = 1234567890123
 [analysis]
 from_strain = 1.5
@@ -116,6 +153,7 @@ out_dir = "pics"
   EXPECT_EQ(back.model.stiffness, 1e-5);
   EXPECT_EQ(back.model.joint, JointType::pin);
   EXPECT_EQ(back.model.integrator, Integrator::heun);
+  EXPECT_EQ(back.model.shear_rate, 0.0);
   EXPECT_EQ(back.model.seed, 1234567890123u);
   EXPECT_EQ(back.analysis.from_strain, 1.5);
   EXPECT_EQ(back.render.view, View::flow_vorticity);
@@ -129,10 +167,10 @@ TEST(Scene, IntegersAreAcceptedWhereNumbersAreExpected) {
 }
 
 TEST(Scene, OverridesReplaceFileValuesAndAddMissingKeys) {
-  const Scene s = parse_scene("[fiber]\nstiffness = 0.05\njoint = \"ball\"\n", "o.toml",
-                              {"fiber.stiffness=0.0005", "fiber.joint=pin", "run.seed = 7",
-                               "render.view=\"flow-gradient\"", "name=my run",
-                               "analysis.from_strain=4"});
+  const Scene s =
+      parse_scene("[fiber]\nstiffness = 0.05\njoint = \"ball\"\n", "o.toml",
+                  {"fiber.stiffness=0.0005", "fiber.joint=pin", "run.seed = 7",
+                   "render.view=\"flow-gradient\"", "name=my run", "analysis.from_strain=4"});
   EXPECT_EQ(s.model.stiffness, 0.0005);
   EXPECT_EQ(s.model.joint, JointType::pin);
   EXPECT_EQ(s.model.seed, 7u);
@@ -149,19 +187,17 @@ TEST(Scene, OverridesReplaceFileValuesAndAddMissingKeys) {
 }
 
 TEST(SceneError, UnknownKeyNamesLineKeyValueAndTheKeysOfItsSection) {
-  const SceneError e = error_of(
-      [] { parse_scene("[fiber]\nsegments = 5\nstifness = 0.1\n", "cases/typo.toml"); });
+  const SceneError e =
+      error_of([] { parse_scene("[fiber]\nsegments = 5\nstifness = 0.1\n", "cases/typo.toml"); });
   expect_message(e, "cases/typo.toml:3", "fiber.stifness", "0.1", "keys of [fiber]: segments");
   EXPECT_NE(std::string(e.what()).find("did you mean fiber.stiffness?"), std::string::npos)
       << e.what();
 }
 
 TEST(SceneError, KeyInTheWrongSectionSuggestsTheRightOne) {
-  const SceneError e =
-      error_of([] { parse_scene("[fiber]\nconcentration = 20\n", "wrong.toml"); });
+  const SceneError e = error_of([] { parse_scene("[fiber]\nconcentration = 20\n", "wrong.toml"); });
   expect_message(e, "wrong.toml:2", "fiber.concentration", "20", "stiffness");
-  EXPECT_NE(std::string(e.what()).find("did you mean suspension.concentration?"),
-            std::string::npos)
+  EXPECT_NE(std::string(e.what()).find("did you mean suspension.concentration?"), std::string::npos)
       << e.what();
 }
 
@@ -173,8 +209,8 @@ TEST(SceneError, UnknownSectionNamesItsLineAndTheSections) {
 }
 
 TEST(SceneError, WrongTypeNamesTheTypeAndWhatIsAllowed) {
-  const SceneError number = error_of(
-      [] { parse_scene("[fiber]\n\nstiffness = \"soft\"\n", "type.toml"); });
+  const SceneError number =
+      error_of([] { parse_scene("[fiber]\n\nstiffness = \"soft\"\n", "type.toml"); });
   expect_message(number, "type.toml:3", "fiber.stiffness", "\"soft\"", "a number");
   EXPECT_NE(std::string(number.what()).find("wrong type (a string)"), std::string::npos);
 
@@ -190,8 +226,7 @@ TEST(SceneError, WrongTypeNamesTheTypeAndWhatIsAllowed) {
 }
 
 TEST(SceneError, OutOfRangeNamesLineKeyValueAndRange) {
-  const SceneError frame =
-      error_of([] { parse_scene("[run]\nframe_every = -1\n", "range.toml"); });
+  const SceneError frame = error_of([] { parse_scene("[run]\nframe_every = -1\n", "range.toml"); });
   expect_message(frame, "range.toml:2", "run.frame_every", "-1", "a strain > 0");
 
   const SceneError choice =
@@ -231,8 +266,7 @@ TEST(SceneError, ParamErrorFromAnOverrideNamesTheOverride) {
 }
 
 TEST(SceneError, BadOverrideSyntax) {
-  const SceneError no_equals =
-      error_of([] { parse_scene("", "o.toml", {"fiber.stiffness"}); });
+  const SceneError no_equals = error_of([] { parse_scene("", "o.toml", {"fiber.stiffness"}); });
   EXPECT_EQ(no_equals.where(), "--set fiber.stiffness");
   EXPECT_NE(std::string(no_equals.what()).find("bad override syntax"), std::string::npos);
   EXPECT_NE(std::string(no_equals.what()).find("allowed: section.key=value"), std::string::npos)
