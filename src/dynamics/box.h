@@ -19,8 +19,8 @@ struct LeesEdwardsBox {
     return {side, (gamma - std::floor(gamma)) * side, shear_rate};
   }
 
-  // Minimum-image separation. `nz` receives the number of z images crossed (the image of the
-  // far point sits at d + nz*(delta, 0, side) relative to the raw separation d).
+  // Minimum-image separation: d - nz (delta, 0, side) - (mx side, my side, 0) for integers
+  // nz, mx, my. `nz` receives the number of z images crossed.
   Vec3 minimum_image(Vec3 d, int* nz = nullptr) const {
     const double kz = std::round(d.z() / side);
     d.x() -= kz * offset;

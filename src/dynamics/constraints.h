@@ -22,6 +22,10 @@ struct ConstraintRow {
   int seg_a = -1, seg_b = -1;
   Vec6 J_a = Vec6::Zero(), J_b = Vec6::Zero();
   double target = 0.0;  // required value of J V [b gammadot or gammadot]
+  // Relative compliance eps: the row's diagonal of J M J^T is scaled by (1 + eps), i.e. the row
+  // holds J V = target - eps (J M J^T)_rr lambda. Stuck contacts use a tiny eps so that
+  // redundant rows (fibers touching at several nearly equivalent points) stay solvable.
+  double relative_compliance = 0.0;
 };
 
 // Rows of one fiber's joints, in joint order (rows_per_joint(P) rows each).

@@ -1,5 +1,8 @@
 #include "dynamics/friction.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace flocsim {
 
 void append_stuck_contact_rows(const Contact& c, const LeesEdwardsBox& box,
@@ -18,6 +21,7 @@ void append_stuck_contact_rows(const Contact& c, const LeesEdwardsBox& box,
     row.J_b.head<3>() = t;
     row.J_b.tail<3>() = c.G_b.cross(t);
     row.target = -t.dot(u_image);
+    row.relative_compliance = kStuckContactCompliance;
     rows.push_back(row);
   }
 }
@@ -27,10 +31,11 @@ Vec3 static_friction_force(const ConstraintRow& t1, const ConstraintRow& t2, dou
   return lambda1 * t1.J_a.head<3>() + lambda2 * t2.J_a.head<3>();
 }
 
-Vec3 kinetic_friction_force(double mu_kin, double F_N, const Vec3& direction) {
+Vec3 kinetic_friction_force(double mu_kin, double F_N, const Vec3& direction,
+                            double stick_force) {
   const double norm = direction.norm();
   if (mu_kin == 0.0 || norm < 1e-14) return Vec3::Zero();
-  return (mu_kin * std::abs(F_N) / norm) * direction;
+  return (std::min(mu_kin * std::abs(F_N), stick_force) / norm) * direction;
 }
 
 void add_friction_load(const Contact& c, std::vector<Vec6>& loads) {

@@ -12,26 +12,23 @@ void NeighborSearch::find(const State& s, const LeesEdwardsBox& box,
   const int n = s.segments();
   axes_.resize(n);
   for (int i = 0; i < n; ++i) axes_[i] = axis(s.q[i]);
-  const double cutoff2 = cutoff_ * cutoff_;
-  for (int a = 0; a < n; ++a) {
-    for (int b = a + 1; b < n; ++b) {
-      if (s.fiber_of(a) == s.fiber_of(b) && b - a < 2) continue;  // joined neighbours
-      int nz = 0;
-      const Vec3 d = box.minimum_image(s.r[b] - s.r[a], &nz);
-      if (d.squaredNorm() > cutoff2) continue;
-      const Vec3 rb = s.r[a] + d;
-      const auto k = spherocylinder_contact(s.r[a], axes_[a], P_.l, rb, axes_[b], P_.l);
-      if (!(k.gap < P_.h_c)) continue;
-      Contact c;
-      c.seg_a = a;
-      c.seg_b = b;
-      c.nz = nz;
-      c.h = k.gap;
-      c.n = k.normal;
-      c.G_a = k.contact_point - s.r[a];
-      c.G_b = k.contact_point - rb;
-      contacts.push_back(c);
-    }
+  cells_.build(box, s.r, cutoff_);
+  cells_.find_pairs(pairs_);
+  for (const NeighbourPair& pair : pairs_) {
+    const int a = pair.i, b = pair.j;
+    if (s.fiber_of(a) == s.fiber_of(b) && b - a < 2) continue;  // joined neighbours
+    const Vec3 rb = s.r[a] + pair.separation;                   // image of b next to a
+    const auto k = spherocylinder_contact(s.r[a], axes_[a], P_.l, rb, axes_[b], P_.l);
+    if (!(k.gap < P_.h_c)) continue;
+    Contact c;
+    c.seg_a = a;
+    c.seg_b = b;
+    c.nz = pair.nz;
+    c.h = k.gap;
+    c.n = k.normal;
+    c.G_a = k.contact_point - s.r[a];
+    c.G_b = k.contact_point - rb;
+    contacts.push_back(c);
   }
 }
 

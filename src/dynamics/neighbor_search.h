@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "dynamics/box.h"
+#include "dynamics/cell_list.h"
 #include "dynamics/contacts.h"
 #include "model/params.h"
 #include "model/state.h"
@@ -25,6 +26,8 @@ class NeighborSearch {
  private:
   const Params& P_;
   double cutoff_;
+  CellList cells_;
+  std::vector<NeighbourPair> pairs_;
   std::vector<Vec3> axes_;
 };
 

@@ -65,7 +65,8 @@ void Simulation::find_contacts() {
   for (int c = 0; c < static_cast<int>(contacts_.size()); ++c) {
     Contact& k = contacts_[c];
     k.F_N = normal_force(P_, k.h);
-    k.stuck = P_.spec.mu_stat > 0.0;
+    // Every contact starts stuck; without any friction the rows would only be released again.
+    k.stuck = P_.spec.mu_stat > 0.0 || P_.spec.mu_kin > 0.0;
     k.friction.setZero();
     const int fa = s_.fiber_of(k.seg_a), fb = s_.fiber_of(k.seg_b);
     contacts_of_fiber_[fa].push_back(c);
@@ -103,10 +104,6 @@ Vec3 Simulation::contact_slip_velocity(const Contact& c) const {
   return du - du.dot(c.n) * c.n;  // tangential part
 }
 
-bool Simulation::contact_couples(const Contact& c) const {
-  return c.stuck || P_.spec.mu_kin > 0.0;
-}
-
 void Simulation::solve_constraints() {
   const int n = s_.segments();
   const double dt = P_.spec.dt;
@@ -123,6 +120,7 @@ void Simulation::solve_constraints() {
   joint_rows_ = static_cast<int>(rows_.size());
   const LeesEdwardsBox b = box();
   contact_row_.assign(contacts_.size(), -1);
+  stick_force_.assign(contacts_.size(), 0.0);
   for (int c = 0; c < static_cast<int>(contacts_.size()); ++c) {
     if (!contacts_[c].stuck) continue;
     contact_row_[c] = static_cast<int>(rows_.size());
@@ -139,7 +137,7 @@ void Simulation::solve_constraints() {
     return f;
   };
   for (const Contact& c : contacts_) {
-    if (!contact_couples(c)) continue;
+    if (!c.stuck) continue;
     const int ra = root(s_.fiber_of(c.seg_a)), rb = root(s_.fiber_of(c.seg_b));
     if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
   }
@@ -194,7 +192,7 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, RowSystemSolver& 
   std::vector<int> cluster_contacts;  // contacts whose friction this cluster decides
   for (int f : fibers)
     for (int c : contacts_of_fiber_[f])
-      if (contact_couples(contacts_[c]) && s_.fiber_of(contacts_[c].seg_a) == f)
+      if (contacts_[c].stuck && s_.fiber_of(contacts_[c].seg_a) == f)
         cluster_contacts.push_back(c);
   std::sort(cluster_contacts.begin(), cluster_contacts.end());
 
@@ -223,11 +221,13 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, RowSystemSolver& 
         if (k.friction.norm() > mu_stat * std::abs(k.F_N)) {
           k.stuck = false;
           lambda_[r] = lambda_[r + 1] = 0.0;
-          k.friction = kinetic_friction_force(mu_kin, k.F_N, k.friction);
+          stick_force_[c] = k.friction.norm();
+          k.friction = kinetic_friction_force(mu_kin, k.F_N, k.friction, stick_force_[c]);
           released = true;
         }
       } else if (mu_kin > 0.0 && direction_passes < kMaxDirectionPasses) {
-        const Vec3 F = kinetic_friction_force(mu_kin, k.F_N, contact_slip_velocity(k));
+        const Vec3 F = kinetic_friction_force(mu_kin, k.F_N, contact_slip_velocity(k),
+                                              stick_force_[c]);
         if ((F - k.friction).norm() > 1e-6 * (1e-12 + F.norm())) redirected = true;
         k.friction = F;
       }

@@ -74,7 +74,6 @@ class Simulation {
   void wrap();
 
   bool solve_cluster(const std::vector<int>& fibers, RowSystemSolver& solver, int& iterations);
-  bool contact_couples(const Contact& c) const;
   void set_free_velocity(int seg);
   Vec3 contact_slip_velocity(const Contact& c) const;
 
@@ -91,6 +90,7 @@ class Simulation {
   std::vector<Contact> contacts_;
   std::vector<std::vector<int>> contacts_of_fiber_;
   std::vector<int> contact_row_;  // first of the two rows of each stuck contact, or -1
+  std::vector<double> stick_force_;  // |F_fric| that held a released contact stuck
   SegmentLoads loads_;
   StepDiagnostics diag_;
   std::vector<std::unique_ptr<RowSystemSolver>> solvers_;  // one per thread

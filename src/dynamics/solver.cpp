@@ -56,6 +56,7 @@ bool RowSystemSolver::solve(const std::vector<ConstraintRow>& rows,
       for (int e : list)
         for (int f : list)
           if (e / 2 >= f / 2) band_.at(e / 2, f / 2) += J_of(e).dot(MJ_[f]);
+    for (int k = 0; k < n; ++k) band_.at(k, k) *= 1.0 + rows[row_ids[k]].relative_compliance;
     ok = band_.factorize();
     if (ok) band_.solve(rhs_.data());
   } else {
@@ -63,7 +64,10 @@ bool RowSystemSolver::solve(const std::vector<ConstraintRow>& rows,
     for (const auto& list : incidence_)
       for (int e : list)
         for (int f : list)
-          if (e / 2 >= f / 2) triplets_.emplace_back(e / 2, f / 2, J_of(e).dot(MJ_[f]));
+          if (e / 2 >= f / 2) {
+            const double scale = e == f ? 1.0 + rows[row_ids[e / 2]].relative_compliance : 1.0;
+            triplets_.emplace_back(e / 2, f / 2, scale * J_of(e).dot(MJ_[f]));
+          }
     sparse_.resize(n, n);
     sparse_.setFromTriplets(triplets_.begin(), triplets_.end());
     ldlt_.compute(sparse_);

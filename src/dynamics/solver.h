@@ -56,7 +56,12 @@ class RowSystemSolver {
   BandCholesky band_;
   std::vector<Eigen::Triplet<double>> triplets_;
   Eigen::SparseMatrix<double> sparse_;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt_;
+  // Natural ordering: rows come fiber by fiber (each a band) with the contact rows last, so the
+  // elimination fills only the contact block. Measured on the Fig. 3(a) system at strain 4
+  // (a 30-fiber cluster): 0.67 ms per step against 1.04 ms with AMD, whose ordering pass
+  // dominated.
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>>
+      ldlt_;
 };
 
 }  // namespace flocsim

@@ -1,0 +1,238 @@
+// Contact forces and friction between fibers (Eqs. 6–7; DESIGN §4.5–4.6).
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "dynamics/contacts.h"
+#include "dynamics/initial_configuration.h"
+#include "dynamics/simulation.h"
+#include "model/fiber_geometry.h"
+#include "test_util.h"
+
+namespace flocsim {
+namespace {
+
+// Two rigid straight fibers crossing at right angles: a along x at height z0, b along y just
+// above it with surface gap h0. Both in a large box.
+State crossing_pair(const Params& P, double h0) {
+  State s;
+  s.segments_per_fiber = P.N_seg;
+  const Vec3 c(0.5 * P.box_side, 0.5 * P.box_side, 0.5 * P.box_side);
+  append_equilibrium_fiber(P, c, Quat::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitX()), s);
+  append_equilibrium_fiber(P, c + Vec3(0.0, 0.0, 2.0 + h0),
+                           Quat::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitY()), s);
+  return s;
+}
+
+ModelSpec pair_spec() {
+  ModelSpec spec;
+  spec.segments = 1;
+  spec.aspect_ratio = 30.0;  // l = 30, r_e = 21
+  spec.fibers = 2;
+  spec.box = 3.0;
+  spec.dt = 1e-4;
+  return spec;
+}
+
+TEST(ContactForce, EqualOppositeAndThePapersLaw) {
+  ModelSpec spec = pair_spec();
+  spec.shear_rate = 0.0;
+  const Params P = make_params(spec);
+  for (double h0 : {0.02, 0.1, 0.3}) {
+    Simulation sim(P, crossing_pair(P, h0));
+    sim.evaluate();
+    ASSERT_EQ(sim.contacts().size(), 1u);
+    const Contact& c = sim.contacts()[0];
+    EXPECT_NEAR(c.h, h0, 1e-12);
+    EXPECT_NEAR(c.n.z(), 1.0, 1e-12);  // from a (below) to b (above)
+    const Vec6 Fa = sim.loads().contact[c.seg_a], Fb = sim.loads().contact[c.seg_b];
+    // F = 900 pi eta0 l b gammadot exp(-20 h), repulsive: a pushed down, b up.
+    const double expected = 900.0 * M_PI * P.l * std::exp(-20.0 * h0);
+    EXPECT_REL_NEAR(-Fa(2), expected, 1e-12);
+    EXPECT_LE((Fa.head<3>() + Fb.head<3>()).norm(), 1e-12 * expected);
+  }
+  // Beyond the range h_c = 0.33 b there is no contact.
+  Simulation far(P, crossing_pair(P, 0.34));
+  far.evaluate();
+  EXPECT_TRUE(far.contacts().empty());
+}
+
+TEST(ContactForce, AttractionChangesSignWhereTheTermsBalance) {
+  // 150 exp(-20 h) = A_N exp(-35 h^2) has two roots for A_N = 9 (Sec. 3.5):
+  // 35 h^2 - 20 h + ln(150/9) = 0.
+  ModelSpec spec;
+  spec.attraction = 9.0;
+  const Params P = make_params(spec);
+  const double disc = std::sqrt(400.0 - 4.0 * 35.0 * std::log(150.0 / 9.0));
+  for (double root : {(20.0 - disc) / 70.0, (20.0 + disc) / 70.0}) {
+    EXPECT_NEAR(normal_force(P, root) / P.F_rep, 0.0, 1e-12);
+    const double eps = 1e-6;
+    EXPECT_NE(normal_force(P, root - eps) > 0.0, normal_force(P, root + eps) > 0.0) << root;
+  }
+  EXPECT_GT(normal_force(P, 0.0), 0.0);   // repulsive at contact
+  EXPECT_LT(normal_force(P, 0.29), 0.0);  // attractive between the roots
+}
+
+// Relative tangential velocity at the contact point of the first contact, and the friction
+// force on a.
+struct Slip {
+  Vec3 du;
+  Vec3 friction;
+};
+Slip slip(const Simulation& sim) {
+  const Contact& c = sim.contacts()[0];
+  const auto& V = sim.velocities();
+  const Vec3 ua = V[c.seg_a].head<3>() + V[c.seg_a].tail<3>().cross(c.G_a);
+  const Vec3 ub = V[c.seg_b].head<3>() + V[c.seg_b].tail<3>().cross(c.G_b) +
+                  sim.box().image_velocity(c.nz);
+  const Vec3 du = ub - ua;
+  return {du - du.dot(c.n) * c.n, c.friction};
+}
+
+// Two crossing fibers that the shear presses together: a along the vorticity axis y, b across
+// it along the extensional axis p_b = (1, 0, 1)/sqrt(2), touching with normal n along the
+// compressional axis (-1, 0, 1)/sqrt(2). b is shifted by 10 b along its axis so that, without
+// friction, its contact point slides along p_b at E (10 p_b) = 5 b gammadot relative to a.
+State pressed_pair(const Params& P, double h0) {
+  State s;
+  s.segments_per_fiber = P.N_seg;
+  const Vec3 c(0.5 * P.box_side, 0.5 * P.box_side, 0.5 * P.box_side);
+  const Vec3 n = Vec3(-1.0, 0.0, 1.0).normalized(), p_b = Vec3(1.0, 0.0, 1.0).normalized();
+  append_equilibrium_fiber(P, c, Quat::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitY()), s);
+  append_equilibrium_fiber(P, c + (2.0 + h0) * n + 10.0 * p_b,
+                           Quat::FromTwoVectors(Vec3::UnitZ(), p_b), s);
+  return s;
+}
+
+TEST(Friction, HugeStaticFrictionLocksCrossingFibers) {
+  ModelSpec spec = pair_spec();
+  spec.mu_stat = 1e9;
+  const Params P = make_params(spec);
+  Simulation sim(P, pressed_pair(P, 0.25));
+  int steps_in_contact = 0;
+  double worst = 0.0;
+  for (int k = 0; k < 20000; ++k) {
+    sim.evaluate();
+    if (sim.contacts().empty()) break;
+    ++steps_in_contact;
+    ASSERT_TRUE(sim.contacts()[0].stuck);
+    // Relative to the flow's velocity scale l gammadot = 30 b gammadot, the stuck rows hold the
+    // slip to the round-off of the solve.
+    worst = std::max(worst, slip(sim).du.norm());
+    sim.step();
+  }
+  EXPECT_GT(steps_in_contact, 500);
+  EXPECT_LT(worst, 1e-9 * P.l);
+}
+
+TEST(Friction, WithoutFrictionFibersSlideFreely) {
+  ModelSpec spec = pair_spec();
+  spec.mu_stat = 0.0;
+  const Params P = make_params(spec);
+  Simulation sim(P, pressed_pair(P, 0.25));
+  sim.evaluate();
+  ASSERT_EQ(sim.contacts().size(), 1u);
+  EXPECT_FALSE(sim.contacts()[0].stuck);
+  EXPECT_EQ(sim.contacts()[0].friction.norm(), 0.0);
+  // The free slip of the construction above, 5 b gammadot along p_b; 5% covers the turn that
+  // the normal force, acting 10 b from b's centre, gives b (2% here).
+  EXPECT_NEAR(slip(sim).du.norm(), 5.0, 0.25);
+}
+
+TEST(Friction, KineticFrictionOpposesTheSlip) {
+  // mu_kin |F_N| ~ 30 is below the ~100 that would stop the slip: a true sliding contact.
+  ModelSpec spec = pair_spec();
+  spec.mu_stat = 0.0;
+  spec.mu_kin = 0.05;
+  const Params P = make_params(spec);
+  Simulation sim(P, pressed_pair(P, 0.25));
+  int sliding_steps = 0;
+  for (int k = 0; k < 2000; ++k) {
+    sim.evaluate();
+    if (sim.contacts().empty()) break;
+    const Slip s = slip(sim);
+    const Contact& c = sim.contacts()[0];
+    ASSERT_GT(s.du.norm(), 1e-6);
+    // On a the force points along the velocity of b relative to a: it drags a along with b,
+    // i.e. opposes a's motion relative to b, with magnitude mu_kin |F_N|.
+    EXPECT_GT(s.friction.dot(s.du), 0.0);
+    // The direction is refined from the slip of the latest solve: 1e-4 of alignment is left.
+    EXPECT_NEAR(s.friction.normalized().dot(s.du.normalized()), 1.0, 1e-4);
+    EXPECT_REL_NEAR(s.friction.norm(), spec.mu_kin * std::abs(c.F_N), 1e-12);
+    ++sliding_steps;
+    sim.step();
+  }
+  EXPECT_GT(sliding_steps, 100);
+}
+
+TEST(Friction, KineticFrictionNeverReversesTheSlip) {
+  // mu_kin >> mu_stat: the kinetic force is capped at the force that stops the slip.
+  ModelSpec spec = pair_spec();
+  spec.mu_stat = 0.01;
+  spec.mu_kin = 100.0;
+  const Params P = make_params(spec);
+  Simulation sim(P, pressed_pair(P, 0.25));
+  sim.evaluate();
+  ASSERT_EQ(sim.contacts().size(), 1u);
+  const Slip s = slip(sim);
+  EXPECT_FALSE(sim.contacts()[0].stuck);
+  EXPECT_LT(s.friction.norm(), spec.mu_kin * std::abs(sim.contacts()[0].F_N));
+  // The slip is stopped (to 1% of the 5 b gammadot it would have freely), not reversed.
+  ModelSpec frictionless = pair_spec();
+  frictionless.mu_stat = 0.0;
+  Simulation slide(make_params(frictionless), pressed_pair(P, 0.25));
+  slide.evaluate();
+  const Vec3 free_slip = slip(slide).du;
+  EXPECT_LT(s.du.norm(), 1e-2 * free_slip.norm());
+}
+
+TEST(Friction, DenseSuspensionRespectsTheCoulombBoundEveryStep) {
+  // Paper's Fig. 3(a) fibers at nL^3 = 20 in a 1.5 L box, mu_stat = 1 so that many contacts
+  // reach the static limit and slide. |F_fric| <= mu_stat |F_N| is exact for stuck contacts:
+  // a relative 1e-12 allows round-off only.
+  ModelSpec spec;
+  spec.mu_stat = 1.0;
+  const Params P = make_params(spec);
+  Simulation sim(P, random_suspension(P, 3));
+  int stuck_checked = 0, sliding_seen = 0;
+  for (int k = 0; k < 5000; ++k) {
+    sim.step();
+    for (const Contact& c : sim.contacts()) {
+      if (c.stuck) {
+        ++stuck_checked;
+        ASSERT_LE(c.friction.norm(), 1.0 * std::abs(c.F_N) * (1.0 + 1e-12)) << "step " << k;
+      } else {
+        ++sliding_seen;
+      }
+    }
+  }
+  EXPECT_GT(stuck_checked, 1000);
+  EXPECT_GT(sliding_seen, 10);
+  EXPECT_GT(sim.diagnostics().contacts, 0);
+}
+
+TEST(Suspension, DenseRunToStrain20StaysPhysical) {
+  // nL^3 = 20, N_seg = 5, r_p = 75, zeta = 1.5, mu_stat = 20: no NaN, no fiber passing through
+  // another (the repulsion keeps every gap far above -2b, where axes would cross), joints closed.
+  ModelSpec spec;
+  spec.mu_stat = 20.0;
+  const Params P = make_params(spec);
+  Simulation sim(P, random_suspension(P, 11), 2);
+  double min_gap = std::numeric_limits<double>::infinity(), worst_joint = 0.0;
+  const int steps = static_cast<int>(std::lround(20.0 / spec.dt));
+  for (int k = 0; k < steps; ++k) {
+    sim.step();
+    for (const Contact& c : sim.contacts()) min_gap = std::min(min_gap, c.h);
+    if (k % 50 == 0) {
+      worst_joint = std::max(worst_joint, max_joint_gap(P, sim.state()));
+      for (const Vec3& r : sim.state().r) ASSERT_TRUE(r.allFinite()) << "step " << k;
+    }
+  }
+  EXPECT_EQ(sim.diagnostics().solver_failures, 0);
+  EXPECT_GT(min_gap, -0.5);
+  EXPECT_LT(worst_joint, 1e-6 * P.l);
+}
+
+}  // namespace
+}  // namespace flocsim
