@@ -1,9 +1,37 @@
 #include "render/scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 namespace flocsim::render {
+namespace {
+
+// Trims the axis [a, b] to the part inside `reach` (the box grown by the radius); false if none
+// is left. The trimmed capsule still holds every point of the original that lies in the box (such
+// a point is within one radius of an axis point inside `reach`), and its new end caps lie outside
+// the box, so the cut image looks the same at a fraction of the fragments.
+bool clip_axis(Eigen::Vector3f& a, Eigen::Vector3f& b, const Eigen::AlignedBox3f& reach) {
+  const Eigen::Vector3f d = b - a;
+  float t0 = 0.0f, t1 = 1.0f;
+  for (int k = 0; k < 3; ++k) {
+    if (d[k] == 0.0f) {
+      if (a[k] < reach.min()[k] || a[k] > reach.max()[k]) return false;
+      continue;
+    }
+    float enter = (reach.min()[k] - a[k]) / d[k], leave = (reach.max()[k] - a[k]) / d[k];
+    if (enter > leave) std::swap(enter, leave);
+    t0 = std::max(t0, enter);
+    t1 = std::min(t1, leave);
+  }
+  if (t0 > t1) return false;
+  const Eigen::Vector3f start = a;
+  a = start + t0 * d;
+  b = start + t1 * d;
+  return true;
+}
+
+}  // namespace
 
 Eigen::Vector3f palette_color(int index) {
   constexpr double golden = 0.6180339887498949;
@@ -50,9 +78,10 @@ std::vector<Capsule> fiber_capsules(const Frame& frame, ColorMode mode,
   }
   if (!periodic_images) return capsules;
 
-  // Images of whole fibers, kept when the fiber's bounds, shifted, overlap the box. The x range
-  // of lattice indices covers le_offset anywhere in [-Lx, 2 Lx).
+  // Images of fibers whose bounds, shifted, overlap the box; of those, the segments that reach
+  // into the box. The x range of lattice indices covers le_offset anywhere in [-Lx, 2 Lx).
   const Eigen::AlignedBox3f box(Eigen::Vector3f::Zero(), edges);
+  const Eigen::AlignedBox3f reach(box.min().array() - radius, box.max().array() + radius);
   const std::size_t originals = capsules.size();
   for (std::size_t first = 0; first < originals;) {
     std::size_t last = first;
@@ -76,7 +105,7 @@ std::vector<Capsule> fiber_capsules(const Frame& frame, ColorMode mode,
             image.a += shift;
             image.b += shift;
             image.clip_to_box = true;
-            capsules.push_back(image);
+            if (clip_axis(image.a, image.b, reach)) capsules.push_back(image);
           }
         }
     first = last;

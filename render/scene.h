@@ -29,9 +29,9 @@ struct Capsule {
 Eigen::Vector3f palette_color(int index);
 inline const Eigen::Vector3f isolated_color{0.62f, 0.62f, 0.62f};
 
-// Every segment as a whole capsule. With periodic_images, also every image of a fiber shifted by
-// a Lees–Edwards lattice vector (i Lx + k le_offset, j Ly, k Lz) that reaches into the box,
-// marked clip_to_box. Throws std::invalid_argument for a malformed frame, or per_floc colouring
+// Every segment as a whole capsule. With periodic_images, also the segments of every image of a
+// fiber, shifted by a Lees–Edwards lattice vector (i Lx + k le_offset, j Ly, k Lz), that reach
+// into the box, trimmed to the box grown by the radius and marked clip_to_box. Throws std::invalid_argument for a malformed frame, or per_floc colouring
 // of a frame without floc ids.
 std::vector<Capsule> fiber_capsules(const Frame& frame, ColorMode mode,
                                     const Eigen::Vector3f& single_color, bool periodic_images);

@@ -75,16 +75,19 @@ TEST(CapsuleScene, FlocColoursShareWithinAFlocAndIsolatedIsGrey) {
 TEST(CapsuleScene, FiberAcrossTheTopFaceHasALeesEdwardsShiftedImage) {
   Frame frame = small_box();
   frame.le_offset = 5.0;
-  add_straight_fiber(frame, {10, 10, 18}, {0, 0, 1}, 2);  // spans z in [13, 23]: crosses z = 20
+  // Segment axes z in [14, 18] and [18, 22] (radius 1): the second crosses z = 20.
+  add_straight_fiber(frame, {10, 10, 18}, {0, 0, 1}, 2);
   const std::vector<Capsule> capsules = fiber_capsules(frame, ColorMode::per_fiber, {}, true);
-  // The only image reaching into the box is the z- one, shifted by (-le_offset, 0, -Lz).
-  ASSERT_EQ(capsules.size(), 4u);
-  for (int s = 0; s < 2; ++s) {
-    EXPECT_FALSE(capsules[std::size_t(s)].clip_to_box);
-    EXPECT_TRUE(capsules[std::size_t(2 + s)].clip_to_box);
-    const Eigen::Vector3f shift = capsules[std::size_t(2 + s)].a - capsules[std::size_t(s)].a;
-    EXPECT_LT((shift - Eigen::Vector3f(-5, 0, -20)).norm(), 1e-5f);
-  }
+  // The only image reaching into the box is the z- one, shifted by (-le_offset, 0, -Lz); of it
+  // only the second segment reaches into the box (axis z in [-2, 2]), trimmed to z >= -1 (the
+  // box grown by the radius).
+  ASSERT_EQ(capsules.size(), 3u);
+  EXPECT_FALSE(capsules[0].clip_to_box);
+  EXPECT_FALSE(capsules[1].clip_to_box);
+  EXPECT_TRUE(capsules[2].clip_to_box);
+  EXPECT_LT((capsules[2].a - Eigen::Vector3f(5, 10, -1)).norm(), 1e-5f);
+  EXPECT_LT((capsules[2].b - capsules[1].b - Eigen::Vector3f(-5, 0, -20)).norm(), 1e-5f);
+  EXPECT_EQ(capsules[2].color, capsules[1].color);
 }
 
 TEST(CapsuleScene, FiberInsideTheBoxHasNoImages) {
