@@ -29,6 +29,7 @@ constexpr std::size_t kRecordHeaderSize = 8 + 8 + 8;     // offset, length, chec
 constexpr haddr_t kMaxAddress = (haddr_t{1} << 62) - 1;  // well inside off_t
 
 std::atomic<long> writes_until_kill{0};
+std::atomic<long> writes_until_failure{0};
 
 // FNV-1a, 64 bit: detects records torn by a crash (not an adversary).
 std::uint64_t checksum(const void* data, std::size_t n, std::uint64_t h = 0xcbf29ce484222325ull) {
@@ -47,6 +48,10 @@ void push_error(const std::string& message) {
 
 // A write that may be the fault-injection point: then half of it lands and the process dies.
 bool faulty_pwrite(int fd, const void* data, std::size_t n, off_t offset) {
+  if (writes_until_failure.load() > 0 && --writes_until_failure == 0) {
+    errno = EIO;
+    return false;
+  }
   std::size_t length = n;
   bool die = false;
   if (writes_until_kill.load() > 0 && --writes_until_kill == 0) {
@@ -119,17 +124,10 @@ void roll_back(int fd, const std::string& journal) {
       page.resize(length);
       if (!pread_full(jfd, page.data(), length, static_cast<off_t>(at + kRecordHeaderSize))) break;
       if (rec[2] != checksum(page.data(), length, checksum(rec.data(), 16))) break;  // torn
-      std::size_t done = 0;
-      while (done < length) {
-        const ssize_t w =
-            ::pwrite(fd, page.data() + done, length - done, static_cast<off_t>(offset + done));
-        if (w < 0 && errno == EINTR) continue;
-        if (w <= 0) {
-          ::close(jfd);
-          throw std::runtime_error(
-              fmt::format("rolling back from {}: write failed: {}", journal, std::strerror(errno)));
-        }
-        done += static_cast<std::size_t>(w);
+      if (!faulty_pwrite(fd, page.data(), length, static_cast<off_t>(offset))) {
+        ::close(jfd);
+        throw std::runtime_error(
+            fmt::format("rolling back from {}: write failed: {}", journal, std::strerror(errno)));
       }
       at += kRecordHeaderSize + length;
     }
@@ -458,6 +456,10 @@ void recover(const std::string& path) {
     throw;
   }
   ::close(fd);
+}
+
+void fail_at_write(long n) {
+  writes_until_failure = n;
 }
 
 void kill_at_write(long n) {

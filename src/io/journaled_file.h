@@ -45,8 +45,11 @@ void recover(const std::string& path);
 
 std::string journal_path(const std::string& path);
 
-// Fault injection for crash tests: the n-th file or journal write from now writes half its
-// bytes, then the process kills itself with SIGKILL. n = 0 disables it.
+// Fault injection for crash tests: the n-th write from now to a file or journal (a rollback's
+// included) writes half its bytes, then the process kills itself with SIGKILL. 0 disables it.
 void kill_at_write(long n);
+
+// Fault injection for error paths: the n-th write from now fails with EIO. 0 disables it.
+void fail_at_write(long n);
 
 }  // namespace flocsim::journaled_file

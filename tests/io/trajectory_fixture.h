@@ -24,6 +24,13 @@ inline Params small_params() {
   return make_params(spec);
 }
 
+// 30 fibers of 5 segments, as in scenes/quick.toml: frames of several HDF5 chunks and pages.
+inline Params medium_params() {
+  ModelSpec spec;
+  spec.fibers = 30;
+  return make_params(spec);
+}
+
 // Frame k of a made-up run: values with full 52-bit mantissas, so that any rounding shows.
 inline State frame_state(const Params& p, std::int64_t k) {
   State s;
