@@ -3,6 +3,7 @@ file(GLOB flocsim_app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cp
 if(flocsim_app_sources)
   add_executable(flocsim ${flocsim_app_sources})
   set_target_properties(flocsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+  target_include_directories(flocsim PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(flocsim PRIVATE flocsim_core CLI11::CLI11 flocsim_warnings)
   if(TARGET flocsim_io)
     target_link_libraries(flocsim PRIVATE flocsim_io)

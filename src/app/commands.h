@@ -1,0 +1,51 @@
+// The subcommands of the flocsim command line. Each returns the process exit status:
+// 0 success, 2 bad usage or input, 3 run-time failure (instability), 128 + signal if interrupted.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace flocsim::app {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitRunFailure = 3;
+
+struct RunOptions {
+  std::string scene;
+  std::string output;  // empty = <scene name>.h5
+  std::vector<std::string> overrides;
+  std::optional<int> threads;
+  bool resume = false;
+  bool quiet = false;
+};
+int run_command(const RunOptions& options);
+
+struct AnalyzeOptions {
+  std::string file;
+  std::optional<double> from_strain;
+  bool json = false;
+};
+int analyze_command(const AnalyzeOptions& options);
+
+int info_command(const std::string& file);
+
+struct RenderCommandOptions {
+  std::string file;
+  std::string frames = "last";  // last | all | A:B:S
+  std::string out_dir;          // empty = <file stem>_frames
+  std::string size = "1024x1024";
+  std::string view = "iso";
+  std::string color = "fiber";
+  bool periodic_images = false;
+  bool mp4 = false;
+  int threads = 1;
+};
+int render_command(const RenderCommandOptions& options);
+
+// Snapshots a finished run asks for in its [render] section (frames "last" or "all").
+int render_snapshots(const std::string& file, const std::string& frames, const std::string& out_dir,
+                     int width, int height, const std::string& view, const std::string& color);
+
+}  // namespace flocsim::app

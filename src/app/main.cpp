@@ -1,0 +1,87 @@
+// flocsim: simulate, analyse and draw flocculation in sheared fiber suspensions.
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "app/commands.h"
+#include "io/scene.h"
+
+int main(int argc, char** argv) {
+  using namespace flocsim::app;
+  CLI::App cli{
+      "flocsim: particle-level simulation of flexible fiber suspensions in simple shear\n"
+      "(Switzer & Klingenberg model), H5MD trajectories, floc metrics and headless snapshots."};
+  cli.require_subcommand(1);
+
+  RunOptions run;
+  auto* run_cmd = cli.add_subcommand(
+      "run", "Shear a suspension described by a TOML scene; write an H5MD trajectory, "
+             "checkpoints, the floc verdict and snapshots.");
+  run_cmd->add_option("scene", run.scene, "Scene file (TOML); see scenes/")->required()
+      ->check(CLI::ExistingFile);
+  run_cmd->add_option("-o,--output", run.output, "Trajectory file (default: <scene name>.h5)");
+  run_cmd->add_option("--set", run.overrides,
+                      "Override a scene key, section.key=value (repeatable), e.g. "
+                      "--set fiber.stiffness=0.0005");
+  run_cmd->add_option("--threads", run.threads, "Worker threads (default: run.threads)")
+      ->check(CLI::Range(1, 256));
+  run_cmd->add_flag("--resume", run.resume,
+                    "Continue the trajectory from its last checkpoint (same final state, bit for "
+                    "bit, as an uninterrupted run with the same thread count)");
+  run_cmd->add_flag("-q,--quiet", run.quiet, "No progress line, only errors and the summary");
+  run_cmd->footer("Scene keys and their defaults:\n\n" + flocsim::default_scene_text());
+
+  AnalyzeOptions analyze;
+  auto* analyze_cmd = cli.add_subcommand(
+      "analyze", "Recompute g(r), g(0.01L), the floc verdict, <n_c>, <pp>, eta_sp and flocs of a "
+                 "trajectory; write them to its /analysis group.");
+  analyze_cmd->add_option("file", analyze.file, "Trajectory (.h5)")->required()
+      ->check(CLI::ExistingFile);
+  analyze_cmd->add_option("--from", analyze.from_strain,
+                          "Start of the steady-state window [strain] (default: scene's "
+                          "analysis.from_strain, else the last third)");
+  analyze_cmd->add_flag("--json", analyze.json, "Print one JSON object instead of the summary");
+
+  std::string info_file;
+  auto* info_cmd = cli.add_subcommand("info", "Parameters, frames, strain reached, last metrics.");
+  info_cmd->add_option("file", info_file, "Trajectory (.h5)")->required()->check(CLI::ExistingFile);
+
+  RenderCommandOptions render;
+  auto* render_cmd = cli.add_subcommand(
+      "render", "Draw trajectory frames as PNG images (headless OSMesa), optionally an MP4.");
+  render_cmd->add_option("file", render.file, "Trajectory (.h5)")->required()
+      ->check(CLI::ExistingFile);
+  render_cmd->add_option("--frames", render.frames, "last | all | A:B:S (frame indices)")
+      ->capture_default_str();
+  render_cmd->add_option("--out", render.out_dir, "Output folder (default: <file stem>_frames)");
+  render_cmd->add_option("--size", render.size, "Image size WxH")->capture_default_str();
+  render_cmd->add_option("--view", render.view, "iso | flow-gradient | flow-vorticity")
+      ->check(CLI::IsMember({"iso", "flow-gradient", "flow-vorticity"}))->capture_default_str();
+  render_cmd->add_option("--color", render.color, "fiber | floc | single")
+      ->check(CLI::IsMember({"fiber", "floc", "single"}))->capture_default_str();
+  render_cmd->add_flag("--images", render.periodic_images,
+                       "Also draw periodic images, clipped at the box faces");
+  render_cmd->add_flag("--mp4", render.mp4, "Also encode frames.mp4 with ffmpeg");
+  render_cmd->add_option("--threads", render.threads, "llvmpipe rasteriser threads")
+      ->check(CLI::Range(1, 64))->capture_default_str();
+
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = cli.exit(e);
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+
+  try {
+    if (*run_cmd) return run_command(run);
+    if (*analyze_cmd) return analyze_command(analyze);
+    if (*info_cmd) return info_command(info_file);
+    if (*render_cmd) return render_command(render);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "flocsim: error: {}\n", e.what());
+    return kExitRunFailure;
+  }
+  return kExitBadInput;
+}

@@ -1,0 +1,188 @@
+// `flocsim render` and the end-of-run snapshots: trajectory frames -> PNG (and MP4).
+#include <cstdlib>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "app/commands.h"
+#include "io/h5md.h"
+#include "io/scene.h"
+
+#ifdef FLOCSIM_HAVE_RENDER
+#include "render/png.h"
+#include "render/renderer.h"
+#endif
+
+namespace flocsim::app {
+
+namespace {
+
+struct FrameRange {
+  std::int64_t first, last, stride;  // inclusive
+};
+
+FrameRange parse_frames(const std::string& spec, std::int64_t frames) {
+  if (spec == "last") return {frames - 1, frames - 1, 1};
+  if (spec == "all") return {0, frames - 1, 1};
+  std::int64_t a = 0, b = frames - 1, s = 1;
+  const auto p1 = spec.find(':');
+  try {
+    if (p1 == std::string::npos) {
+      a = b = std::stoll(spec);
+    } else {
+      const auto p2 = spec.find(':', p1 + 1);
+      if (p1 > 0) a = std::stoll(spec.substr(0, p1));
+      const std::string bs = spec.substr(p1 + 1, p2 == std::string::npos ? std::string::npos : p2 - p1 - 1);
+      if (!bs.empty()) b = std::stoll(bs);
+      if (p2 != std::string::npos) s = std::stoll(spec.substr(p2 + 1));
+    }
+  } catch (const std::exception&) {
+    throw std::invalid_argument("--frames " + spec + ": expected last, all, N or A:B:S");
+  }
+  if (a < 0) a += frames;
+  if (b < 0) b += frames;
+  if (s < 1 || a < 0 || b >= frames || a > b)
+    throw std::invalid_argument(fmt::format(
+        "--frames {}: the trajectory has frames 0..{}; A:B:S needs 0 <= A <= B < {} and S >= 1",
+        spec, frames - 1, frames));
+  return {a, b, s};
+}
+
+}  // namespace
+
+#ifdef FLOCSIM_HAVE_RENDER
+
+namespace {
+
+render::View view_of(const std::string& v) {
+  if (v == "flow-gradient") return render::View::flow_gradient;
+  if (v == "flow-vorticity") return render::View::flow_vorticity;
+  return render::View::iso;
+}
+
+render::ColorMode color_of(const std::string& c) {
+  if (c == "floc") return render::ColorMode::per_floc;
+  if (c == "single") return render::ColorMode::single;
+  return render::ColorMode::per_fiber;
+}
+
+// Renders the frames of `file` selected by `frames` into `out_dir`/frame_NNNNN.png.
+std::vector<std::string> render_frames(const std::string& file, const std::string& frames,
+                                       const std::string& out_dir, int width, int height,
+                                       const std::string& view, const std::string& color,
+                                       bool periodic_images, int threads) {
+  const TrajectoryReader reader = TrajectoryReader::open(file);
+  if (reader.frames() == 0) throw std::invalid_argument(file + " holds no frames");
+  const FrameRange range = parse_frames(frames, reader.frames());
+  const Scene scene = parse_scene(reader.scene_text(), file + ":/parameters/scene");
+  const Params P = make_params(scene.model);
+  std::optional<double> g_001L;
+  if (const auto analysis = reader.read_analysis()) {
+    const auto it = analysis->attributes.find("g_001L");
+    if (it != analysis->attributes.end())
+      if (const auto* g = std::get_if<double>(&it->second)) g_001L = *g;
+  }
+
+  std::filesystem::create_directories(out_dir);
+  render::Renderer renderer(threads);
+  render::RenderOptions ro;
+  ro.width = width;
+  ro.height = height;
+  ro.view = view_of(view);
+  ro.color = color_of(color);
+  ro.periodic_images = periodic_images;
+  std::vector<std::string> written;
+  for (std::int64_t k = range.first; k <= range.last; k += range.stride) {
+    const Frame f = reader.read_frame(k);
+    render::Frame rf;
+    rf.position = f.r;
+    rf.orientation = f.q;
+    rf.fiber_index.assign(reader.fiber_index().begin(), reader.fiber_index().end());
+    rf.box_edges = Vec3::Constant(f.box.side);
+    rf.le_offset = f.box.offset;
+    rf.segment_half_length = P.l;
+    rf.floc_id.assign(f.floc_id.begin(), f.floc_id.end());
+    ro.caption = {
+        fmt::format("{}   strain {:.1f}", scene.name, f.strain),
+        fmt::format("S_eff {:g}   mu_stat {:g}   theta_eq {:g}   phi_eq {:g}", P.spec.stiffness,
+                    P.spec.mu_stat, P.spec.theta_eq, P.spec.phi_eq)};
+    if (g_001L && k == reader.frames() - 1)
+      ro.caption.push_back(fmt::format("g(0.01L) = {:.2f}", *g_001L));
+    const std::string path = fmt::format("{}/frame_{:05}.png", out_dir, k);
+    render::write_png(path, renderer.render(rf, ro));
+    written.push_back(path);
+  }
+  return written;
+}
+
+bool parse_size(const std::string& s, int& w, int& h) {
+  const auto x = s.find('x');
+  if (x == std::string::npos) return false;
+  try {
+    w = std::stoi(s.substr(0, x));
+    h = std::stoi(s.substr(x + 1));
+  } catch (const std::exception&) {
+    return false;
+  }
+  return w >= 16 && h >= 16 && w <= 8192 && h <= 8192;
+}
+
+}  // namespace
+
+int render_command(const RenderCommandOptions& o) {
+  int w = 0, h = 0;
+  if (!parse_size(o.size, w, h)) {
+    fmt::print(stderr, "flocsim render: --size {}: expected WxH with 16 <= W, H <= 8192\n", o.size);
+    return kExitBadInput;
+  }
+  if (o.mp4 && std::system("command -v ffmpeg > /dev/null 2>&1") != 0) {
+    fmt::print(stderr, "flocsim render: --mp4 needs ffmpeg on PATH (Debian: apt-get install ffmpeg)\n");
+    return kExitBadInput;
+  }
+  const std::string dir = o.out_dir.empty()
+                              ? std::filesystem::path(o.file).replace_extension("").string() + "_frames"
+                              : o.out_dir;
+  std::vector<std::string> written;
+  try {
+    written = render_frames(o.file, o.frames, dir, w, h, o.view, o.color, o.periodic_images, o.threads);
+  } catch (const std::invalid_argument& e) {
+    fmt::print(stderr, "flocsim render: {}\n", e.what());
+    return kExitBadInput;
+  }
+  fmt::print("flocsim render: {} frame{} in {}/\n", written.size(), written.size() == 1 ? "" : "s", dir);
+  if (o.mp4) {
+    const std::string cmd = fmt::format(
+        "ffmpeg -loglevel error -y -framerate 25 -pattern_type glob -i '{}/frame_*.png' "
+        "-c:v libx264 -pix_fmt yuv420p '{}/frames.mp4'", dir, dir);
+    if (std::system(cmd.c_str()) != 0) {
+      fmt::print(stderr, "flocsim render: ffmpeg failed: {}\n", cmd);
+      return kExitRunFailure;
+    }
+    fmt::print("flocsim render: {}/frames.mp4\n", dir);
+  }
+  return kExitOk;
+}
+
+int render_snapshots(const std::string& file, const std::string& frames, const std::string& out_dir,
+                     int width, int height, const std::string& view, const std::string& color) {
+  const auto written = render_frames(file, frames, out_dir, width, height, view, color, false, 1);
+  fmt::print("  snapshots     {} in {}/\n", written.size(), out_dir);
+  return kExitOk;
+}
+
+#else
+
+int render_command(const RenderCommandOptions&) {
+  fmt::print(stderr, "flocsim render: this build has no renderer (configure with FLOCSIM_BUILD_RENDER=ON)\n");
+  return kExitBadInput;
+}
+
+int render_snapshots(const std::string&, const std::string&, const std::string&, int, int,
+                     const std::string&, const std::string&) {
+  fmt::print("  snapshots     skipped: this build has no renderer\n");
+  return kExitOk;
+}
+
+#endif
+
+}  // namespace flocsim::app

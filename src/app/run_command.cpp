@@ -1,0 +1,246 @@
+// `flocsim run`: the run loop. Frames, checkpoints and the schedule of both are counted in
+// steps, so a resumed run takes exactly the steps an uninterrupted one takes.
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "app/commands.h"
+#include "dynamics/initial_configuration.h"
+#include "dynamics/simulation.h"
+#include "io/h5md.h"
+#include "io/scene.h"
+#include "io/trajectory_analysis.h"
+#include "metrics/contact_graph.h"
+#include "metrics/orientation.h"
+#include "model/fiber_geometry.h"
+
+namespace flocsim::app {
+
+namespace {
+
+std::atomic<int> g_signal{0};
+extern "C" void on_signal(int sig) { g_signal.store(sig); }
+
+// A joint opened this wide means the step has lost the constraints: stop, keep the checkpoint.
+constexpr double kUnstableJointGap = 0.01;  // [l]
+
+struct Instability {
+  std::int64_t step;
+  int segment;
+  std::string quantity;
+};
+
+// NaN/Inf anywhere, or a joint gap beyond the bound.
+std::optional<Instability> check_state(const Params& P, const State& s) {
+  for (int i = 0; i < s.segments(); ++i) {
+    if (!s.r[i].allFinite()) return Instability{s.step, i, "position is not finite"};
+    if (!s.q[i].coeffs().allFinite()) return Instability{s.step, i, "orientation is not finite"};
+  }
+  for (int f = 0; f < s.fibers(); ++f)
+    for (int i = s.first_segment(f); i + 1 < s.first_segment(f) + s.segments_per_fiber; ++i) {
+      const double gap = (s.r[i] + P.l * axis(s.q[i]) - s.r[i + 1] + P.l * axis(s.q[i + 1])).norm();
+      if (gap > kUnstableJointGap * P.l)
+        return Instability{s.step, i,
+                           fmt::format("joint gap {:.3g} b > {:.3g} b", gap, kUnstableJointGap * P.l)};
+    }
+  return std::nullopt;
+}
+
+// Per-frame observables of the current state (after Simulation::evaluate()).
+FrameObservables observe(const Simulation& sim) {
+  const State& s = sim.state();
+  std::vector<SegmentPair> pairs;
+  pairs.reserve(sim.contacts().size());
+  for (const Contact& c : sim.contacts()) pairs.push_back({c.seg_a, c.seg_b});
+  FrameObservables obs;
+  obs.contacts_per_fiber = contacts_per_fiber(pairs, s.segments_per_fiber, s.fibers());
+  const Flocs flocs = find_flocs(s.fibers(), fibers_in_contact(pairs, s.segments_per_fiber));
+  obs.floc_id.assign(flocs.floc_of_fiber.begin(), flocs.floc_of_fiber.end());
+  const Mat3 pp = orientation_tensor(s);
+  obs.more["orientation_tensor"] = Array{{3, 3}, std::vector<double>(pp.data(), pp.data() + 9)};
+  const StepDiagnostics& d = sim.diagnostics();
+  obs.more["stuck_contacts"] = Array{{}, {static_cast<double>(d.stuck)}};
+  obs.more["sliding_contacts"] = Array{{}, {static_cast<double>(d.sliding)}};
+  obs.more["coulomb_iterations"] = Array{{}, {static_cast<double>(d.coulomb_iterations)}};
+  obs.more["largest_cluster"] = Array{{}, {static_cast<double>(d.largest_cluster)}};
+  obs.more["max_joint_gap"] = Array{{}, {max_joint_gap(sim.params(), s)}};
+  return obs;
+}
+
+std::int64_t steps_for(double strain, double dt) {
+  return std::max<std::int64_t>(1, std::llround(strain / dt));
+}
+
+std::string eta(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "--";
+  const auto s = static_cast<long>(seconds);
+  return s >= 3600 ? fmt::format("{}h{:02}m", s / 3600, (s / 60) % 60)
+                   : fmt::format("{}m{:02}s", s / 60, s % 60);
+}
+
+}  // namespace
+
+int run_command(const RunOptions& o) {
+  Scene scene;
+  try {
+    scene = load_scene(o.scene, o.overrides);
+  } catch (const SceneError& e) {
+    fmt::print(stderr, "flocsim: {}\n", e.what());
+    return kExitBadInput;
+  }
+  const std::string out = o.output.empty() ? scene.name + ".h5" : o.output;
+  const int threads = o.threads.value_or(scene.run.threads);
+
+  std::optional<TrajectoryWriter> writer;
+  State initial;
+  if (o.resume) {
+    if (!std::filesystem::exists(out)) {
+      fmt::print(stderr, "flocsim: --resume: {} does not exist\n", out);
+      return kExitBadInput;
+    }
+    writer.emplace(TrajectoryWriter::open_append(out));
+    const auto cp = writer->checkpoint();
+    if (!cp) {
+      fmt::print(stderr, "flocsim: --resume: {} holds no checkpoint\n", out);
+      return kExitBadInput;
+    }
+    // The stored scene is authoritative: the run continues what was started.
+    const std::string stored = TrajectoryReader::open(out).scene_text();
+    const Scene started = parse_scene(stored, out + ":/parameters/scene");
+    if (format_scene(started) != format_scene(scene)) {
+      fmt::print(stderr,
+                 "flocsim: --resume: {} (with --set) differs from the scene {} was started with; "
+                 "resume with the same scene and overrides\n",
+                 o.scene, out);
+      return kExitBadInput;
+    }
+    initial = cp->state;
+  }
+  const Params P = make_params(scene.model);
+  if (!o.resume) {
+    try {
+      initial = random_suspension(P, scene.model.seed);
+    } catch (const std::runtime_error& e) {
+      fmt::print(stderr, "flocsim: {}: {}\n", o.scene, e.what());
+      return kExitBadInput;
+    }
+    writer.emplace(TrajectoryWriter::create(out, P, format_scene(scene)));
+  }
+
+  Simulation sim(P, std::move(initial), threads);
+  const double dt = P.spec.dt;
+  const std::int64_t total_steps = steps_for(P.spec.strain, dt);
+  const std::int64_t frame_steps = steps_for(scene.run.frame_every, dt);
+  const std::int64_t checkpoint_steps = steps_for(scene.run.checkpoint_every, dt);
+  if (!o.resume) {
+    sim.evaluate();
+    writer->append_frame(sim.state(), sim.box(), observe(sim));
+    writer->write_checkpoint(sim.state());
+  }
+
+  g_signal.store(0);
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const bool tty = isatty(STDERR_FILENO) && !o.quiet;
+  if (!o.quiet)
+    fmt::print(stderr, "flocsim run {}: {} fibers x {} segments, box {:.4g} b, dt {}, to strain {}{}\n",
+               scene.name, P.N_fib, P.N_seg, P.box_side, dt, P.spec.strain,
+               o.resume ? fmt::format(" (resuming at strain {:.4g})", sim.state().strain) : "");
+
+  using clock = std::chrono::steady_clock;
+  const auto t_start = clock::now();
+  auto t_print = t_start;
+  const std::int64_t first_step = sim.state().step;
+  double seconds_writing = 0.0;
+  int last_logged_percent = -1;
+  double n_c = 0.0;
+  while (sim.state().step < total_steps) {
+    sim.step();
+    const std::int64_t step = sim.state().step;
+    if (step % 10 == 0 || step == total_steps) {
+      if (const auto bad = check_state(P, sim.state())) {
+        if (tty) fmt::print(stderr, "\n");
+        fmt::print(stderr,
+                   "flocsim: instability at step {} (strain {:.6g}): fiber {}, segment {}: {}. "
+                   "The last good checkpoint is kept in {}; try a smaller run.dt.\n",
+                   bad->step, sim.state().strain, sim.state().fiber_of(bad->segment), bad->segment,
+                   bad->quantity, out);
+        return kExitRunFailure;
+      }
+    }
+    const bool frame = step % frame_steps == 0 || step == total_steps;
+    const bool checkpoint = step % checkpoint_steps == 0 || step == total_steps;
+    if (frame || checkpoint) {
+      const auto t0 = clock::now();
+      if (frame) {
+        sim.evaluate();
+        const FrameObservables obs = observe(sim);
+        n_c = *obs.contacts_per_fiber;
+        writer->append_frame(sim.state(), sim.box(), obs);
+      }
+      if (checkpoint) writer->write_checkpoint(sim.state());
+      seconds_writing += std::chrono::duration<double>(clock::now() - t0).count();
+    }
+    if (const int sig = g_signal.load()) {
+      writer->write_checkpoint(sim.state());
+      if (tty) fmt::print(stderr, "\n");
+      fmt::print(stderr, "flocsim: interrupted at strain {:.6g}; checkpoint written to {}. "
+                         "Continue with: flocsim run {} -o {} --resume\n",
+                 sim.state().strain, out, o.scene, out);
+      return 128 + sig;
+    }
+    if (!o.quiet) {
+      const auto now = clock::now();
+      const double elapsed = std::chrono::duration<double>(now - t_start).count();
+      const double rate = static_cast<double>(step - first_step) / std::max(elapsed, 1e-9);
+      const double remaining = static_cast<double>(total_steps - step) / rate;
+      const int percent = static_cast<int>(100 * step / total_steps);
+      if (tty && std::chrono::duration<double>(now - t_print).count() > 0.5) {
+        t_print = now;
+        fmt::print(stderr, "\r  strain {:8.3f} / {}  {:5.1f}%  {:7.0f} steps/s  ETA {:>7}  <n_c> {:.2f}   ",
+                   sim.state().strain, P.spec.strain, 100.0 * static_cast<double>(step) / static_cast<double>(total_steps), rate, eta(remaining), n_c);
+      } else if (!tty && percent / 5 != last_logged_percent / 5) {
+        last_logged_percent = percent;
+        fmt::print(stderr, "  strain {:.4g} / {} ({}%), {:.0f} steps/s, ETA {}, <n_c> {:.2f}\n",
+                   sim.state().strain, P.spec.strain, percent, rate, eta(remaining), n_c);
+      }
+    }
+  }
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  const double elapsed = std::chrono::duration<double>(clock::now() - t_start).count();
+  if (tty) fmt::print(stderr, "\n");
+
+  AnalysisOptions ao{scene.analysis.from_strain, scene.analysis.bin_width, scene.analysis.g_threshold};
+  writer->close();
+  const TrajectoryAnalysis a = analyze_trajectory(TrajectoryReader::open(out), ao);
+  write_analysis(out, to_record(a));
+
+  const double steps_done = static_cast<double>(sim.state().step - first_step);
+  fmt::print("flocsim run {} -> {}\n", scene.name, out);
+  fmt::print("  run           {:.0f} steps in {:.1f} s ({:.0f} steps/s, {:.3g} segment-steps/s, "
+             "{} thread{}), output {:.1f}% of the time\n",
+             steps_done, elapsed, steps_done / std::max(elapsed, 1e-9),
+             steps_done * sim.state().segments() / std::max(elapsed, 1e-9), threads,
+             threads > 1 ? "s" : "", 100.0 * seconds_writing / std::max(elapsed, 1e-9));
+  fmt::print("{}", summary_text(a));
+
+  if (scene.render.snapshots != SnapshotPolicy::none) {
+    const std::string dir = scene.render.out_dir.empty()
+                                ? std::filesystem::path(out).replace_extension("").string() + "_snapshots"
+                                : scene.render.out_dir;
+    return render_snapshots(out, std::string(to_string(scene.render.snapshots)), dir,
+                            scene.render.width, scene.render.height,
+                            std::string(to_string(scene.render.view)),
+                            std::string(to_string(scene.render.color)));
+  }
+  return kExitOk;
+}
+
+}  // namespace flocsim::app

@@ -1,0 +1,45 @@
+// Structure metrics of a whole trajectory (DESIGN §5): what `flocsim analyze` prints and what
+// `flocsim run` ends with. g(r) and <pp> are averaged over the frames of the steady-state window,
+// <n_c>(strain) is tested for a plateau over the same window, flocs are those of the last frame.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/h5md.h"
+#include "metrics/pair_distribution.h"
+#include "metrics/steady_state.h"
+#include "model/state.h"
+
+namespace flocsim {
+
+struct AnalysisOptions {
+  std::optional<double> from_strain;  // start of the window; unset = last third of the run
+  double bin_width = 0.02;            // [L]
+  double g_threshold = 3.0;
+};
+
+struct TrajectoryAnalysis {
+  double from_strain = 0.0, to_strain = 0.0;
+  int frames = 0;                 // frames in the window
+  PairDistribution g;
+  double g_001L = 0.0;            // g(r = 0.01 L): first bin
+  bool flocculated = false;       // g_001L >= threshold
+  double g_threshold = 3.0;
+  double n_c = 0.0;               // <n_c> averaged over the window
+  PlateauTest n_c_plateau;        // is <n_c>(strain) steady over the window?
+  Mat3 pp = Mat3::Zero();         // <pp> over all segments and window frames
+  std::optional<double> eta_sp;   // window mean of sigma_p,xz / (eta0 gammadot), if recorded
+  std::vector<int> floc_sizes;    // last frame, descending
+  double largest_floc_share = 0.0;
+  double strain_reached = 0.0;
+};
+
+TrajectoryAnalysis analyze_trajectory(const TrajectoryReader& reader, const AnalysisOptions& options);
+
+AnalysisRecord to_record(const TrajectoryAnalysis& a);
+std::string to_json(const TrajectoryAnalysis& a);
+std::string summary_text(const TrajectoryAnalysis& a);
+
+}  // namespace flocsim
