@@ -141,6 +141,30 @@ void roll_back(int fd, const std::string& journal) {
   ::unlink(journal.c_str());
 }
 
+// flock(2) without waiting; false if another open file holds a conflicting lock. Where the
+// file system has no locks (some network file systems), the file is used unlocked, as HDF5
+// itself does with HDF5_USE_FILE_LOCKING=FALSE: one writer at a time is then the user's care.
+bool lock(int fd, int operation) {
+  while (::flock(fd, operation | LOCK_NB) != 0) {
+    if (errno == EINTR) continue;
+    return errno != EWOULDBLOCK && errno != EAGAIN;
+  }
+  return true;
+}
+
+// Makes the journal's directory entry durable: a journal lost with the machine could not undo
+// the overwrites it was meant to undo.
+bool sync_directory_of(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  const std::string dir =
+      slash == std::string::npos ? "." : path.substr(0, std::max<std::size_t>(slash, 1));
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool ok = ::fsync(fd) == 0 || errno == EINVAL;  // EINVAL: the file system cannot sync it
+  ::close(fd);
+  return ok;
+}
+
 // What the driver keeps per open file, apart from the public part HDF5 owns.
 struct Journal {
   std::string path;
@@ -196,7 +220,7 @@ bool save_pages(Journal& j, std::uint64_t begin, std::uint64_t end) {
   bool saved_any = false;
   std::vector<char> record(kRecordHeaderSize + kPageSize);
   for (std::uint64_t page = begin / kPageSize; page * kPageSize < end; ++page) {
-    if (!j.saved_pages.insert(page).second) continue;
+    if (j.saved_pages.count(page)) continue;
     const std::uint64_t offset = page * kPageSize;
     const std::uint64_t length = std::min(kPageSize, j.committed_size - offset);
     char* data = record.data() + kRecordHeaderSize;
@@ -210,6 +234,7 @@ bool save_pages(Journal& j, std::uint64_t begin, std::uint64_t end) {
       return false;
     }
     j.journal_end += kRecordHeaderSize + length;
+    j.saved_pages.insert(page);
     saved_any = true;
   }
   // The saved pages must be on disk before the file's pages change.
@@ -229,9 +254,8 @@ H5FD_t* driver_open(const char* name, unsigned flags, hid_t, haddr_t maxaddr) {
   }
   // Taken before anything changes: a second writer, or a rollback under a live writer, must
   // not happen.
-  if (::flock(fd, (writable ? LOCK_EX : LOCK_SH) | LOCK_NB) != 0) {
-    push_error(
-        fmt::format("{}: in use by another process (flock: {})", name, std::strerror(errno)));
+  if (!lock(fd, writable ? LOCK_EX : LOCK_SH)) {
+    push_error(fmt::format("{}: in use by another process", name));
     ::close(fd);
     return nullptr;
   }
@@ -254,7 +278,7 @@ H5FD_t* driver_open(const char* name, unsigned flags, hid_t, haddr_t maxaddr) {
     j->inode = sb.st_ino;
     if (writable) {
       j->journal_fd = ::open(j->journal.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-      if (j->journal_fd < 0 || !begin_epoch(*j)) {
+      if (j->journal_fd < 0 || !begin_epoch(*j) || !sync_directory_of(j->journal)) {
         throw std::runtime_error(
             fmt::format("{}: cannot start the journal: {}", j->journal, std::strerror(errno)));
       }
@@ -445,7 +469,7 @@ void recover(const std::string& path) {
     throw std::runtime_error(fmt::format("{}: cannot open to roll back from {}: {}", path, journal,
                                          std::strerror(errno)));
   }
-  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+  if (!lock(fd, LOCK_EX)) {
     ::close(fd);
     throw std::runtime_error(path + ": a running process has it open for writing");
   }

@@ -17,9 +17,11 @@
 //
 // The journal is tied to the file by an exclusive flock(2) held while a writer has it open;
 // the kernel drops it when the writer dies, so a journal that can be locked belongs to a dead
-// writer. The file itself stays a plain HDF5 file (no driver info in the superblock): readers
-// use HDF5's default driver. fdatasync on the journal before each overwrite and on the file at
-// each commit extends the guarantee from a killed process to a lost machine (power loss).
+// writer (on a file system without flock, the file is used unlocked, as HDF5 does with
+// HDF5_USE_FILE_LOCKING=FALSE). The file itself stays a plain HDF5 file (no driver info in the
+// superblock): readers use HDF5's default driver. fdatasync on the journal before each overwrite,
+// on the file at each commit and on the directory when the journal is created are there so that
+// a lost machine (power failure) is survived too, not only a killed process.
 #pragma once
 
 #include <hdf5.h>
