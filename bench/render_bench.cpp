@@ -15,8 +15,8 @@
 namespace {
 
 using flocsim::render::Frame;
-using flocsim::render::RenderOptions;
 using flocsim::render::Renderer;
+using flocsim::render::RenderOptions;
 using flocsim::render::View;
 
 int render_threads = 1;
@@ -58,7 +58,8 @@ void BM_RenderFrame(benchmark::State& state) {
   options.periodic_images = state.range(2) != 0;
   benchmark::DoNotOptimize(renderer.render(frame, options));  // warm-up: shader compilation
   for (auto _ : state) benchmark::DoNotOptimize(renderer.render(frame, options));
-  state.counters["fps"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["fps"] =
+      benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["threads"] = render_threads;
 }
 // Args: view (0 iso, 1 flow–gradient, 2 flow–vorticity), MSAA samples, periodic images.

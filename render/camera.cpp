@@ -56,15 +56,17 @@ Camera fit_camera(View view, const Eigen::Vector3d& box_edges, const Eigen::Alig
     const Eigen::Vector3f to_eye(std::sin(azimuth) * std::cos(elevation),
                                  -std::cos(azimuth) * std::cos(elevation), std::sin(elevation));
     camera.forward = -to_eye;
-    const Eigen::Matrix4f rotation = look_along(Eigen::Vector3f::Zero(), camera.forward, Eigen::Vector3f::UnitZ());
+    const Eigen::Matrix4f rotation =
+        look_along(Eigen::Vector3f::Zero(), camera.forward, Eigen::Vector3f::UnitZ());
     const float tan_y = std::tan(0.5f * vertical_fov), tan_x = tan_y * aspect;
     // Smallest eye distance D from the centre at which every box corner projects inside the
     // margin: a corner at (u, v) across and s beyond the centre needs |u| <= (D + s) tan_x fill.
     float distance = 0.0f;
     for (int i = 0; i < 8; ++i) {
       const Eigen::Vector3f c =
-          rotation.block<3, 3>(0, 0) *
-          (Eigen::AlignedBox3f(Eigen::Vector3f::Zero(), edges).corner(Eigen::AlignedBox3f::CornerType(i)) - centre);
+          rotation.block<3, 3>(0, 0) * (Eigen::AlignedBox3f(Eigen::Vector3f::Zero(), edges)
+                                            .corner(Eigen::AlignedBox3f::CornerType(i)) -
+                                        centre);
       const float beyond = -c.z();
       distance = std::max({distance, std::abs(c.x()) / (tan_x * fill) - beyond,
                            std::abs(c.y()) / (tan_y * fill) - beyond});
@@ -83,15 +85,16 @@ Camera fit_camera(View view, const Eigen::Vector3d& box_edges, const Eigen::Alig
     // off-axis frustum) so the projected box is centred and touches the margin.
     Eigen::AlignedBox2f window;
     for (int i = 0; i < 8; ++i) {
-      const Eigen::Vector3f corner =
-          Eigen::AlignedBox3f(Eigen::Vector3f::Zero(), edges).corner(Eigen::AlignedBox3f::CornerType(i));
+      const Eigen::Vector3f corner = Eigen::AlignedBox3f(Eigen::Vector3f::Zero(), edges)
+                                         .corner(Eigen::AlignedBox3f::CornerType(i));
       const Eigen::Vector4f clip = camera.projection * camera.view * corner.homogeneous();
       window.extend(Eigen::Vector2f(clip.head<2>() / clip.w()));
     }
     const float zoom = std::min(2.0f * fill / window.sizes().x(), 2.0f * fill / window.sizes().y());
     const Eigen::Vector2f shift = window.center();
     for (int row = 0; row < 2; ++row)
-      camera.projection.row(row) = zoom * (camera.projection.row(row) - shift[row] * camera.projection.row(3));
+      camera.projection.row(row) =
+          zoom * (camera.projection.row(row) - shift[row] * camera.projection.row(3));
     camera.pixel_size = 2.0f * distance * tan_y / (zoom * float(height));
     return camera;
   }

@@ -7,8 +7,8 @@
 namespace flocsim::render {
 
 enum class View {
-  iso,             // perspective from the (+x, -y, +z) side, z up
-  flow_gradient,   // orthographic x–z plane: x right, z up, camera on the -y side looking along +y
+  iso,            // perspective from the (+x, -y, +z) side, z up
+  flow_gradient,  // orthographic x–z plane: x right, z up, camera on the -y side looking along +y
   flow_vorticity,  // orthographic x–y plane: x right, y up, camera above looking along -z
 };
 

@@ -2,6 +2,7 @@
 
 #define STB_TRUETYPE_IMPLEMENTATION
 #define STBTT_STATIC
+#include <fmt/format.h>
 #include <stb/stb_truetype.h>
 
 #include <algorithm>
@@ -9,8 +10,6 @@
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 namespace flocsim::render {
 namespace {
@@ -20,7 +19,11 @@ std::vector<int> codepoints(std::string_view utf8) {
   std::vector<int> out;
   for (std::size_t i = 0; i < utf8.size();) {
     const auto c = static_cast<unsigned char>(utf8[i]);
-    const int length = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
+    const int length = c < 0x80           ? 1
+                       : (c >> 5) == 0x6  ? 2
+                       : (c >> 4) == 0xe  ? 3
+                       : (c >> 3) == 0x1e ? 4
+                                          : 0;
     if (length == 0 || i + std::size_t(length) > utf8.size()) {
       out.push_back(0xfffd);
       ++i;
@@ -50,12 +53,14 @@ struct Font::Impl {
 Font::Font(const std::string& path) : impl_(std::make_unique<Impl>()) {
   std::ifstream file(path, std::ios::binary);
   if (!file) {
-    throw std::runtime_error(fmt::format(
-        "font {} not found (on Debian: apt-get install fonts-dejavu-core)", path));
+    throw std::runtime_error(
+        fmt::format("font {} not found (on Debian: apt-get install fonts-dejavu-core)", path));
   }
   impl_->ttf.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
-  if (!stbtt_InitFont(&impl_->info, impl_->ttf.data(), stbtt_GetFontOffsetForIndex(impl_->ttf.data(), 0))) {
-    throw std::runtime_error(fmt::format("font {} is not a TrueType font stb_truetype can read", path));
+  if (!stbtt_InitFont(&impl_->info, impl_->ttf.data(),
+                      stbtt_GetFontOffsetForIndex(impl_->ttf.data(), 0))) {
+    throw std::runtime_error(
+        fmt::format("font {} is not a TrueType font stb_truetype can read", path));
   }
   stbtt_GetFontVMetrics(&impl_->info, &impl_->ascent, &impl_->descent, &impl_->line_gap);
 }
@@ -102,9 +107,11 @@ void Font::draw(Image& image, int x, int y, std::string_view utf8, double pixel_
         for (int gx = 0; gx < w; ++gx) {
           const int px = ox + gx;
           if (px < 0 || px >= image.width) continue;
-          const int a = coverage[std::size_t(gy) * std::size_t(w) + std::size_t(gx)] * color[3] / 255;
+          const int a =
+              coverage[std::size_t(gy) * std::size_t(w) + std::size_t(gx)] * color[3] / 255;
           std::uint8_t* p = image.pixel(px, py);
-          for (int c = 0; c < 3; ++c) p[c] = std::uint8_t((color[c] * a + p[c] * (255 - a) + 127) / 255);
+          for (int c = 0; c < 3; ++c)
+            p[c] = std::uint8_t((color[c] * a + p[c] * (255 - a) + 127) / 255);
         }
       }
     }
@@ -123,10 +130,12 @@ void draw_caption(Image& image, const std::vector<std::string>& lines, const Fon
   const int line_step = int(std::lround(pixel_height * 1.25));
   const int margin = int(std::lround(pixel_height * 0.5));
   int widest = 0;
-  for (const std::string& line : lines) widest = std::max(widest, font.text_width(line, pixel_height));
+  for (const std::string& line : lines)
+    widest = std::max(widest, font.text_width(line, pixel_height));
   // Translucent band: 80% white over the scene.
   const int band_w = std::min(image.width, widest + 2 * margin);
-  const int band_h = std::min(image.height, line_step * int(lines.size()) + 2 * margin - (line_step - int(std::lround(pixel_height))));
+  const int band_h = std::min(image.height, line_step * int(lines.size()) + 2 * margin -
+                                                (line_step - int(std::lround(pixel_height))));
   for (int py = 0; py < band_h; ++py)
     for (int px = 0; px < band_w; ++px) {
       std::uint8_t* p = image.pixel(px, py);

@@ -1,15 +1,14 @@
 #include "render/context.h"
 
 #define GL_GLEXT_PROTOTYPES
-#include <GL/osmesa.h>
 #include <GL/glcorearb.h>
+#include <GL/osmesa.h>
+#include <fmt/format.h>
 
 #include <cstdlib>
 #include <mutex>
 #include <stdexcept>
 #include <string>
-
-#include <fmt/format.h>
 
 namespace flocsim::render {
 namespace {

@@ -1,19 +1,19 @@
 #include "render/frame.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 namespace flocsim::render {
 
 int validate_frame(const Frame& frame) {
   const std::size_t segments = frame.position.size();
   if (frame.orientation.size() != segments || frame.fiber_index.size() != segments)
-    throw std::invalid_argument(fmt::format(
-        "frame: position, orientation and fiber_index must have one entry per segment "
-        "(sizes {}, {}, {})",
-        segments, frame.orientation.size(), frame.fiber_index.size()));
+    throw std::invalid_argument(
+        fmt::format("frame: position, orientation and fiber_index must have one entry per segment "
+                    "(sizes {}, {}, {})",
+                    segments, frame.orientation.size(), frame.fiber_index.size()));
   if (!(frame.box_edges.minCoeff() > 0.0))
     throw std::invalid_argument(fmt::format("frame: box_edges must be positive, got ({}, {}, {})",
                                             frame.box_edges.x(), frame.box_edges.y(),
@@ -31,12 +31,13 @@ int validate_frame(const Frame& frame) {
     const bool continues = i > 0 && f == frame.fiber_index[i - 1];
     if (!continues && f != fibers)
       throw std::invalid_argument(fmt::format(
-          "frame: fiber_index[{}] = {}: fibers must be contiguous and numbered 0, 1, 2, ...", i, f));
+          "frame: fiber_index[{}] = {}: fibers must be contiguous and numbered 0, 1, 2, ...", i,
+          f));
     if (!continues) ++fibers;
   }
   if (!frame.floc_id.empty() && frame.floc_id.size() != static_cast<std::size_t>(fibers))
-    throw std::invalid_argument(fmt::format(
-        "frame: floc_id has {} entries for {} fibers", frame.floc_id.size(), fibers));
+    throw std::invalid_argument(
+        fmt::format("frame: floc_id has {} entries for {} fibers", frame.floc_id.size(), fibers));
   return fibers;
 }
 

@@ -2,10 +2,9 @@
 // Lengths in units of the fiber radius b = 1.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <vector>
 
 namespace flocsim::render {
 
@@ -14,14 +13,14 @@ namespace flocsim::render {
 // Segments of a fiber are consecutive; each fiber is contiguous with its centre of mass inside
 // [0, box_edges). Lees–Edwards: the z+ image of the box is shifted by le_offset in x.
 struct Frame {
-  std::vector<Eigen::Vector3d> position;        // segment centres [b]        (N_seg)
-  std::vector<Eigen::Quaterniond> orientation;  // unit, body -> lab          (N_seg)
-  std::vector<int> fiber_index;                 // fiber of each segment      (N_seg)
+  std::vector<Eigen::Vector3d> position;                // segment centres [b]        (N_seg)
+  std::vector<Eigen::Quaterniond> orientation;          // unit, body -> lab          (N_seg)
+  std::vector<int> fiber_index;                         // fiber of each segment      (N_seg)
   Eigen::Vector3d box_edges = Eigen::Vector3d::Ones();  // box side lengths [b]
-  double le_offset = 0.0;                       // x shift of the z+ image [b]
-  double segment_half_length = 1.0;             // l [b]
-  double radius = 1.0;                          // b
-  std::vector<int> floc_id;                     // per fiber, -1 = isolated; may be empty (N_fib)
+  double le_offset = 0.0;                               // x shift of the z+ image [b]
+  double segment_half_length = 1.0;                     // l [b]
+  double radius = 1.0;                                  // b
+  std::vector<int> floc_id;  // per fiber, -1 = isolated; may be empty (N_fib)
 };
 
 // Number of fibers (largest fiber_index + 1). Throws std::invalid_argument naming the field when

@@ -1,11 +1,11 @@
 #include "render/image_diff.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 namespace flocsim::render {
 

@@ -1,10 +1,9 @@
 #include "render/png.h"
 
+#include <fmt/format.h>
 #include <png.h>
 
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 namespace flocsim::render {
 

@@ -2,21 +2,25 @@
 
 #define GL_GLEXT_PROTOTYPES
 #include <GL/glcorearb.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <array>
 #include <map>
-#include <tuple>
 #include <memory>
 #include <stdexcept>
-
-#include <fmt/format.h>
+#include <tuple>
 
 #include "render/caption.h"
 #include "render/shader.h"
 
 namespace flocsim::render {
 namespace {
+
+const Eigen::Vector3f box_edge_color{0.15f, 0.15f, 0.15f};
+// Key light from the viewer's upper left, in eye coordinates (x right, y up, z towards viewer).
+const Eigen::Vector3f light_in_eye_space = Eigen::Vector3f(-0.35f, 0.6f, 0.72f).normalized();
+constexpr int max_samples_in_shader = 8;  // size of capsule.frag's sample_offsets
 
 // 12 outward, counter-clockwise triangles of the cube {-1, 1}^3, as 36 corners.
 std::vector<float> cube_triangles() {
@@ -32,7 +36,8 @@ std::vector<float> cube_triangles() {
         quad[std::size_t(k)][std::size_t(u)] = uv[corner][0];
         quad[std::size_t(k)][std::size_t(v)] = uv[corner][1];
       }
-      for (int k : {0, 1, 2, 0, 2, 3}) corners.insert(corners.end(), quad[std::size_t(k)].begin(), quad[std::size_t(k)].end());
+      for (int k : {0, 1, 2, 0, 2, 3})
+        corners.insert(corners.end(), quad[std::size_t(k)].begin(), quad[std::size_t(k)].end());
     }
   return corners;
 }
@@ -41,6 +46,26 @@ void check_gl(const char* stage) {
   const GLenum error = glGetError();
   if (error != GL_NO_ERROR)
     throw std::runtime_error(fmt::format("OpenGL error 0x{:04x} during {}", error, stage));
+}
+
+// The ray set-up shared by every capsule: the far-plane point under window position q [px] is
+// far_origin + q.x far_dx + q.y far_dy (affine in q for perspective and orthographic cameras).
+struct WindowRays {
+  Eigen::Vector3f far_origin, far_dx, far_dy;
+};
+
+WindowRays window_rays(const Camera& camera, int width, int height) {
+  const Eigen::Matrix4d inverse_view_projection =
+      (camera.projection.cast<double>() * camera.view.cast<double>()).inverse();
+  auto far_point = [&](double qx, double qy) {
+    const Eigen::Vector4d h =
+        inverse_view_projection *
+        Eigen::Vector4d(2.0 * qx / width - 1.0, 2.0 * qy / height - 1.0, 1.0, 1.0);
+    return Eigen::Vector3d(h.head<3>() / h.w());
+  };
+  const Eigen::Vector3d origin = far_point(0, 0);
+  return {origin.cast<float>(), (far_point(1, 0) - origin).cast<float>(),
+          (far_point(0, 1) - origin).cast<float>()};
 }
 
 }  // namespace
@@ -54,8 +79,20 @@ struct Renderer::Gl {
   // Multisampled target, and the single-sample target it is resolved into and read from.
   GLuint msaa_framebuffer = 0, msaa_color = 0, msaa_depth = 0;
   GLuint resolve_framebuffer = 0, resolve_color = 0, resolve_depth = 0;
-  int width = 0, height = 0, samples = 0;
-  std::unique_ptr<Font> font;  // loaded on the first caption
+  int width = 0, height = 0, requested_samples = 0;
+  int samples = 1;                    // what the implementation gave
+  std::vector<float> sample_offsets;  // (x, y) in the pixel, per sample
+  std::unique_ptr<Font> font;         // loaded on the first caption
+
+  GLuint program(bool clip_to_box, bool orthographic) {
+    GLuint& name = programs[{clip_to_box, orthographic, samples}];
+    if (name == 0)
+      name = build_program(
+          "capsule.vert", "capsule.frag",
+          fmt::format("#define CLIP_TO_BOX {}\n#define ORTHOGRAPHIC {}\n#define SAMPLE_COUNT {}\n",
+                      int(clip_to_box), int(orthographic), samples));
+    return name;
+  }
 
   void release_targets() {
     const GLuint framebuffers[] = {msaa_framebuffer, resolve_framebuffer};
@@ -66,38 +103,114 @@ struct Renderer::Gl {
     resolve_framebuffer = resolve_color = resolve_depth = 0;
   }
 
-  GLuint program(bool clip_to_box, bool orthographic, int sample_count) {
-    GLuint& name = programs[{clip_to_box, orthographic, sample_count}];
-    if (name == 0)
-      name = build_program("capsule.vert", "capsule.frag",
-                           fmt::format("#define CLIP_TO_BOX {}\n#define ORTHOGRAPHIC {}\n#define SAMPLE_COUNT {}\n",
-                                       int(clip_to_box), int(orthographic), sample_count));
-    return name;
-  }
-
-  void make_targets(int w, int h, int s) {
-    if (w == width && h == height && s == samples) return;
+  // Colour + depth targets of w x h pixels; `sample_count` > 1 adds the multisampled one.
+  void make_targets(int w, int h, int sample_count) {
+    if (w == width && h == height && sample_count == requested_samples) return;
     release_targets();
-    auto make = [&](GLuint& framebuffer, GLuint& color, GLuint& depth, int sample_count) {
+    auto make = [&](GLuint& framebuffer, GLuint& color, GLuint& depth, int n) {
       glGenFramebuffers(1, &framebuffer);
       glGenRenderbuffers(1, &color);
       glGenRenderbuffers(1, &depth);
       glBindRenderbuffer(GL_RENDERBUFFER, color);
-      glRenderbufferStorageMultisample(GL_RENDERBUFFER, sample_count, GL_RGBA8, w, h);
+      glRenderbufferStorageMultisample(GL_RENDERBUFFER, n, GL_RGBA8, w, h);
       glBindRenderbuffer(GL_RENDERBUFFER, depth);
-      glRenderbufferStorageMultisample(GL_RENDERBUFFER, sample_count, GL_DEPTH_COMPONENT32F, w, h);
+      glRenderbufferStorageMultisample(GL_RENDERBUFFER, n, GL_DEPTH_COMPONENT32F, w, h);
       glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
       glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
       glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
       const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
       if (status != GL_FRAMEBUFFER_COMPLETE)
         throw std::runtime_error(fmt::format(
-            "framebuffer {}x{} with {} samples is incomplete (status 0x{:04x})", w, h, sample_count, status));
+            "framebuffer {}x{} with {} samples is incomplete (status 0x{:04x})", w, h, n, status));
     };
-    if (s > 1) make(msaa_framebuffer, msaa_color, msaa_depth, s);
     make(resolve_framebuffer, resolve_color, resolve_depth, 0);
+    samples = 1;
+    sample_offsets = {0.5f, 0.5f};
+    if (sample_count > 1) {
+      make(msaa_framebuffer, msaa_color, msaa_depth, sample_count);
+      glGetIntegerv(GL_SAMPLES, &samples);  // the implementation may round the count up
+      if (samples > max_samples_in_shader)
+        throw std::runtime_error(fmt::format("framebuffer has {} samples, the shader takes {}",
+                                             samples, max_samples_in_shader));
+      sample_offsets.resize(std::size_t(2 * samples));
+      for (int s = 0; s < samples; ++s)
+        glGetMultisamplefv(GL_SAMPLE_POSITION, GLuint(s), &sample_offsets[std::size_t(2 * s)]);
+    }
     check_gl("framebuffer allocation");
-    width = w, height = h, samples = s;
+    width = w, height = h, requested_samples = sample_count;
+  }
+
+  void upload(const std::vector<Capsule>& capsules) {
+    std::vector<float> instances;
+    instances.reserve(capsules.size() * 12);
+    for (const Capsule& c : capsules) {
+      const float data[12] = {c.a.x(), c.a.y(), c.a.z(),     c.radius,    c.b.x(),     c.b.y(),
+                              c.b.z(), 0.0f,    c.color.x(), c.color.y(), c.color.z(), 0.0f};
+      instances.insert(instances.end(), std::begin(data), std::end(data));
+    }
+    glBindBuffer(GL_ARRAY_BUFFER, instance_buffer);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(instances.size() * sizeof(float)), instances.data(),
+                 GL_STREAM_DRAW);
+  }
+
+  void clear() {
+    glBindFramebuffer(GL_FRAMEBUFFER, samples > 1 ? msaa_framebuffer : resolve_framebuffer);
+    glViewport(0, 0, width, height);
+    glClearColor(1.0f, 1.0f, 1.0f, 1.0f);
+    glClearDepth(1.0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  }
+
+  // Instances [first, first + count) with the whole or the clipped program.
+  void draw(const Camera& camera, const Eigen::Vector3f& box_max, bool clip_to_box, GLuint first,
+            GLsizei count) {
+    if (count == 0) return;
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glEnable(GL_CULL_FACE);
+    glCullFace(GL_BACK);
+    // Per-sample coverage comes from the fragment shader's own rays (gl_SampleMask): the shader
+    // runs once per pixel, not per sample.
+    glDisable(GL_SAMPLE_SHADING);
+    if (samples > 1) glEnable(GL_MULTISAMPLE);
+
+    const Eigen::Matrix4f view_projection = camera.projection * camera.view;
+    const Eigen::Vector3f light = camera.view.block<3, 3>(0, 0).transpose() * light_in_eye_space;
+    const WindowRays rays = window_rays(camera, width, height);
+    const GLuint p = program(clip_to_box, camera.orthographic);
+    glUseProgram(p);
+    glUniformMatrix4fv(glGetUniformLocation(p, "view_projection"), 1, GL_FALSE,
+                       view_projection.data());
+    glUniform3fv(glGetUniformLocation(p, "far_origin"), 1, rays.far_origin.data());
+    glUniform3fv(glGetUniformLocation(p, "far_dx"), 1, rays.far_dx.data());
+    glUniform3fv(glGetUniformLocation(p, "far_dy"), 1, rays.far_dy.data());
+    glUniform3fv(glGetUniformLocation(p, "eye"), 1, camera.eye.data());
+    glUniform3fv(glGetUniformLocation(p, "view_direction"), 1, camera.forward.data());
+    glUniform3fv(glGetUniformLocation(p, "box_max"), 1, box_max.data());
+    glUniform3fv(glGetUniformLocation(p, "light_direction"), 1, light.data());
+    glUniform2fv(glGetUniformLocation(p, "sample_offsets"), samples, sample_offsets.data());
+    glBindVertexArray(vertex_array);
+    glDrawArraysInstancedBaseInstance(GL_TRIANGLES, 0, 36, count, first);
+  }
+
+  // Resolves the samples (blit) and reads the picture back, top row first.
+  Image read_image() {
+    if (samples > 1) {
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_framebuffer);
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_framebuffer);
+      glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    }
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, resolve_framebuffer);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    std::vector<std::uint8_t> bottom_up(std::size_t(width) * std::size_t(height) * 4);
+    glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, bottom_up.data());
+    check_gl("rendering");
+    // OpenGL rows run bottom-up.
+    Image image(width, height);
+    const std::size_t row = std::size_t(width) * 4;
+    for (int y = 0; y < height; ++y)
+      std::copy_n(bottom_up.data() + std::size_t(height - 1 - y) * row, row, image.pixel(0, y));
+    return image;
   }
 };
 
@@ -108,7 +221,8 @@ Renderer::Renderer(int threads) : context_(threads), gl_(std::make_unique<Gl>())
   const std::vector<float> cube = cube_triangles();
   glGenBuffers(1, &gl_->cube_buffer);
   glBindBuffer(GL_ARRAY_BUFFER, gl_->cube_buffer);
-  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(cube.size() * sizeof(float)), cube.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(cube.size() * sizeof(float)), cube.data(),
+               GL_STATIC_DRAW);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
 
@@ -118,8 +232,9 @@ Renderer::Renderer(int threads) : context_(threads), gl_(std::make_unique<Gl>())
   constexpr GLsizei stride = 12 * sizeof(float);
   for (GLuint attribute = 1; attribute <= 3; ++attribute) {
     glEnableVertexAttribArray(attribute);
-    glVertexAttribPointer(attribute, attribute == 1 ? 4 : 3, GL_FLOAT, GL_FALSE, stride,
-                          reinterpret_cast<const void*>(std::size_t(attribute - 1) * 4 * sizeof(float)));
+    glVertexAttribPointer(
+        attribute, attribute == 1 ? 4 : 3, GL_FLOAT, GL_FALSE, stride,
+        reinterpret_cast<const void*>(std::size_t(attribute - 1) * 4 * sizeof(float)));
     glVertexAttribDivisor(attribute, 1);
   }
   check_gl("renderer set-up");
@@ -136,117 +251,39 @@ Renderer::~Renderer() {
 
 Image Renderer::render(const Frame& frame, const RenderOptions& options) {
   if (options.width < 1 || options.height < 1 || options.width > 16384 || options.height > 16384)
-    throw std::invalid_argument(fmt::format("image size {}x{} is outside 1..16384", options.width,
-                                            options.height));
+    throw std::invalid_argument(
+        fmt::format("image size {}x{} is outside 1..16384", options.width, options.height));
   context_.make_current();
   GLint max_samples = 1;
   glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
-  max_samples = std::min(max_samples, 8);  // capsule.frag's sample_offsets
+  max_samples = std::min(max_samples, max_samples_in_shader);
   if (options.samples < 1 || options.samples > max_samples)
     throw std::invalid_argument(
         fmt::format("samples = {}: this OpenGL allows 1..{}", options.samples, max_samples));
 
   std::vector<Capsule> capsules =
       fiber_capsules(frame, options.color, options.single_color, options.periodic_images);
-  Eigen::AlignedBox3f contents = bounds(capsules);
-  const Camera camera = fit_camera(options.view, frame.box_edges, contents, options.width, options.height);
+  const Camera camera =
+      fit_camera(options.view, frame.box_edges, bounds(capsules), options.width, options.height);
   if (options.draw_box) {
     const auto edge_radius = float(0.5 * options.box_edge_width) * camera.pixel_size;
-    const std::vector<Capsule> edges = box_edge_capsules(frame.box_edges, edge_radius, {0.15f, 0.15f, 0.15f});
+    const std::vector<Capsule> edges =
+        box_edge_capsules(frame.box_edges, edge_radius, box_edge_color);
     capsules.insert(capsules.end(), edges.begin(), edges.end());
   }
-
-  // Whole capsules first, then the clipped images: one instanced draw per program.
+  // Whole capsules first, then the periodic images: one instanced draw per program.
   const auto first_clipped = std::stable_partition(capsules.begin(), capsules.end(),
                                                    [](const Capsule& c) { return !c.clip_to_box; });
   const auto whole_count = GLsizei(first_clipped - capsules.begin());
   const auto clipped_count = GLsizei(capsules.end() - first_clipped);
-  std::vector<float> instances;
-  instances.reserve(capsules.size() * 12);
-  for (const Capsule& c : capsules) {
-    const float data[12] = {c.a.x(), c.a.y(), c.a.z(), c.radius, c.b.x(), c.b.y(), c.b.z(), 0.0f,
-                            c.color.x(), c.color.y(), c.color.z(), 0.0f};
-    instances.insert(instances.end(), std::begin(data), std::end(data));
-  }
-  glBindBuffer(GL_ARRAY_BUFFER, gl_->instance_buffer);
-  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(instances.size() * sizeof(float)), instances.data(), GL_STREAM_DRAW);
 
   gl_->make_targets(options.width, options.height, options.samples);
-  const bool multisampled = options.samples > 1;
-  glBindFramebuffer(GL_FRAMEBUFFER, multisampled ? gl_->msaa_framebuffer : gl_->resolve_framebuffer);
-  glViewport(0, 0, options.width, options.height);
-  glClearColor(1.0f, 1.0f, 1.0f, 1.0f);
-  glClearDepth(1.0);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glEnable(GL_CULL_FACE);
-  glCullFace(GL_BACK);
-  // Per-sample coverage comes from the fragment shader's own rays (gl_SampleMask), so the
-  // shader runs once per pixel: no sample-rate shading.
-  glDisable(GL_SAMPLE_SHADING);
-  std::vector<float> sample_offsets = {0.5f, 0.5f};
-  GLint samples = 1;
-  if (multisampled) {
-    glEnable(GL_MULTISAMPLE);
-    glGetIntegerv(GL_SAMPLES, &samples);  // the implementation may round the count up
-    if (samples > 8) throw std::runtime_error(fmt::format("framebuffer has {} samples, at most 8 supported", samples));
-    sample_offsets.resize(std::size_t(2 * samples));
-    for (int s = 0; s < samples; ++s)
-      glGetMultisamplefv(GL_SAMPLE_POSITION, GLuint(s), &sample_offsets[std::size_t(2 * s)]);
-  }
-
-  const Eigen::Matrix4f view_projection = camera.projection * camera.view;
-  // Key light from the viewer's upper left, in world coordinates.
-  const Eigen::Matrix3f eye_to_world = camera.view.block<3, 3>(0, 0).transpose();
-  const Eigen::Vector3f light = (eye_to_world * Eigen::Vector3f(-0.35f, 0.6f, 0.72f)).normalized();
+  gl_->upload(capsules);
+  gl_->clear();
   const Eigen::Vector3f box_max = frame.box_edges.cast<float>();
-  // Far-plane point under window position q [px]: affine in q for these projections.
-  const Eigen::Matrix4d inverse_view_projection =
-      (camera.projection.cast<double>() * camera.view.cast<double>()).inverse();
-  auto far_point = [&](double qx, double qy) {
-    const Eigen::Vector4d h = inverse_view_projection *
-        Eigen::Vector4d(2.0 * qx / options.width - 1.0, 2.0 * qy / options.height - 1.0, 1.0, 1.0);
-    return Eigen::Vector3d(h.head<3>() / h.w());
-  };
-  const Eigen::Vector3f far_origin = far_point(0, 0).cast<float>();
-  const Eigen::Vector3f far_dx = (far_point(1, 0) - far_point(0, 0)).cast<float>();
-  const Eigen::Vector3f far_dy = (far_point(0, 1) - far_point(0, 0)).cast<float>();
-  glBindVertexArray(gl_->vertex_array);
-  for (const bool clipped : {false, true}) {
-    const GLsizei count = clipped ? clipped_count : whole_count;
-    if (count == 0) continue;
-    const GLuint program = gl_->program(clipped, camera.orthographic, samples);
-    glUseProgram(program);
-    glUniformMatrix4fv(glGetUniformLocation(program, "view_projection"), 1, GL_FALSE, view_projection.data());
-    glUniform3fv(glGetUniformLocation(program, "far_origin"), 1, far_origin.data());
-    glUniform3fv(glGetUniformLocation(program, "far_dx"), 1, far_dx.data());
-    glUniform3fv(glGetUniformLocation(program, "far_dy"), 1, far_dy.data());
-    glUniform3fv(glGetUniformLocation(program, "eye"), 1, camera.eye.data());
-    glUniform3fv(glGetUniformLocation(program, "view_direction"), 1, camera.forward.data());
-    glUniform3fv(glGetUniformLocation(program, "box_max"), 1, box_max.data());
-    glUniform3fv(glGetUniformLocation(program, "light_direction"), 1, light.data());
-    glUniform2fv(glGetUniformLocation(program, "sample_offsets"), samples, sample_offsets.data());
-    glDrawArraysInstancedBaseInstance(GL_TRIANGLES, 0, 36, count, clipped ? GLuint(whole_count) : 0u);
-  }
-
-  if (multisampled) {
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, gl_->msaa_framebuffer);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, gl_->resolve_framebuffer);
-    glBlitFramebuffer(0, 0, options.width, options.height, 0, 0, options.width, options.height,
-                      GL_COLOR_BUFFER_BIT, GL_NEAREST);
-  }
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, gl_->resolve_framebuffer);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  std::vector<std::uint8_t> bottom_up(std::size_t(options.width) * std::size_t(options.height) * 4);
-  glReadPixels(0, 0, options.width, options.height, GL_RGBA, GL_UNSIGNED_BYTE, bottom_up.data());
-  check_gl("rendering");
-
-  // OpenGL rows run bottom-up; Image rows top-down.
-  Image image(options.width, options.height);
-  const std::size_t row = std::size_t(options.width) * 4;
-  for (int y = 0; y < options.height; ++y)
-    std::copy_n(bottom_up.data() + std::size_t(options.height - 1 - y) * row, row, image.pixel(0, y));
+  gl_->draw(camera, box_max, false, 0, whole_count);
+  gl_->draw(camera, box_max, true, GLuint(whole_count), clipped_count);
+  Image image = gl_->read_image();
 
   if (!options.caption.empty()) {
     if (!gl_->font) gl_->font = std::make_unique<Font>();

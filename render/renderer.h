@@ -3,11 +3,10 @@
 // faces, MSAA with per-sample shading, caption text. Same input, same Mesa, same bytes.
 #pragma once
 
+#include <Eigen/Core>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "render/camera.h"
 #include "render/context.h"
@@ -25,7 +24,7 @@ struct RenderOptions {
   Eigen::Vector3f single_color{0.80f, 0.76f, 0.66f};  // linear RGB for ColorMode::single
   bool periodic_images = false;  // also draw the images of fibers, cut at the box faces
   bool draw_box = true;
-  double box_edge_width = 2.0;  // [px], at the depth of the box centre
+  double box_edge_width = 2.0;       // [px], at the depth of the box centre
   std::vector<std::string> caption;  // lines, top-left
   double caption_height = 0.0;       // [px]; 0 = height / 32
   int samples = 4;                   // MSAA samples per pixel; 1 = no antialiasing

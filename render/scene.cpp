@@ -44,12 +44,18 @@ Eigen::Vector3f palette_color(int index) {
   const float p = value * (1 - saturation), q = value * (1 - saturation * f),
               t = value * (1 - saturation * (1 - f));
   switch (sector) {
-    case 0: return {value, t, p};
-    case 1: return {q, value, p};
-    case 2: return {p, value, t};
-    case 3: return {p, q, value};
-    case 4: return {t, p, value};
-    default: return {value, p, q};
+    case 0:
+      return {value, t, p};
+    case 1:
+      return {q, value, p};
+    case 2:
+      return {p, value, t};
+    case 3:
+      return {p, q, value};
+    case 4:
+      return {t, p, value};
+    default:
+      return {value, p, q};
   }
 }
 
@@ -73,7 +79,8 @@ std::vector<Capsule> fiber_capsules(const Frame& frame, ColorMode mode,
       color = floc < 0 ? isolated_color : palette_color(floc);
     }
     const Eigen::Vector3f centre = frame.position[i].cast<float>();
-    const Eigen::Vector3f p = (frame.orientation[i].normalized() * Eigen::Vector3d::UnitZ()).cast<float>();
+    const Eigen::Vector3f p =
+        (frame.orientation[i].normalized() * Eigen::Vector3d::UnitZ()).cast<float>();
     capsules.push_back({centre - half_length * p, centre + half_length * p, radius, color, false});
   }
   if (!periodic_images) return capsules;

@@ -2,10 +2,9 @@
 // edges, each with its colour (DESIGN §7).
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <vector>
 
 #include "render/frame.h"
 
@@ -18,8 +17,8 @@ enum class ColorMode {
 };
 
 struct Capsule {
-  Eigen::Vector3f a, b;  // ends of the cylinder axis [b]
-  float radius;          // [b]
+  Eigen::Vector3f a, b;   // ends of the cylinder axis [b]
+  float radius;           // [b]
   Eigen::Vector3f color;  // linear RGB in [0, 1]
   bool clip_to_box;       // drawn only inside [0, box_edges): periodic images
 };
@@ -31,8 +30,8 @@ inline const Eigen::Vector3f isolated_color{0.62f, 0.62f, 0.62f};
 
 // Every segment as a whole capsule. With periodic_images, also the segments of every image of a
 // fiber, shifted by a Lees–Edwards lattice vector (i Lx + k le_offset, j Ly, k Lz), that reach
-// into the box, trimmed to the box grown by the radius and marked clip_to_box. Throws std::invalid_argument for a malformed frame, or per_floc colouring
-// of a frame without floc ids.
+// into the box, trimmed to the box grown by the radius and marked clip_to_box. Throws
+// std::invalid_argument for a malformed frame, or per_floc colouring of a frame without floc ids.
 std::vector<Capsule> fiber_capsules(const Frame& frame, ColorMode mode,
                                     const Eigen::Vector3f& single_color, bool periodic_images);
 

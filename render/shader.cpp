@@ -2,12 +2,11 @@
 
 #define GL_GLEXT_PROTOTYPES
 #include <GL/glcorearb.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <stdexcept>
 #include <string>
-
-#include <fmt/format.h>
 
 namespace flocsim::render {
 namespace {
@@ -70,8 +69,8 @@ unsigned build_program(std::string_view vertex_name, std::string_view fragment_n
   if (!ok) {
     const std::string log = info_log(program, true);
     glDeleteProgram(program);
-    throw std::runtime_error(
-        fmt::format("GLSL link of shaders/{} + shaders/{} failed:\n{}", vertex_name, fragment_name, log));
+    throw std::runtime_error(fmt::format("GLSL link of shaders/{} + shaders/{} failed:\n{}",
+                                         vertex_name, fragment_name, log));
   }
   return program;
 }

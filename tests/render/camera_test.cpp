@@ -39,8 +39,9 @@ TEST(Camera, EveryViewFitsTheBox) {
 
 TEST(Camera, FlowGradientViewHasFlowRightAndGradientUp) {
   const Eigen::Vector3d edges(10, 10, 10);
-  const Camera camera =
-      fit_camera(View::flow_gradient, edges, Eigen::AlignedBox3f(Eigen::Vector3f::Zero(), Eigen::Vector3f::Constant(10)), 100, 100);
+  const Camera camera = fit_camera(
+      View::flow_gradient, edges,
+      Eigen::AlignedBox3f(Eigen::Vector3f::Zero(), Eigen::Vector3f::Constant(10)), 100, 100);
   EXPECT_TRUE(camera.orthographic);
   const Eigen::Vector2f origin = to_window(camera, {0, 5, 0}, 100, 100);
   EXPECT_GT(to_window(camera, {10, 5, 0}, 100, 100).x(), origin.x() + 80);
@@ -51,8 +52,9 @@ TEST(Camera, FlowGradientViewHasFlowRightAndGradientUp) {
 
 TEST(Camera, FlowVorticityViewHasFlowRightAndVorticityUp) {
   const Eigen::Vector3d edges(10, 10, 10);
-  const Camera camera =
-      fit_camera(View::flow_vorticity, edges, Eigen::AlignedBox3f(Eigen::Vector3f::Zero(), Eigen::Vector3f::Constant(10)), 100, 100);
+  const Camera camera = fit_camera(
+      View::flow_vorticity, edges,
+      Eigen::AlignedBox3f(Eigen::Vector3f::Zero(), Eigen::Vector3f::Constant(10)), 100, 100);
   const Eigen::Vector2f origin = to_window(camera, {0, 0, 5}, 100, 100);
   EXPECT_GT(to_window(camera, {10, 0, 5}, 100, 100).x(), origin.x() + 80);
   EXPECT_GT(to_window(camera, {0, 10, 5}, 100, 100).y(), origin.y() + 80);
@@ -60,11 +62,14 @@ TEST(Camera, FlowVorticityViewHasFlowRightAndVorticityUp) {
 
 TEST(Camera, IsoViewKeepsGradientUp) {
   const Eigen::Vector3d edges(10, 10, 10);
-  const Camera camera =
-      fit_camera(View::iso, edges, Eigen::AlignedBox3f(Eigen::Vector3f::Zero(), Eigen::Vector3f::Constant(10)), 100, 100);
+  const Camera camera = fit_camera(
+      View::iso, edges, Eigen::AlignedBox3f(Eigen::Vector3f::Zero(), Eigen::Vector3f::Constant(10)),
+      100, 100);
   EXPECT_FALSE(camera.orthographic);
-  EXPECT_GT(to_window(camera, {5, 5, 10}, 100, 100).y(), to_window(camera, {5, 5, 0}, 100, 100).y() + 30);
-  EXPECT_GT(to_window(camera, {10, 5, 5}, 100, 100).x(), to_window(camera, {0, 5, 5}, 100, 100).x() + 30);
+  EXPECT_GT(to_window(camera, {5, 5, 10}, 100, 100).y(),
+            to_window(camera, {5, 5, 0}, 100, 100).y() + 30);
+  EXPECT_GT(to_window(camera, {10, 5, 5}, 100, 100).x(),
+            to_window(camera, {0, 5, 5}, 100, 100).x() + 30);
 }
 
 }  // namespace

@@ -1,10 +1,10 @@
 // Frame -> capsules: validation, colours, and the Lees–Edwards periodic images.
-#include "render/scene.h"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <stdexcept>
+
+#include "render/scene.h"
 
 namespace flocsim::render {
 namespace {
@@ -16,7 +16,8 @@ void add_straight_fiber(Frame& frame, const Eigen::Vector3d& centre, const Eigen
   const Eigen::Vector3d p = axis.normalized();
   const Eigen::Quaterniond q = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), p);
   for (int s = 0; s < segments; ++s) {
-    frame.position.push_back(centre + (2.0 * frame.segment_half_length * (s - 0.5 * (segments - 1))) * p);
+    frame.position.push_back(centre +
+                             (2.0 * frame.segment_half_length * (s - 0.5 * (segments - 1))) * p);
     frame.orientation.push_back(q);
     frame.fiber_index.push_back(fiber);
   }

@@ -14,7 +14,8 @@ Image gradient(int w, int h) {
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       std::uint8_t* p = image.pixel(x, y);
-      p[0] = std::uint8_t(3 * x), p[1] = std::uint8_t(5 * y), p[2] = std::uint8_t(x + y), p[3] = 255;
+      p[0] = std::uint8_t(3 * x), p[1] = std::uint8_t(5 * y), p[2] = std::uint8_t(x + y),
+      p[3] = 255;
     }
   return image;
 }

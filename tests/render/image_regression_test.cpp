@@ -121,7 +121,8 @@ Renderer& renderer() {
 }
 
 std::filesystem::path output_dir() {
-  const std::filesystem::path dir = std::filesystem::path(FLOCSIM_BINARY_DIR) / "render-test-output";
+  const std::filesystem::path dir =
+      std::filesystem::path(FLOCSIM_BINARY_DIR) / "render-test-output";
   std::filesystem::create_directories(dir);
   return dir;
 }
@@ -143,8 +144,8 @@ TEST_P(ImageRegression, MatchesReference) {
       << reference << " is missing; run with FLOCSIM_UPDATE_REFERENCES=1 to create it";
   Image diff;
   const ImageDiff d = diff_images(read_png(reference.string()), actual, &diff);
-  std::printf("%s: fraction over 16/255 = %.5f (max %.2f), RMSE = %.5f (max %.2f)\n", s.name.c_str(),
-              d.fraction_over_16, max_fraction_over_16, d.rmse, max_rmse);
+  std::printf("%s: fraction over 16/255 = %.5f (max %.2f), RMSE = %.5f (max %.2f)\n",
+              s.name.c_str(), d.fraction_over_16, max_fraction_over_16, d.rmse, max_rmse);
   if (d.fraction_over_16 > max_fraction_over_16 || d.rmse > max_rmse) {
     const std::string actual_path = (output_dir() / (s.name + "-actual.png")).string();
     const std::string diff_path = (output_dir() / (s.name + "-diff.png")).string();
@@ -170,7 +171,8 @@ TEST(ImageRegression, ThresholdsCatchAChange) {
   const ImageDiff d_moved = diff_images(expected, renderer().render(moved.frame, moved.options));
   Scene recoloured = reference;
   recoloured.options.color = ColorMode::per_fiber;
-  const ImageDiff d_colour = diff_images(expected, renderer().render(recoloured.frame, recoloured.options));
+  const ImageDiff d_colour =
+      diff_images(expected, renderer().render(recoloured.frame, recoloured.options));
   std::printf("moved fiber: %.5f, %.5f; per-fiber colours: %.5f, %.5f\n", d_moved.fraction_over_16,
               d_moved.rmse, d_colour.fraction_over_16, d_colour.rmse);
   EXPECT_TRUE(d_moved.fraction_over_16 > max_fraction_over_16 || d_moved.rmse > max_rmse);

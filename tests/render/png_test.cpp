@@ -12,7 +12,8 @@ namespace flocsim::render {
 namespace {
 
 std::string scratch_path(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(FLOCSIM_BINARY_DIR) / "render-test-output";
+  const std::filesystem::path dir =
+      std::filesystem::path(FLOCSIM_BINARY_DIR) / "render-test-output";
   std::filesystem::create_directories(dir);
   return (dir / name).string();
 }
@@ -22,13 +23,14 @@ TEST(Png, RoundTripKeepsEveryByteAndTheRowOrder) {
   for (int y = 0; y < 3; ++y)
     for (int x = 0; x < 5; ++x) {
       std::uint8_t* p = image.pixel(x, y);
-      p[0] = std::uint8_t(50 * x), p[1] = std::uint8_t(100 * y), p[2] = 7, p[3] = std::uint8_t(255 - x);
+      p[0] = std::uint8_t(50 * x), p[1] = std::uint8_t(100 * y), p[2] = 7,
+      p[3] = std::uint8_t(255 - x);
     }
   const std::string path = scratch_path("round_trip.png");
   write_png(path, image);
   const Image back = read_png(path);
   EXPECT_EQ(back, image);
-  EXPECT_EQ(back.pixel(0, 0)[1], 0);    // first row stays first
+  EXPECT_EQ(back.pixel(0, 0)[1], 0);  // first row stays first
   EXPECT_EQ(back.pixel(0, 2)[1], 200);
 }
 

@@ -21,13 +21,16 @@ void add_straight_fiber(Frame& frame, const Eigen::Vector3d& centre, const Eigen
   const Eigen::Vector3d p = axis.normalized();
   const Eigen::Quaterniond q = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), p);
   for (int s = 0; s < segments; ++s) {
-    frame.position.push_back(centre + (2.0 * frame.segment_half_length * (s - 0.5 * (segments - 1))) * p);
+    frame.position.push_back(centre +
+                             (2.0 * frame.segment_half_length * (s - 0.5 * (segments - 1))) * p);
     frame.orientation.push_back(q);
     frame.fiber_index.push_back(fiber);
   }
 }
 
-bool is_background(const std::uint8_t* p) { return p[0] == 255 && p[1] == 255 && p[2] == 255; }
+bool is_background(const std::uint8_t* p) {
+  return p[0] == 255 && p[1] == 255 && p[2] == 255;
+}
 
 int covered_pixels(const Image& image) {
   int count = 0;
@@ -76,18 +79,20 @@ TEST_P(CapsuleArea, MatchesTheStadiumArea) {
                                               : Eigen::Vector3d(std::cos(0.52), std::sin(0.52), 0);
   add_straight_fiber(frame, {10.037, 10.021, 10.013}, tilt, 1);
   const int size = 240;
-  const Camera camera = fit_camera(GetParam(), frame.box_edges,
-                                   Eigen::AlignedBox3f(Eigen::Vector3f::Zero(), Eigen::Vector3f::Constant(20)), size, size);
+  const Camera camera = fit_camera(
+      GetParam(), frame.box_edges,
+      Eigen::AlignedBox3f(Eigen::Vector3f::Zero(), Eigen::Vector3f::Constant(20)), size, size);
   const double px = camera.pixel_size;  // [b]
   const double l = frame.segment_half_length, b = frame.radius;
   const double area = (2 * l * 2 * b + std::numbers::pi * b * b) / (px * px);  // [px^2]
-  const double perimeter = (2 * 2 * l + 2 * std::numbers::pi * b) / px;       // [px]
+  const double perimeter = (2 * 2 * l + 2 * std::numbers::pi * b) / px;        // [px]
 
   // One sample at each pixel centre: along smooth edges off the grid the counting errors of the
   // rim pixels largely cancel; allow 0.05 px per pixel of perimeter (about 18 px here, against
   // an expected error of order sqrt(perimeter)).
   const int centre_count = covered_pixels(renderer().render(frame, plain(GetParam(), size, 1)));
-  std::printf("area %.1f px^2, perimeter %.1f px; pixel centres covered %d\n", area, perimeter, centre_count);
+  std::printf("area %.1f px^2, perimeter %.1f px; pixel centres covered %d\n", area, perimeter,
+              centre_count);
   EXPECT_NEAR(centre_count, area, 0.05 * perimeter);
 
   // 4x MSAA: a pixel is touched when any of its samples is covered, so the count grows by the
@@ -98,7 +103,8 @@ TEST_P(CapsuleArea, MatchesTheStadiumArea) {
   EXPECT_LT(touched, area + perimeter);
 }
 
-INSTANTIATE_TEST_SUITE_P(PlaneViews, CapsuleArea, ::testing::Values(View::flow_gradient, View::flow_vorticity));
+INSTANTIATE_TEST_SUITE_P(PlaneViews, CapsuleArea,
+                         ::testing::Values(View::flow_gradient, View::flow_vorticity));
 
 TEST(Renderer, CapsuleAlongTheViewIsADisc) {
   // Seen end-on, a capsule's silhouette is its end circle: pi b^2.
@@ -109,14 +115,16 @@ TEST(Renderer, CapsuleAlongTheViewIsADisc) {
   add_straight_fiber(frame, {10.03, 10.0, 10.02}, {0, 1, 0}, 1);
   const int size = 240;
   const double px = 20.0 / (0.9 * size);
-  const double area = std::numbers::pi * 9.0 / (px * px), perimeter = 2 * std::numbers::pi * 3.0 / px;
+  const double area = std::numbers::pi * 9.0 / (px * px),
+               perimeter = 2 * std::numbers::pi * 3.0 / px;
   const int count = covered_pixels(renderer().render(frame, plain(View::flow_gradient, size, 1)));
   std::printf("disc area %.1f px^2, covered %d\n", area, count);
   EXPECT_NEAR(count, area, 0.05 * perimeter);  // as for the stadium
 }
 
 std::string output_path(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(FLOCSIM_BINARY_DIR) / "render-test-output";
+  const std::filesystem::path dir =
+      std::filesystem::path(FLOCSIM_BINARY_DIR) / "render-test-output";
   std::filesystem::create_directories(dir);
   return (dir / name).string();
 }
@@ -129,7 +137,8 @@ TEST(Renderer, TopOfThePngIsTheTopOfThePicture) {
   frame.segment_half_length = 2.0;
   add_straight_fiber(frame, {6, 15, 25}, {1, 0, 0}, 1);
   for (View view : {View::flow_gradient, View::iso}) {
-    const std::string path = output_path(view == View::iso ? "orientation_iso.png" : "orientation_xz.png");
+    const std::string path =
+        output_path(view == View::iso ? "orientation_iso.png" : "orientation_xz.png");
     write_png(path, renderer().render(frame, plain(view, 100, 4)));
     const Eigen::AlignedBox2i box = covered_rectangle(read_png(path));
     ASSERT_FALSE(box.isEmpty());
@@ -141,7 +150,8 @@ TEST(Renderer, TopOfThePngIsTheTopOfThePicture) {
   // Flow–vorticity: high y is up.
   Frame high_y = frame;
   high_y.position[0] = {6, 25, 15};
-  const Eigen::AlignedBox2i box = covered_rectangle(renderer().render(high_y, plain(View::flow_vorticity, 100, 4)));
+  const Eigen::AlignedBox2i box =
+      covered_rectangle(renderer().render(high_y, plain(View::flow_vorticity, 100, 4)));
   EXPECT_LT(box.max().y(), 50);
   EXPECT_LT(box.max().x(), 50);
 }
@@ -154,7 +164,8 @@ Frame three_fibers() {
   Frame frame;
   frame.box_edges = Eigen::Vector3d(30, 30, 30);
   frame.segment_half_length = 3.0;
-  for (int k = -1; k <= 1; ++k) add_straight_fiber(frame, {15, 15, 15 + 25 * k * pixel_120}, {1, 0, 0}, 3);
+  for (int k = -1; k <= 1; ++k)
+    add_straight_fiber(frame, {15, 15, 15 + 25 * k * pixel_120}, {1, 0, 0}, 3);
   return frame;
 }
 
