@@ -132,10 +132,10 @@ void draw_caption(Image& image, const std::vector<std::string>& lines, const Fon
   int widest = 0;
   for (const std::string& line : lines)
     widest = std::max(widest, font.text_width(line, pixel_height));
-  // Translucent band: 80% white over the scene.
+  // Translucent band, 80% white over the scene: margin, the lines, margin.
+  const int text_height = (int(lines.size()) - 1) * line_step + int(std::lround(pixel_height));
   const int band_w = std::min(image.width, widest + 2 * margin);
-  const int band_h = std::min(image.height, line_step * int(lines.size()) + 2 * margin -
-                                                (line_step - int(std::lround(pixel_height))));
+  const int band_h = std::min(image.height, text_height + 2 * margin);
   for (int py = 0; py < band_h; ++py)
     for (int px = 0; px < band_w; ++px) {
       std::uint8_t* p = image.pixel(px, py);

@@ -22,25 +22,8 @@ const Eigen::Vector3f box_edge_color{0.15f, 0.15f, 0.15f};
 const Eigen::Vector3f light_in_eye_space = Eigen::Vector3f(-0.35f, 0.6f, 0.72f).normalized();
 constexpr int max_samples_in_shader = 8;  // size of capsule.frag's sample_offsets
 
-// 12 outward, counter-clockwise triangles of the cube {-1, 1}^3, as 36 corners.
-std::vector<float> cube_triangles() {
-  std::vector<float> corners;
-  for (int axis = 0; axis < 3; ++axis)
-    for (int sign : {1, -1}) {
-      const int u = (axis + 1) % 3, v = (axis + 2) % 3;  // (u, v, axis) right-handed
-      std::array<std::array<float, 3>, 4> quad{};
-      const float uv[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
-      for (int k = 0; k < 4; ++k) {
-        const int corner = sign > 0 ? k : 3 - k;  // reversed order keeps -axis faces outward
-        quad[std::size_t(k)][std::size_t(axis)] = float(sign);
-        quad[std::size_t(k)][std::size_t(u)] = uv[corner][0];
-        quad[std::size_t(k)][std::size_t(v)] = uv[corner][1];
-      }
-      for (int k : {0, 1, 2, 0, 2, 3})
-        corners.insert(corners.end(), quad[std::size_t(k)].begin(), quad[std::size_t(k)].end());
-    }
-  return corners;
-}
+// The proxy quad of capsule.vert as a triangle strip: (along the axis, across) in {-1, 1}^2.
+constexpr float quad_strip[8] = {-1, -1, 1, -1, -1, 1, 1, 1};
 
 void check_gl(const char* stage) {
   const GLenum error = glGetError();
@@ -74,7 +57,7 @@ struct Renderer::Gl {
   // capsule.frag variants, built on first use: (clip to box, orthographic, samples) -> program.
   std::map<std::tuple<bool, bool, int>, GLuint> programs;
   GLuint vertex_array = 0;
-  GLuint cube_buffer = 0;
+  GLuint quad_buffer = 0;
   GLuint instance_buffer = 0;
   // Multisampled target, and the single-sample target it is resolved into and read from.
   GLuint msaa_framebuffer = 0, msaa_color = 0, msaa_depth = 0;
@@ -167,8 +150,8 @@ struct Renderer::Gl {
     if (count == 0) return;
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
-    glEnable(GL_CULL_FACE);
-    glCullFace(GL_BACK);
+    glDisable(GL_CULL_FACE);  // quads face the camera either way round
+    glEnable(GL_DEPTH_CLAMP);  // proxies are never cut by the near and far planes
     // Per-sample coverage comes from the fragment shader's own rays (gl_SampleMask): the shader
     // runs once per pixel, not per sample.
     glDisable(GL_SAMPLE_SHADING);
@@ -185,12 +168,16 @@ struct Renderer::Gl {
     glUniform3fv(glGetUniformLocation(p, "far_dx"), 1, rays.far_dx.data());
     glUniform3fv(glGetUniformLocation(p, "far_dy"), 1, rays.far_dy.data());
     glUniform3fv(glGetUniformLocation(p, "eye"), 1, camera.eye.data());
+    const float pixel_pad = 0.05f * (camera.orthographic
+                                         ? camera.pixel_size
+                                         : camera.pixel_size / (camera.eye - 0.5f * box_max).norm());
+    glUniform1f(glGetUniformLocation(p, "pixel_pad"), pixel_pad);
     glUniform3fv(glGetUniformLocation(p, "view_direction"), 1, camera.forward.data());
     glUniform3fv(glGetUniformLocation(p, "box_max"), 1, box_max.data());
     glUniform3fv(glGetUniformLocation(p, "light_direction"), 1, light.data());
     glUniform2fv(glGetUniformLocation(p, "sample_offsets"), samples, sample_offsets.data());
     glBindVertexArray(vertex_array);
-    glDrawArraysInstancedBaseInstance(GL_TRIANGLES, 0, 36, count, first);
+    glDrawArraysInstancedBaseInstance(GL_TRIANGLE_STRIP, 0, 4, count, first);
   }
 
   // Resolves the samples (blit) and reads the picture back, top row first.
@@ -218,13 +205,11 @@ Renderer::Renderer(int threads) : context_(threads), gl_(std::make_unique<Gl>())
   glGenVertexArrays(1, &gl_->vertex_array);
   glBindVertexArray(gl_->vertex_array);
 
-  const std::vector<float> cube = cube_triangles();
-  glGenBuffers(1, &gl_->cube_buffer);
-  glBindBuffer(GL_ARRAY_BUFFER, gl_->cube_buffer);
-  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(cube.size() * sizeof(float)), cube.data(),
-               GL_STATIC_DRAW);
+  glGenBuffers(1, &gl_->quad_buffer);
+  glBindBuffer(GL_ARRAY_BUFFER, gl_->quad_buffer);
+  glBufferData(GL_ARRAY_BUFFER, sizeof(quad_strip), quad_strip, GL_STATIC_DRAW);
   glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
 
   // Per capsule, 12 floats: (a, radius), (b, unused), (rgb, unused).
   glGenBuffers(1, &gl_->instance_buffer);
@@ -243,7 +228,7 @@ Renderer::Renderer(int threads) : context_(threads), gl_(std::make_unique<Gl>())
 Renderer::~Renderer() {
   context_.make_current();
   gl_->release_targets();
-  const GLuint buffers[] = {gl_->cube_buffer, gl_->instance_buffer};
+  const GLuint buffers[] = {gl_->quad_buffer, gl_->instance_buffer};
   glDeleteBuffers(2, buffers);
   glDeleteVertexArrays(1, &gl_->vertex_array);
   for (const auto& [key, program] : gl_->programs) glDeleteProgram(program);

@@ -1,13 +1,20 @@
 #version 450 core
-// One instance per capsule: the vertices of a unit cube are mapped onto the capsule's tight,
-// oriented bounding box; capsule.frag ray-casts the capsule in the pixels it covers.
+// One instance per capsule, drawn as a quad that covers its silhouette; capsule.frag ray-casts
+// the capsule in the pixels the quad covers. The quad lies in the plane through the capsule
+// centre facing the camera; its depth is irrelevant since capsule.frag writes gl_FragDepth.
+// ORTHOGRAPHIC (defined by the renderer) selects parallel rays along view_direction.
 
-layout(location = 0) in vec3 corner;            // cube corner in {-1, 1}^3
-layout(location = 1) in vec4 end_a_radius;      // cylinder axis start [b], radius [b]
-layout(location = 2) in vec3 end_b;             // cylinder axis end [b]
-layout(location = 3) in vec3 color;             // linear RGB
+layout(location = 0) in vec2 corner;        // quad corner in {-1, 1}^2: (along axis, across)
+layout(location = 1) in vec4 end_a_radius;  // cylinder axis start [b], radius [b]
+layout(location = 2) in vec3 end_b;         // cylinder axis end [b]
+layout(location = 3) in vec3 color;         // linear RGB
 
 uniform mat4 view_projection;
+uniform vec3 eye;             // [b], perspective cameras
+uniform vec3 view_direction;  // unit, orthographic cameras
+// A twentieth of a pixel [b] (perspective: per unit distance from the eye), added to the quad so
+// that fixed-point rasterisation never trims a silhouette sample.
+uniform float pixel_pad;
 
 flat out vec3 capsule_a;
 flat out vec3 capsule_b;
@@ -16,21 +23,39 @@ flat out vec3 capsule_color;
 
 void main() {
   vec3 a = end_a_radius.xyz, b = end_b;
-  float radius = end_a_radius.w;
-  vec3 axis = b - a;
-  float half_length = 0.5 * length(axis);
-  vec3 p = half_length > 0.0 ? axis / (2.0 * half_length) : vec3(0.0, 0.0, 1.0);
-  // Right-handed frame (u, v, p) keeps the cube's outward counter-clockwise winding.
-  vec3 helper = abs(p.x) < 0.9 ? vec3(1.0, 0.0, 0.0) : vec3(0.0, 1.0, 0.0);
-  vec3 u = normalize(cross(helper, p));
-  vec3 v = cross(p, u);
-  // Slightly inflated so that the silhouette never touches the box faces.
-  float r = radius * 1.001;
-  vec3 world_position = 0.5 * (a + b) + corner.x * r * u + corner.y * r * v +
-                   corner.z * (half_length + r) * p;
+  float r = end_a_radius.w;
+  vec3 centre = 0.5 * (a + b);
+#if ORTHOGRAPHIC
+  // The silhouette is the stadium of radius r around the axis projected along the view.
+  vec3 n = view_direction;
+  vec3 a_in_plane = a - dot(a - centre, n) * n;
+  vec3 b_in_plane = b - dot(b - centre, n) * n;
+  float reach = r + pixel_pad;
+#else
+  // Central projection from the eye onto the plane at distance D: the axis maps to the segment
+  // between the projected ends, and a sphere of radius r at distance rho, seen at angle theta
+  // from the plane normal, to an ellipse within D tan(alpha) / cos^2(theta + alpha) of its
+  // projected centre, sin(alpha) = r / rho. Bounded over both ends, with 2% to spare.
+  vec3 n = normalize(centre - eye);
+  float D = dot(centre - eye, n);
+  vec3 to_a = a - eye, to_b = b - eye;
+  vec3 a_in_plane = eye + to_a * (D / dot(to_a, n));
+  vec3 b_in_plane = eye + to_b * (D / dot(to_b, n));
+  float rho = min(length(to_a), length(to_b));
+  float alpha = asin(min(r / rho, 0.99));
+  float theta = max(acos(min(dot(normalize(to_a), n), 1.0)), acos(min(dot(normalize(to_b), n), 1.0)));
+  float c = cos(min(theta + alpha, 1.5));
+  float reach = 1.02 * D * tan(alpha) / (c * c) + pixel_pad * D;
+#endif
+  vec3 along = b_in_plane - a_in_plane;
+  float half_length = 0.5 * length(along);
+  vec3 s = half_length > 1.0e-6 * r ? along / (2.0 * half_length) : normalize(cross(n, abs(n.x) < 0.9 ? vec3(1.0, 0.0, 0.0) : vec3(0.0, 1.0, 0.0)));
+  vec3 t = cross(n, s);
+  vec3 world_position = 0.5 * (a_in_plane + b_in_plane) + corner.x * (half_length + reach) * s +
+                        corner.y * reach * t;
   gl_Position = view_projection * vec4(world_position, 1.0);
   capsule_a = a;
   capsule_b = b;
-  capsule_radius = radius;
+  capsule_radius = r;
   capsule_color = color;
 }
