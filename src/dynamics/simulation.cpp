@@ -246,6 +246,11 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, RowSystemSolver& 
   }
 }
 
+// Forward Euler on r and q (the rotation exp(dt w) applied exactly, then q normalised), then
+// each fiber's centres are rebuilt from its new orientations along the joints (Eq. 5) about
+// the Euler-updated centre of mass. Explicit steps open the joints at O(dt^2 |w|^2 l) per step,
+// which in stuck clusters (|w| ~ 30 gammadot) the drift correction alone holds only at ~1e-4 l;
+// the rebuild moves each centre by that O(dt^2) amount and closes every joint to round-off.
 void Simulation::integrate_euler(double dt) {
   for (int i = 0; i < s_.segments(); ++i) {
     s_.r[i] += dt * V_[i].head<3>();
@@ -254,8 +259,24 @@ void Simulation::integrate_euler(double dt) {
     if (angle > 0.0) s_.q[i] = Quat(Eigen::AngleAxisd(angle, w.normalized())) * s_.q[i];
     s_.q[i].normalize();
   }
+  for (int f = 0; f < s_.fibers(); ++f) close_joints(f);
   s_.strain += dt;
   ++s_.step;
+}
+
+void Simulation::close_joints(int fiber) {
+  const int first = s_.first_segment(fiber), n = s_.segments_per_fiber;
+  if (n == 1) return;
+  Vec3 com = Vec3::Zero(), x = Vec3::Zero(), x_sum = Vec3::Zero();
+  for (int i = 0; i < n; ++i) com += s_.r[first + i];
+  chain_.resize(n);
+  for (int i = 0; i < n; ++i) {
+    if (i > 0) x += P_.l * (axis(s_.q[first + i - 1]) + axis(s_.q[first + i]));
+    chain_[i] = x;
+    x_sum += x;
+  }
+  const Vec3 shift = (com - x_sum) / n;
+  for (int i = 0; i < n; ++i) s_.r[first + i] = chain_[i] + shift;
 }
 
 // Heun (explicit trapezoidal rule): V1 at x, V2 at x + dt V1, then x + dt (V1 + V2)/2.

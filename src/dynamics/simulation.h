@@ -71,6 +71,7 @@ class Simulation {
   void solve_constraints();
   void integrate_euler(double dt);
   void integrate_heun(double dt);
+  void close_joints(int fiber);
   void wrap();
 
   bool solve_cluster(const std::vector<int>& fibers, RowSystemSolver& solver, int& iterations);
@@ -85,6 +86,7 @@ class Simulation {
   std::vector<double> lambda_;
   std::vector<SegmentMobility> M_;
   std::vector<Vec6> V_inf_, V_;
+  std::vector<Vec3> chain_;     // close_joints scratch
   State stage_start_;           // Heun: state at the start of the step
   std::vector<Vec6> V_stage_;   // Heun: velocities of the first stage
   std::vector<Contact> contacts_;
