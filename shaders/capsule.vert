@@ -33,23 +33,28 @@ void main() {
   float reach = r + pixel_pad;
 #else
   // Central projection from the eye onto the plane at distance D: the axis maps to the segment
-  // between the projected ends, and a sphere of radius r at distance rho, seen at angle theta
-  // from the plane normal, to an ellipse within D tan(alpha) / cos^2(theta + alpha) of its
-  // projected centre, sin(alpha) = r / rho. Bounded over both ends, with 2% to spare.
+  // between the projected ends, and a sphere of radius r around an axis point at distance
+  // rho >= rho_min, seen at angle theta <= theta_max from the plane normal, to an ellipse within
+  // D tan(alpha) / cos^2(theta + alpha) of its projected centre, sin(alpha) = r / rho_min.
   vec3 n = normalize(centre - eye);
   float D = dot(centre - eye, n);
   vec3 to_a = a - eye, to_b = b - eye;
   vec3 a_in_plane = eye + to_a * (D / dot(to_a, n));
   vec3 b_in_plane = eye + to_b * (D / dot(to_b, n));
-  float rho = min(length(to_a), length(to_b));
-  float alpha = asin(min(r / rho, 0.99));
-  float theta = max(acos(min(dot(normalize(to_a), n), 1.0)), acos(min(dot(normalize(to_b), n), 1.0)));
-  float c = cos(min(theta + alpha, 1.5));
-  float reach = 1.02 * D * tan(alpha) / (c * c) + pixel_pad * D;
+  vec3 ba = b - a;
+  float nearest = dot(ba, ba) > 0.0 ? clamp(dot(eye - a, ba) / dot(ba, ba), 0.0, 1.0) : 0.0;
+  float rho_min = length(a + nearest * ba - eye);
+  float alpha = asin(min(r / rho_min, 0.99));
+  float theta_max = acos(min(min(dot(normalize(to_a), n), dot(normalize(to_b), n)), 1.0));
+  float c = cos(min(theta_max + alpha, 1.5));
+  float reach = 1.02 * D * tan(alpha) / (c * c) + pixel_pad * D;  // 2% to spare
 #endif
   vec3 along = b_in_plane - a_in_plane;
   float half_length = 0.5 * length(along);
-  vec3 s = half_length > 1.0e-6 * r ? along / (2.0 * half_length) : normalize(cross(n, abs(n.x) < 0.9 ? vec3(1.0, 0.0, 0.0) : vec3(0.0, 1.0, 0.0)));
+  // Unit vectors in the plane: s along the projected axis (any, for an axis along the view), t
+  // across it.
+  vec3 helper = abs(n.x) < 0.9 ? vec3(1.0, 0.0, 0.0) : vec3(0.0, 1.0, 0.0);
+  vec3 s = half_length > 1.0e-6 * r ? along / (2.0 * half_length) : normalize(cross(n, helper));
   vec3 t = cross(n, s);
   vec3 world_position = 0.5 * (a_in_plane + b_in_plane) + corner.x * (half_length + reach) * s +
                         corner.y * reach * t;
