@@ -1,6 +1,7 @@
 // Headless renderer of frames (DESIGN §7): fibers as ray-cast capsule impostors with
 // Blinn–Phong shading, box edges as thin capsules, optional periodic images cut at the box
-// faces, MSAA with per-sample shading, caption text. Same input, same Mesa, same bytes.
+// faces, 4x MSAA with per-sample silhouettes, caption text. Same input, same Mesa, same bytes
+// (for any thread count).
 #pragma once
 
 #include <Eigen/Core>

@@ -24,7 +24,8 @@ struct Capsule {
 };
 
 // Colour of fiber (or floc) `index`: hue steps by the golden ratio so consecutive indices are far
-// apart on the colour wheel, with saturation and value varying on slower cycles.
+// apart on the colour wheel; saturation cycles over 3 indices and value over 2, so that hues
+// that come round again still differ.
 Eigen::Vector3f palette_color(int index);
 inline const Eigen::Vector3f isolated_color{0.62f, 0.62f, 0.62f};
 
