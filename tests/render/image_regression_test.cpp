@@ -7,6 +7,9 @@
 //
 // FLOCSIM_UPDATE_REFERENCES=1 rewrites the references instead of comparing; look at them before
 // committing. On failure the actual and difference images are written beside the build.
+//
+// SameBytesOnTwoThreads runs this executable again with llvmpipe on two threads (Mesa takes the
+// count once per process) and requires byte-identical pictures.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -115,8 +118,13 @@ Scene scene(const std::string& name) {
   throw std::invalid_argument("unknown scene " + name);
 }
 
+const std::string scene_names[] = {"few_fibers_iso", "lees_edwards_wrap", "box_only",
+                                   "floc_colouring", "single_colour_gradient_plane"};
+
+// llvmpipe threads: FLOCSIM_RENDER_THREADS, default 1.
 Renderer& renderer() {
-  static Renderer instance(1);
+  const char* threads = std::getenv("FLOCSIM_RENDER_THREADS");
+  static Renderer instance(threads ? std::atoi(threads) : 1);
   return instance;
 }
 
@@ -156,9 +164,34 @@ TEST_P(ImageRegression, MatchesReference) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, ImageRegression,
-                         ::testing::Values("few_fibers_iso", "lees_edwards_wrap", "box_only",
-                                           "floc_colouring", "single_colour_gradient_plane"));
+INSTANTIATE_TEST_SUITE_P(Scenes, ImageRegression, ::testing::ValuesIn(scene_names));
+
+// The child side of SameBytesOnTwoThreads: writes every scene to FLOCSIM_RENDER_DUMP_DIR.
+TEST(ImageRegression, DumpScenes) {
+  const char* dir = std::getenv("FLOCSIM_RENDER_DUMP_DIR");
+  if (!dir) GTEST_SKIP() << "only run by SameBytesOnTwoThreads";
+  for (const std::string& name : scene_names) {
+    const Scene s = scene(name);
+    write_png((std::filesystem::path(dir) / (s.name + ".png")).string(),
+              renderer().render(s.frame, s.options));
+  }
+}
+
+TEST(ImageRegression, SameBytesOnTwoThreads) {
+  if (std::getenv("FLOCSIM_RENDER_DUMP_DIR")) GTEST_SKIP() << "child process";
+  const std::filesystem::path dir = output_dir() / "two_threads";
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe");
+  const std::string command = "FLOCSIM_RENDER_THREADS=2 FLOCSIM_RENDER_DUMP_DIR='" + dir.string() +
+                              "' '" + self.string() +
+                              "' --gtest_filter=ImageRegression.DumpScenes > /dev/null";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  for (const std::string& name : scene_names) {
+    const Scene s = scene(name);
+    const Image one_thread = renderer().render(s.frame, s.options);
+    EXPECT_TRUE(read_png((dir / (s.name + ".png")).string()) == one_thread) << s.name;
+  }
+}
 
 TEST(ImageRegression, ThresholdsCatchAChange) {
   // The same scene with one fiber nudged by one radius, or coloured per fiber instead of per
