@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <random>
 #include <string>
 #include <vector>
@@ -57,9 +58,14 @@ void BM_RenderFrame(benchmark::State& state) {
   options.samples = int(state.range(1));
   options.periodic_images = state.range(2) != 0;
   benchmark::DoNotOptimize(renderer.render(frame, options));  // warm-up: shader compilation
+  // Process CPU time covers llvmpipe's rasteriser threads too, which the "CPU" column (this
+  // thread only) misses; on a shared machine it is the steadier figure.
+  const std::clock_t cpu_start = std::clock();
   for (auto _ : state) benchmark::DoNotOptimize(renderer.render(frame, options));
+  const double cpu_seconds = double(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   state.counters["fps"] =
       benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["process_cpu_ms"] = 1e3 * cpu_seconds / double(state.iterations());
   state.counters["threads"] = render_threads;
 }
 // Args: view (0 iso, 1 flow–gradient, 2 flow–vorticity), MSAA samples, periodic images.
