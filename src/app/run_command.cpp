@@ -18,6 +18,7 @@
 #include "io/trajectory_analysis.h"
 #include "metrics/contact_graph.h"
 #include "metrics/orientation.h"
+#include "metrics/stress.h"
 #include "model/fiber_geometry.h"
 
 namespace flocsim::app {
@@ -27,8 +28,10 @@ namespace {
 std::atomic<int> g_signal{0};
 extern "C" void on_signal(int sig) { g_signal.store(sig); }
 
-// A joint opened this wide means the step has lost the constraints: stop, keep the checkpoint.
-constexpr double kUnstableJointGap = 0.01;  // [l]
+// A step that opens a joint this wide, or turns a segment this far, is no longer integrating
+// the dynamics (stable steps stay below 1e-4 l and 0.05 rad): stop, keep the checkpoint.
+constexpr double kUnstableJointGap = 0.01;    // [l]
+constexpr double kUnstableRotation = 0.5;     // [rad per step]
 
 struct Instability {
   std::int64_t step;
@@ -36,8 +39,14 @@ struct Instability {
   std::string quantity;
 };
 
-// NaN/Inf anywhere, or a joint gap beyond the bound.
-std::optional<Instability> check_state(const Params& P, const State& s) {
+// NaN/Inf anywhere, a joint opened beyond the bound, or a segment turned too far in one step.
+std::optional<Instability> check_state(const Params& P, const State& s, const StepDiagnostics& d) {
+  if (d.max_joint_correction > kUnstableJointGap * P.l)
+    return Instability{s.step, 0, fmt::format("a joint opened by {:.3g} b in one step (bound {:.3g} b)",
+                                              d.max_joint_correction, kUnstableJointGap * P.l)};
+  if (d.max_rotation_per_step > kUnstableRotation)
+    return Instability{s.step, 0, fmt::format("a segment turned {:.3g} rad in one step (bound {})",
+                                              d.max_rotation_per_step, kUnstableRotation)};
   for (int i = 0; i < s.segments(); ++i) {
     if (!s.r[i].allFinite()) return Instability{s.step, i, "position is not finite"};
     if (!s.q[i].coeffs().allFinite()) return Instability{s.step, i, "orientation is not finite"};
@@ -62,6 +71,7 @@ FrameObservables observe(const Simulation& sim) {
   obs.contacts_per_fiber = contacts_per_fiber(pairs, s.segments_per_fiber, s.fibers());
   const Flocs flocs = find_flocs(s.fibers(), fibers_in_contact(pairs, s.segments_per_fiber));
   obs.floc_id.assign(flocs.floc_of_fiber.begin(), flocs.floc_of_fiber.end());
+  obs.stress = particle_stress(sim);
   const Mat3 pp = orientation_tensor(s);
   obs.more["orientation_tensor"] = Array{{3, 3}, std::vector<double>(pp.data(), pp.data() + 9)};
   const StepDiagnostics& d = sim.diagnostics();
@@ -104,20 +114,23 @@ int run_command(const RunOptions& o) {
       fmt::print(stderr, "flocsim: --resume: {} does not exist\n", out);
       return kExitBadInput;
     }
-    writer.emplace(TrajectoryWriter::open_append(out));
-    const auto cp = writer->checkpoint();
-    if (!cp) {
-      fmt::print(stderr, "flocsim: --resume: {} holds no checkpoint\n", out);
-      return kExitBadInput;
-    }
     // The stored scene is authoritative: the run continues what was started.
     const std::string stored = TrajectoryReader::open(out).scene_text();
-    const Scene started = parse_scene(stored, out + ":/parameters/scene");
+    Scene started = parse_scene(stored, out + ":/parameters/scene");
+    started.path = scene.path;  // where a scene was read from is not part of the run
+    started.text = scene.text;
+    started.overrides = scene.overrides;
     if (format_scene(started) != format_scene(scene)) {
       fmt::print(stderr,
                  "flocsim: --resume: {} (with --set) differs from the scene {} was started with; "
                  "resume with the same scene and overrides\n",
                  o.scene, out);
+      return kExitBadInput;
+    }
+    writer.emplace(TrajectoryWriter::open_append(out));
+    const auto cp = writer->checkpoint();
+    if (!cp) {
+      fmt::print(stderr, "flocsim: --resume: {} holds no checkpoint\n", out);
       return kExitBadInput;
     }
     initial = cp->state;
@@ -164,7 +177,7 @@ int run_command(const RunOptions& o) {
     sim.step();
     const std::int64_t step = sim.state().step;
     if (step % 10 == 0 || step == total_steps) {
-      if (const auto bad = check_state(P, sim.state())) {
+      if (const auto bad = check_state(P, sim.state(), sim.diagnostics())) {
         if (tty) fmt::print(stderr, "\n");
         fmt::print(stderr,
                    "flocsim: instability at step {} (strain {:.6g}): fiber {}, segment {}: {}. "

@@ -25,7 +25,10 @@ Quat SplitMix64::rotation() {
 
 namespace {
 
-constexpr int kAttemptsPerFiber = 20000;
+// Random insertion of the paper's systems needs a few attempts per fiber (160 fibers at
+// nL^3 = 20 place in milliseconds); a fiber still unplaced after this many means the box is
+// jammed for random insertion, and failing here keeps the failure fast.
+constexpr int kAttemptsPerFiber = 2000;
 
 // True if segment `i` of `s` overlaps any earlier fiber or a non-adjacent segment of its own.
 bool overlaps(const Params& P, const LeesEdwardsBox& box, const State& s, int fiber) {

@@ -260,6 +260,8 @@ void Simulation::integrate_euler(double dt) {
     s_.q[i].normalize();
   }
   for (int f = 0; f < s_.fibers(); ++f) close_joints(f);
+  for (int i = 0; i < s_.segments(); ++i)
+    diag_.max_rotation_per_step = std::max(diag_.max_rotation_per_step, V_[i].tail<3>().norm() * dt);
   s_.strain += dt;
   ++s_.step;
 }
@@ -276,7 +278,11 @@ void Simulation::close_joints(int fiber) {
     x_sum += x;
   }
   const Vec3 shift = (com - x_sum) / n;
-  for (int i = 0; i < n; ++i) s_.r[first + i] = chain_[i] + shift;
+  for (int i = 0; i < n; ++i) {
+    const Vec3 closed = chain_[i] + shift;
+    diag_.max_joint_correction = std::max(diag_.max_joint_correction, (closed - s_.r[first + i]).norm());
+    s_.r[first + i] = closed;
+  }
 }
 
 // Heun (explicit trapezoidal rule): V1 at x, V2 at x + dt V1, then x + dt (V1 + V2)/2.

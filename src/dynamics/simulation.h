@@ -36,6 +36,8 @@ struct StepDiagnostics {
   int clusters = 0;             // clusters with stuck contacts (>= 2 fibers or self-contact)
   int largest_cluster = 0;      // fibers in the largest such cluster
   int solver_failures = 0;      // singular cluster systems (should stay 0)
+  double max_rotation_per_step = 0.0;  // largest |w| dt of the step [rad]
+  double max_joint_correction = 0.0;   // largest move that closed the joints after the step [b]
 };
 
 class ContactFinder;

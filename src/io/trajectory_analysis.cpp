@@ -118,9 +118,12 @@ AnalysisRecord to_record(const TrajectoryAnalysis& a) {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) pp.values.push_back(a.pp(i, j));
   r.datasets["pp"] = pp;
-  Array flocs{{a.floc_sizes.size()}, {}};
-  for (int size : a.floc_sizes) flocs.values.push_back(size);
-  r.datasets["floc_sizes"] = flocs;
+  r.attributes["flocs"] = static_cast<std::int64_t>(a.floc_sizes.size());
+  if (!a.floc_sizes.empty()) {
+    Array flocs{{a.floc_sizes.size()}, {}};
+    for (int size : a.floc_sizes) flocs.values.push_back(size);
+    r.datasets["floc_sizes"] = flocs;
+  }
   return r;
 }
 

@@ -1,0 +1,223 @@
+// The flocsim command line end to end: exit statuses, messages, reproducibility, interruption,
+// kill -9 and resume. Each test runs the real binary on a small scene.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "io/h5md.h"
+
+namespace flocsim {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kBinary = std::string(FLOCSIM_BINARY_DIR) + "/flocsim";
+
+// A small, fast scene: 8 fibers of the paper's kind, sheared to strain 0.4.
+const char* kSmallScene = R"(name = "small"
+[fiber]
+segments = 5
+aspect_ratio = 75
+[suspension]
+box = 1.5
+fibers = 8
+[contact]
+mu_stat = 20
+[run]
+dt = 2e-4
+strain = 0.4
+frame_every = 0.02
+checkpoint_every = 0.02
+[analysis]
+from_strain = 0.2
+[render]
+snapshots = "none"
+)";
+
+struct Result {
+  int status = -1;  // exit status, or 128 + signal
+  std::string out, err;
+};
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(FLOCSIM_BINARY_DIR) / "cli_test" /
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    write("small.toml", kSmallScene);
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  void write(const std::string& name, const std::string& text) const {
+    std::ofstream(path(name)) << text;
+  }
+
+  // Runs flocsim with `args`; if `kill_after_line` is set, sends `sig` once stderr has printed a
+  // line containing it.
+  Result run(const std::vector<std::string>& args, const std::string& kill_after_line = "",
+             int sig = SIGKILL) const {
+    int out_pipe[2], err_pipe[2];
+    EXPECT_EQ(pipe(out_pipe), 0);
+    EXPECT_EQ(pipe(err_pipe), 0);
+    const pid_t pid = fork();
+    if (pid == 0) {
+      dup2(out_pipe[1], 1);
+      dup2(err_pipe[1], 2);
+      close(out_pipe[0]);
+      close(err_pipe[0]);
+      if (chdir(dir_.c_str()) != 0) _exit(127);
+      std::vector<char*> argv{const_cast<char*>(kBinary.c_str())};
+      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      execv(kBinary.c_str(), argv.data());
+      _exit(127);
+    }
+    close(out_pipe[1]);
+    close(err_pipe[1]);
+    Result r;
+    char buf[4096];
+    bool killed = false;
+    ssize_t n;
+    while ((n = read(err_pipe[0], buf, sizeof buf)) > 0) {
+      r.err.append(buf, static_cast<std::size_t>(n));
+      if (!killed && !kill_after_line.empty() && r.err.find(kill_after_line) != std::string::npos) {
+        kill(pid, sig);
+        killed = true;
+      }
+    }
+    while ((n = read(out_pipe[0], buf, sizeof buf)) > 0) r.out.append(buf, static_cast<std::size_t>(n));
+    close(out_pipe[0]);
+    close(err_pipe[0]);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    return r;
+  }
+
+  fs::path dir_;
+};
+
+// Positions and orientations of the last frame, bit for bit.
+std::vector<double> last_frame_bits(const std::string& file) {
+  const TrajectoryReader reader = TrajectoryReader::open(file);
+  const Frame f = reader.read_frame(reader.frames() - 1);
+  std::vector<double> v;
+  for (const auto& r : f.r) v.insert(v.end(), {r.x(), r.y(), r.z()});
+  for (const auto& q : f.q) v.insert(v.end(), {q.w(), q.x(), q.y(), q.z()});
+  v.push_back(f.strain);
+  return v;
+}
+
+TEST_F(Cli, RunWritesTrajectoryAndSummary) {
+  const Result r = run({"run", "small.toml", "-o", "a.h5", "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("g(0.01L)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("<n_c>"), std::string::npos) << r.out;
+  const TrajectoryReader reader = TrajectoryReader::open(path("a.h5"));
+  EXPECT_EQ(reader.frames(), 21);  // strain 0 and every 0.02 up to 0.4
+  EXPECT_TRUE(reader.read_analysis().has_value());
+}
+
+TEST_F(Cli, SameSeedSameBits) {
+  ASSERT_EQ(run({"run", "small.toml", "-o", "a.h5", "-q"}).status, 0);
+  ASSERT_EQ(run({"run", "small.toml", "-o", "b.h5", "-q"}).status, 0);
+  ASSERT_EQ(run({"run", "small.toml", "-o", "c.h5", "-q", "--set", "run.seed=2"}).status, 0);
+  EXPECT_EQ(last_frame_bits(path("a.h5")), last_frame_bits(path("b.h5")));
+  EXPECT_NE(last_frame_bits(path("a.h5")), last_frame_bits(path("c.h5")));
+}
+
+TEST_F(Cli, ClusterSolvesDoNotDependOnTheThreadCount) {
+  // Each cluster is solved independently and written to its own segments, so 1 and 2 threads
+  // give the same bits (README states this).
+  ASSERT_EQ(run({"run", "small.toml", "-o", "a.h5", "-q", "--threads", "1"}).status, 0);
+  ASSERT_EQ(run({"run", "small.toml", "-o", "b.h5", "-q", "--threads", "2"}).status, 0);
+  EXPECT_EQ(last_frame_bits(path("a.h5")), last_frame_bits(path("b.h5")));
+}
+
+TEST_F(Cli, KilledRunStillOpensAndResumesToTheSameBits) {
+  ASSERT_EQ(run({"run", "small.toml", "-o", "whole.h5", "-q"}).status, 0);
+  // Without a terminal the run logs every 5%; kill -9 it at 50%.
+  const Result killed = run({"run", "small.toml", "-o", "cut.h5"}, "(50%)", SIGKILL);
+  ASSERT_EQ(killed.status, 128 + SIGKILL) << killed.err;
+  {
+    const TrajectoryReader reader = TrajectoryReader::open(path("cut.h5"));
+    const auto cp = reader.read_checkpoint();
+    ASSERT_TRUE(cp.has_value());
+    EXPECT_GE(reader.frames(), cp->frames);
+    EXPECT_LT(cp->state.strain, 0.4);
+    for (std::int64_t k = 0; k < cp->frames; ++k) (void)reader.read_frame(k);  // all readable
+  }
+  const Result resumed = run({"run", "small.toml", "-o", "cut.h5", "-q", "--resume"});
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_EQ(last_frame_bits(path("cut.h5")), last_frame_bits(path("whole.h5")));
+  EXPECT_EQ(TrajectoryReader::open(path("cut.h5")).frames(),
+            TrajectoryReader::open(path("whole.h5")).frames());
+}
+
+TEST_F(Cli, InterruptWritesACheckpointAndResumeFinishes) {
+  ASSERT_EQ(run({"run", "small.toml", "-o", "whole.h5", "-q"}).status, 0);
+  const Result stopped = run({"run", "small.toml", "-o", "cut.h5"}, "(30%)", SIGINT);
+  EXPECT_EQ(stopped.status, 128 + SIGINT) << stopped.err;
+  EXPECT_NE(stopped.err.find("--resume"), std::string::npos) << stopped.err;
+  const Result resumed = run({"run", "small.toml", "-o", "cut.h5", "-q", "--resume"});
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_EQ(last_frame_bits(path("cut.h5")), last_frame_bits(path("whole.h5")));
+}
+
+TEST_F(Cli, BadSceneIsExitTwoWithFileLineKeyValue) {
+  write("bad.toml", std::string(kSmallScene) + "\n[fiber]\n");  // duplicate table
+  write("typo.toml", "[fiber]\nstifness = 0.05\n");
+  const Result r = run({"run", "typo.toml"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("typo.toml:2"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("fiber.stifness"), std::string::npos) << r.err;
+  const Result range = run({"run", "small.toml", "--set", "contact.mu_stat=-1"});
+  EXPECT_EQ(range.status, 2);
+  EXPECT_NE(range.err.find("contact.mu_stat"), std::string::npos) << range.err;
+  EXPECT_EQ(run({"run", "bad.toml"}).status, 2);
+  EXPECT_EQ(run({"run", "missing.toml"}).status, 2);
+  EXPECT_EQ(run({"frobnicate"}).status, 2);
+}
+
+TEST_F(Cli, OverfullBoxFailsFastSayingWhatToChange) {
+  const Result r = run({"run", "small.toml", "--set", "suspension.fibers=3000"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("suspension.concentration"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, InstabilityStopsWithExitThreeAndKeepsTheCheckpoint) {
+  // gammadot dt = 0.05 is 250 times the stable step of the contact repulsion.
+  const Result r = run({"run", "small.toml", "-o", "bad.h5", "--set", "run.dt=0.05",
+                        "--set", "run.strain=20", "--set", "analysis.from_strain=1"});
+  EXPECT_EQ(r.status, 3) << r.err;
+  EXPECT_NE(r.err.find("instability at step"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("fiber"), std::string::npos) << r.err;
+  const TrajectoryReader reader = TrajectoryReader::open(path("bad.h5"));
+  EXPECT_TRUE(reader.read_checkpoint().has_value());
+}
+
+TEST_F(Cli, InfoAndAnalyzeJson) {
+  ASSERT_EQ(run({"run", "small.toml", "-o", "a.h5", "-q"}).status, 0);
+  const Result info = run({"info", "a.h5"});
+  ASSERT_EQ(info.status, 0) << info.err;
+  EXPECT_NE(info.out.find("segments_per_fiber"), std::string::npos);
+  EXPECT_NE(info.out.find("strain reached"), std::string::npos);
+  const Result json = run({"analyze", "a.h5", "--json", "--from", "0.1"});
+  ASSERT_EQ(json.status, 0) << json.err;
+  for (const char* key : {"\"g_001L\"", "\"flocculated\"", "\"n_c\"", "\"steady\"", "\"eta_sp\"",
+                          "\"pp\"", "\"from_strain\": 0.1", "\"frames\"", "\"flocs\""})
+    EXPECT_NE(json.out.find(key), std::string::npos) << key << " in " << json.out;
+}
+
+}  // namespace
+}  // namespace flocsim
