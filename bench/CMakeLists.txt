@@ -13,3 +13,12 @@ foreach(src ${bench_sources})
     target_link_libraries(${name} PRIVATE flocsim_render)
   endif()
 endforeach()
+
+# Plain programs that measure and print (no Google Benchmark): *.cpp that are not *_bench.cpp.
+file(GLOB tool_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(FILTER tool_sources EXCLUDE REGEX "_bench\\.cpp$")
+foreach(src ${tool_sources})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE flocsim_core flocsim_warnings)
+endforeach()

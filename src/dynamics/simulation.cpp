@@ -1,6 +1,7 @@
 #include "dynamics/simulation.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numeric>
 #include <random>
@@ -37,13 +38,22 @@ Simulation::Simulation(const Params& P, State initial, int threads)
 
 Simulation::~Simulation() = default;
 
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+}  // namespace
+
 void Simulation::step() {
   evaluate();
+  const auto t0 = Clock::now();
   switch (P_.spec.integrator) {
     case Integrator::euler: integrate_euler(P_.spec.dt); break;
     case Integrator::heun: integrate_heun(P_.spec.dt); break;
   }
   wrap();
+  times_.integrate += seconds_since(t0);
 }
 
 void Simulation::evaluate() {
@@ -53,10 +63,16 @@ void Simulation::evaluate() {
   V_inf_.resize(n);
   V_.resize(n);
   diag_ = {};
+  auto t0 = Clock::now();
   find_contacts();
+  times_.find_contacts += seconds_since(t0);
+  t0 = Clock::now();
   add_contact_forces();
   add_bending();
+  times_.loads += seconds_since(t0);
+  t0 = Clock::now();
   solve_constraints();
+  times_.solve += seconds_since(t0);
 }
 
 void Simulation::find_contacts() {

@@ -40,6 +40,14 @@ struct StepDiagnostics {
   double max_joint_correction = 0.0;   // largest move that closed the joints after the step [b]
 };
 
+// Wall time spent in each stage since construction or reset_stage_times() [s].
+struct StageTimes {
+  double find_contacts = 0.0;  // cell list, closest points
+  double loads = 0.0;          // contact forces, bending and twisting
+  double solve = 0.0;          // mobilities, rows, clusters, Coulomb active set
+  double integrate = 0.0;      // positions, orientations, joint closing, wrapping
+};
+
 class ContactFinder;
 
 class Simulation {
@@ -61,6 +69,8 @@ class Simulation {
   const std::vector<Contact>& contacts() const { return contacts_; }
   const SegmentLoads& loads() const { return loads_; }
   const StepDiagnostics& diagnostics() const { return diag_; }
+  const StageTimes& stage_times() const { return times_; }
+  void reset_stage_times() { times_ = {}; }
 
   // Velocities of every segment for the current state, without advancing (fills the
   // accessors above). step() calls it.
@@ -97,6 +107,7 @@ class Simulation {
   std::vector<double> stick_force_;  // |F_fric| that held a released contact stuck
   SegmentLoads loads_;
   StepDiagnostics diag_;
+  StageTimes times_;
   std::vector<std::unique_ptr<RowSystemSolver>> solvers_;  // one per thread
   std::unique_ptr<ContactFinder> finder_;
 };
