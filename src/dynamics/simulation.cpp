@@ -278,8 +278,8 @@ void Simulation::integrate_euler(double dt) {
   for (int f = 0; f < s_.fibers(); ++f) close_joints(f);
   for (int i = 0; i < s_.segments(); ++i)
     diag_.max_rotation_per_step = std::max(diag_.max_rotation_per_step, V_[i].tail<3>().norm() * dt);
-  s_.strain += dt;
   ++s_.step;
+  s_.strain = static_cast<double>(s_.step) * dt;  // not accumulated: frame strains stay exact
 }
 
 void Simulation::close_joints(int fiber) {

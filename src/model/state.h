@@ -21,7 +21,7 @@ struct State {
   int segments_per_fiber = 1;
   std::vector<Vec3> r;  // segment centres [b]          (N_fib * N_seg)
   std::vector<Quat> q;  // unit quaternions, body->lab  (N_fib * N_seg)
-  double strain = 0.0;  // gamma = gammadot t
+  double strain = 0.0;  // gamma = gammadot t = step * dt
   std::int64_t step = 0;
 
   int segments() const { return static_cast<int>(r.size()); }
