@@ -161,9 +161,12 @@ std::string summary_text(const TrajectoryAnalysis& a) {
                    a.from_strain, a.to_strain, a.frames, a.strain_reached);
   s += fmt::format("  g(0.01L)      {:.3f}  ->  {} (threshold {})\n", a.g_001L,
                    a.flocculated ? "FLOCCULATED" : "homogeneous", a.g_threshold);
-  s += fmt::format("  <n_c>         {:.3f}  ({}: change {:+.1f}% over the window)\n", a.n_c,
-                   a.n_c_plateau.steady ? "steady" : "NOT steady yet",
-                   100.0 * a.n_c_plateau.relative_change);
+  const PlateauTest& pt = a.n_c_plateau;
+  s += pt.samples < PlateauCriterion{}.min_samples
+           ? fmt::format("  <n_c>         {:.3f}  (steady state not judged: {} frames in the window, "
+                         "{} needed)\n", a.n_c, pt.samples, PlateauCriterion{}.min_samples)
+           : fmt::format("  <n_c>         {:.3f}  ({}: change {:+.1f}% over the window)\n", a.n_c,
+                         pt.steady ? "steady" : "NOT steady yet", 100.0 * pt.relative_change);
   if (a.eta_sp) s += fmt::format("  eta_sp        {:.4g}\n", *a.eta_sp);
   s += fmt::format("  <pp>_xz       {:+.4f}   diag ({:.3f}, {:.3f}, {:.3f})\n", a.pp(0, 2), a.pp(0, 0),
                    a.pp(1, 1), a.pp(2, 2));
