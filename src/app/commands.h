@@ -44,6 +44,19 @@ struct RenderCommandOptions {
 };
 int render_command(const RenderCommandOptions& options);
 
+struct SheetOptions {
+  std::vector<std::string> files;
+  std::vector<std::string> labels;  // empty = scene names
+  std::string out = "sheet.png";
+  std::string size = "600x600";     // of each panel
+  std::string view = "iso";
+  std::string color = "single";
+  int columns = 2;
+  int threads = 1;
+};
+// The last frame of several runs in one labelled grid, like the paper's Fig. 3 (a)–(d).
+int sheet_command(const SheetOptions& options);
+
 // Snapshots a finished run asks for in its [render] section (frames "last" or "all").
 int render_snapshots(const std::string& file, const std::string& frames, const std::string& out_dir,
                      int width, int height, const std::string& view, const std::string& color);

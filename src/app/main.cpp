@@ -67,6 +67,22 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--threads", render.threads, "llvmpipe rasteriser threads")
       ->check(CLI::Range(1, 64))->capture_default_str();
 
+  SheetOptions sheet;
+  auto* sheet_cmd = cli.add_subcommand(
+      "sheet", "The last frames of several runs in one labelled grid, like the paper's Fig. 3.");
+  sheet_cmd->add_option("files", sheet.files, "Trajectories (.h5), in panel order")->required()
+      ->check(CLI::ExistingFile);
+  sheet_cmd->add_option("--labels", sheet.labels, "Panel labels (default: scene names)")
+      ->delimiter(',');
+  sheet_cmd->add_option("-o,--out", sheet.out, "Output PNG")->capture_default_str();
+  sheet_cmd->add_option("--size", sheet.size, "Size of each panel, WxH")->capture_default_str();
+  sheet_cmd->add_option("--view", sheet.view, "iso | flow-gradient | flow-vorticity")
+      ->check(CLI::IsMember({"iso", "flow-gradient", "flow-vorticity"}))->capture_default_str();
+  sheet_cmd->add_option("--color", sheet.color, "fiber | floc | single")
+      ->check(CLI::IsMember({"fiber", "floc", "single"}))->capture_default_str();
+  sheet_cmd->add_option("--columns", sheet.columns, "Panels per row")->check(CLI::Range(1, 16))
+      ->capture_default_str();
+
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -79,6 +95,7 @@ int main(int argc, char** argv) {
     if (*analyze_cmd) return analyze_command(analyze);
     if (*info_cmd) return info_command(info_file);
     if (*render_cmd) return render_command(render);
+    if (*sheet_cmd) return sheet_command(sheet);
   } catch (const std::exception& e) {
     fmt::print(stderr, "flocsim: error: {}\n", e.what());
     return kExitRunFailure;

@@ -9,6 +9,7 @@
 #include "io/scene.h"
 
 #ifdef FLOCSIM_HAVE_RENDER
+#include "render/contact_sheet.h"
 #include "render/png.h"
 #include "render/renderer.h"
 #endif
@@ -66,33 +67,22 @@ render::ColorMode color_of(const std::string& c) {
   return render::ColorMode::per_fiber;
 }
 
-// Renders the frames of `file` selected by `frames` into `out_dir`/frame_NNNNN.png.
-std::vector<std::string> render_frames(const std::string& file, const std::string& frames,
-                                       const std::string& out_dir, int width, int height,
-                                       const std::string& view, const std::string& color,
-                                       bool periodic_images, int threads) {
-  const TrajectoryReader reader = TrajectoryReader::open(file);
-  if (reader.frames() == 0) throw std::invalid_argument(file + " holds no frames");
-  const FrameRange range = parse_frames(frames, reader.frames());
-  const Scene scene = parse_scene(reader.scene_text(), file + ":/parameters/scene");
-  const Params P = make_params(scene.model);
-  std::optional<double> g_001L;
-  if (const auto analysis = reader.read_analysis()) {
-    const auto it = analysis->attributes.find("g_001L");
-    if (it != analysis->attributes.end())
-      if (const auto* g = std::get_if<double>(&it->second)) g_001L = *g;
+// One trajectory opened for drawing: its scene, parameters and stored g(0.01L).
+struct DrawableTrajectory {
+  explicit DrawableTrajectory(const std::string& file)
+      : reader(TrajectoryReader::open(file)),
+        scene(parse_scene(reader.scene_text(), file + ":/parameters/scene")),
+        P(make_params(scene.model)) {
+    if (reader.frames() == 0) throw std::invalid_argument(file + " holds no frames");
+    if (const auto analysis = reader.read_analysis()) {
+      const auto it = analysis->attributes.find("g_001L");
+      if (it != analysis->attributes.end())
+        if (const auto* g = std::get_if<double>(&it->second)) g_001L = *g;
+    }
   }
 
-  std::filesystem::create_directories(out_dir);
-  render::Renderer renderer(threads);
-  render::RenderOptions ro;
-  ro.width = width;
-  ro.height = height;
-  ro.view = view_of(view);
-  ro.color = color_of(color);
-  ro.periodic_images = periodic_images;
-  std::vector<std::string> written;
-  for (std::int64_t k = range.first; k <= range.last; k += range.stride) {
+  // Frame k with its caption (scene name, strain, S_eff, mu_stat, theta_eq, phi_eq, g(0.01L)).
+  render::Image draw(render::Renderer& renderer, render::RenderOptions ro, std::int64_t k) const {
     const Frame f = reader.read_frame(k);
     render::Frame rf;
     rf.position = f.r;
@@ -108,8 +98,40 @@ std::vector<std::string> render_frames(const std::string& file, const std::strin
                     P.spec.mu_stat, P.spec.theta_eq, P.spec.phi_eq)};
     if (g_001L && k == reader.frames() - 1)
       ro.caption.push_back(fmt::format("g(0.01L) = {:.2f}", *g_001L));
+    return renderer.render(rf, ro);
+  }
+
+  TrajectoryReader reader;
+  Scene scene;
+  Params P;
+  std::optional<double> g_001L;
+};
+
+render::RenderOptions options_of(int width, int height, const std::string& view,
+                                 const std::string& color, bool periodic_images) {
+  render::RenderOptions ro;
+  ro.width = width;
+  ro.height = height;
+  ro.view = view_of(view);
+  ro.color = color_of(color);
+  ro.periodic_images = periodic_images;
+  return ro;
+}
+
+// Renders the frames of `file` selected by `frames` into `out_dir`/frame_NNNNN.png.
+std::vector<std::string> render_frames(const std::string& file, const std::string& frames,
+                                       const std::string& out_dir, int width, int height,
+                                       const std::string& view, const std::string& color,
+                                       bool periodic_images, int threads) {
+  const DrawableTrajectory t(file);
+  const FrameRange range = parse_frames(frames, t.reader.frames());
+  std::filesystem::create_directories(out_dir);
+  render::Renderer renderer(threads);
+  const render::RenderOptions ro = options_of(width, height, view, color, periodic_images);
+  std::vector<std::string> written;
+  for (std::int64_t k = range.first; k <= range.last; k += range.stride) {
     const std::string path = fmt::format("{}/frame_{:05}.png", out_dir, k);
-    render::write_png(path, renderer.render(rf, ro));
+    render::write_png(path, t.draw(renderer, ro, k));
     written.push_back(path);
   }
   return written;
@@ -163,6 +185,30 @@ int render_command(const RenderCommandOptions& o) {
   return kExitOk;
 }
 
+int sheet_command(const SheetOptions& o) {
+  int w = 0, h = 0;
+  if (!parse_size(o.size, w, h)) {
+    fmt::print(stderr, "flocsim sheet: --size {}: expected WxH with 16 <= W, H <= 8192\n", o.size);
+    return kExitBadInput;
+  }
+  if (!o.labels.empty() && o.labels.size() != o.files.size()) {
+    fmt::print(stderr, "flocsim sheet: {} labels for {} files\n", o.labels.size(), o.files.size());
+    return kExitBadInput;
+  }
+  render::Renderer renderer(o.threads);
+  const render::RenderOptions ro = options_of(w, h, o.view, o.color, false);
+  std::vector<render::Image> panels;
+  std::vector<std::string> labels = o.labels;
+  for (const std::string& file : o.files) {
+    const DrawableTrajectory t(file);
+    panels.push_back(t.draw(renderer, ro, t.reader.frames() - 1));
+    if (o.labels.empty()) labels.push_back(t.scene.name);
+  }
+  render::write_png(o.out, render::contact_sheet(panels, labels, o.columns));
+  fmt::print("flocsim sheet: {} panels in {}\n", panels.size(), o.out);
+  return kExitOk;
+}
+
 int render_snapshots(const std::string& file, const std::string& frames, const std::string& out_dir,
                      int width, int height, const std::string& view, const std::string& color) {
   const auto written = render_frames(file, frames, out_dir, width, height, view, color, false, 1);
@@ -174,6 +220,11 @@ int render_snapshots(const std::string& file, const std::string& frames, const s
 
 int render_command(const RenderCommandOptions&) {
   fmt::print(stderr, "flocsim render: this build has no renderer (configure with FLOCSIM_BUILD_RENDER=ON)\n");
+  return kExitBadInput;
+}
+
+int sheet_command(const SheetOptions&) {
+  fmt::print(stderr, "flocsim sheet: this build has no renderer (configure with FLOCSIM_BUILD_RENDER=ON)\n");
   return kExitBadInput;
 }
 

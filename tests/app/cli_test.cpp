@@ -219,5 +219,19 @@ TEST_F(Cli, InfoAndAnalyzeJson) {
     EXPECT_NE(json.out.find(key), std::string::npos) << key << " in " << json.out;
 }
 
+TEST_F(Cli, RenderAndSheetWritePngs) {
+  ASSERT_EQ(run({"run", "small.toml", "-o", "a.h5", "-q"}).status, 0);
+  const Result r = run({"render", "a.h5", "--frames", "0:20:10", "--size", "64x48", "--out", "png"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* name : {"png/frame_00000.png", "png/frame_00010.png", "png/frame_00020.png"})
+    EXPECT_TRUE(fs::exists(path(name))) << name;
+  EXPECT_FALSE(fs::exists(path("png/frame_00005.png")));
+  EXPECT_EQ(run({"render", "a.h5", "--frames", "5:99"}).status, 2);  // past the last frame
+  EXPECT_EQ(run({"render", "a.h5", "--size", "big"}).status, 2);
+  const Result sheet = run({"sheet", "a.h5", "a.h5", "--size", "64x64", "-o", "sheet.png"});
+  ASSERT_EQ(sheet.status, 0) << sheet.err;
+  EXPECT_TRUE(fs::exists(path("sheet.png")));
+}
+
 }  // namespace
 }  // namespace flocsim
