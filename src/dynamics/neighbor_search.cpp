@@ -1,10 +1,13 @@
 #include "dynamics/neighbor_search.h"
 
+#include <algorithm>
+
 #include "dynamics/segment_distance.h"
 
 namespace flocsim {
 
-NeighborSearch::NeighborSearch(const Params& P) : P_(P), cutoff_(2.0 * P.l + 2.0 + P.h_c) {}
+NeighborSearch::NeighborSearch(const Params& P, int threads)
+    : P_(P), threads_(std::max(1, threads)), cutoff_(2.0 * P.l + 2.0 + P.h_c) {}
 
 void NeighborSearch::find(const State& s, const LeesEdwardsBox& box,
                           std::vector<Contact>& contacts) {
@@ -14,22 +17,30 @@ void NeighborSearch::find(const State& s, const LeesEdwardsBox& box,
   for (int i = 0; i < n; ++i) axes_[i] = axis(s.q[i]);
   cells_.build(box, s.r, cutoff_);
   cells_.find_pairs(pairs_);
-  for (const NeighbourPair& pair : pairs_) {
+  // Candidates are tested in parallel into their own slots, then kept in pair order: the
+  // contact list does not depend on the thread count.
+  const int np = static_cast<int>(pairs_.size());
+  candidate_.resize(np);
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (int k = 0; k < np; ++k) {
+    const NeighbourPair& pair = pairs_[k];
+    Contact& c = candidate_[k];
+    c.seg_a = -1;
     const int a = pair.i, b = pair.j;
     if (s.fiber_of(a) == s.fiber_of(b) && b - a < 2) continue;  // joined neighbours
     const Vec3 rb = s.r[a] + pair.separation;                   // image of b next to a
-    const auto k = spherocylinder_contact(s.r[a], axes_[a], P_.l, rb, axes_[b], P_.l);
-    if (!(k.gap < P_.h_c)) continue;
-    Contact c;
+    const auto geom = spherocylinder_contact(s.r[a], axes_[a], P_.l, rb, axes_[b], P_.l);
+    if (!(geom.gap < P_.h_c)) continue;
     c.seg_a = a;
     c.seg_b = b;
     c.nz = pair.nz;
-    c.h = k.gap;
-    c.n = k.normal;
-    c.G_a = k.contact_point - s.r[a];
-    c.G_b = k.contact_point - rb;
-    contacts.push_back(c);
+    c.h = geom.gap;
+    c.n = geom.normal;
+    c.G_a = geom.contact_point - s.r[a];
+    c.G_b = geom.contact_point - rb;
   }
+  for (const Contact& c : candidate_)
+    if (c.seg_a >= 0) contacts.push_back(c);
 }
 
 }  // namespace flocsim

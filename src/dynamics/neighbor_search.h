@@ -14,7 +14,7 @@ namespace flocsim {
 
 class NeighborSearch {
  public:
-  explicit NeighborSearch(const Params& P);
+  explicit NeighborSearch(const Params& P, int threads = 1);
 
   // All contacts (h < h_c) between segments of different fibers and non-adjacent segments of
   // one fiber, in deterministic order (by segment pair). Fills geometry only (h, n, G, nz).
@@ -25,7 +25,9 @@ class NeighborSearch {
 
  private:
   const Params& P_;
+  int threads_;
   double cutoff_;
+  std::vector<Contact> candidate_;  // per candidate pair; seg_a < 0 when not in contact
   CellList cells_;
   std::vector<NeighbourPair> pairs_;
   std::vector<Vec3> axes_;

@@ -32,7 +32,7 @@ Simulation::Simulation(const Params& P, State initial, int threads)
     throw std::invalid_argument(fmt::format("state has {} segments per fiber, parameters {}",
                                             s_.segments_per_fiber, P_.N_seg));
   for (int t = 0; t < threads_; ++t) solvers_.push_back(std::make_unique<RowSystemSolver>());
-  finder_ = std::make_unique<ContactFinder>(P_);
+  finder_ = std::make_unique<ContactFinder>(P_, threads_);
   contacts_of_fiber_.resize(s_.fibers());
 }
 
@@ -123,6 +123,7 @@ Vec3 Simulation::contact_slip_velocity(const Contact& c) const {
 void Simulation::solve_constraints() {
   const int n = s_.segments();
   const double dt = P_.spec.dt;
+#pragma omp parallel for num_threads(threads_) schedule(static)
   for (int i = 0; i < n; ++i) {
     const Vec3 p = axis(s_.q[i]);
     M_[i] = segment_mobility(P_, p);
@@ -176,7 +177,7 @@ void Simulation::solve_constraints() {
   std::stable_sort(order.begin(), order.end(),
                    [&](int x, int y) { return clusters[x].size() > clusters[y].size(); });
   std::vector<int> iterations(nc, 0), failures(nc, 0);
-#pragma omp parallel for num_threads(threads_) schedule(dynamic, 1)
+#pragma omp parallel for num_threads(threads_) schedule(guided)
   for (int k = 0; k < nc; ++k) {
     const int cluster = order[k];
     if (!solve_cluster(clusters[cluster], *solvers_[omp_get_thread_num()], iterations[cluster]))
