@@ -106,11 +106,13 @@ TEST_P(CapsuleArea, MatchesTheStadiumArea) {
 INSTANTIATE_TEST_SUITE_P(PlaneViews, CapsuleArea,
                          ::testing::Values(View::flow_gradient, View::flow_vorticity));
 
-TEST(Renderer, CapsuleAlongTheViewIsADisc) {
-  // Seen end-on, a capsule's silhouette is its end circle: pi b^2.
+// Seen end-on a capsule's silhouette is its end circle, pi b^2; so is a sphere's (l = 0).
+class EndOnDisc : public ::testing::TestWithParam<double> {};
+
+TEST_P(EndOnDisc, CoversTheCircleArea) {
   Frame frame;
   frame.box_edges = Eigen::Vector3d(20, 20, 20);
-  frame.segment_half_length = 4.0;
+  frame.segment_half_length = GetParam();
   frame.radius = 3.0;
   add_straight_fiber(frame, {10.03, 10.0, 10.02}, {0, 1, 0}, 1);
   const int size = 240;
@@ -118,8 +120,42 @@ TEST(Renderer, CapsuleAlongTheViewIsADisc) {
   const double area = std::numbers::pi * 9.0 / (px * px),
                perimeter = 2 * std::numbers::pi * 3.0 / px;
   const int count = covered_pixels(renderer().render(frame, plain(View::flow_gradient, size, 1)));
-  std::printf("disc area %.1f px^2, covered %d\n", area, count);
+  std::printf("l = %.1f: disc area %.1f px^2, covered %d\n", GetParam(), area, count);
   EXPECT_NEAR(count, area, 0.05 * perimeter);  // as for the stadium
+}
+
+INSTANTIATE_TEST_SUITE_P(CapsuleAndSphere, EndOnDisc, ::testing::Values(4.0, 0.0));
+
+// In perspective a sphere seen at angle theta off the optical axis, with angular radius alpha,
+// projects to an ellipse with semi-axes f [tan(theta + alpha) - tan(theta - alpha)] / 2 and
+// f sin(alpha) / sqrt(cos^2 theta - sin^2 alpha), f the focal length in pixels. Off-centre
+// spheres near the picture's corners also test that the proxy quads cover the silhouette.
+TEST(Renderer, SphereInPerspectiveIsTheProjectedEllipse) {
+  const int size = 240;
+  for (const Eigen::Vector3d& centre : {Eigen::Vector3d(10, 10, 10), Eigen::Vector3d(1, 1, 19),
+                                        Eigen::Vector3d(19, 19, 1), Eigen::Vector3d(19, 1, 19)}) {
+    Frame frame;
+    frame.box_edges = Eigen::Vector3d(20, 20, 20);
+    frame.segment_half_length = 0.0;
+    frame.radius = 2.5;
+    add_straight_fiber(frame, centre, {0, 0, 1}, 1);
+    const Camera camera =
+        fit_camera(View::iso, frame.box_edges,
+                   bounds(fiber_capsules(frame, ColorMode::single, {}, false)), size, size);
+    const Eigen::Vector3d in_eye = (camera.view.cast<double>() * centre.homogeneous()).head<3>();
+    const double theta = std::acos(-in_eye.z() / in_eye.norm());
+    const double alpha = std::asin(frame.radius / in_eye.norm());
+    const double f = camera.projection(1, 1) * size / 2.0;  // [px]
+    const double a = 0.5 * f * (std::tan(theta + alpha) - std::tan(theta - alpha));
+    const double b = f * std::sin(alpha) /
+                     std::sqrt(std::pow(std::cos(theta), 2) - std::pow(std::sin(alpha), 2));
+    const double area = std::numbers::pi * a * b,
+                 perimeter = 2 * std::numbers::pi * std::sqrt(0.5 * (a * a + b * b));
+    const int count = covered_pixels(renderer().render(frame, plain(View::iso, size, 1)));
+    std::printf("sphere at (%g, %g, %g), theta %.3f: ellipse area %.1f px^2, covered %d\n",
+                centre.x(), centre.y(), centre.z(), theta, area, count);
+    EXPECT_NEAR(count, area, 0.05 * perimeter);
+  }
 }
 
 std::string output_path(const std::string& name) {
