@@ -8,6 +8,8 @@
 //        dg/dt = (e2_i x p_{i+1}) . (w_i - w_{i+1}),  target = -beta g / dt.
 //  - stuck contact (2 rows, Eq. 6): t_m . du = 0 for the two tangents t_m of the contact plane,
 //        du = v_b + w_b x G_b - v_a - w_a x G_a + (Lees–Edwards image velocity).
+//  - normal contact (1 compliant row): n . du = -lambda / (k dt), lambda the implicit increment
+//    of the normal force (contacts.h).
 // Rows are plain data so that new kinds (implicit stiffness, later) add rows, not code paths.
 #pragma once
 
@@ -26,6 +28,9 @@ struct ConstraintRow {
   // holds J V = target - eps (J M J^T)_rr lambda. Stuck contacts use a tiny eps so that
   // redundant rows (fibers touching at several nearly equivalent points) stay solvable.
   double relative_compliance = 0.0;
+  // Absolute compliance c: the row holds J V = target - c lambda (a spring integrated
+  // implicitly: c = 1/(k dt) for the normal contact rows).
+  double compliance = 0.0;
 };
 
 // Rows of one fiber's joints, in joint order (rows_per_joint(P) rows each).

@@ -10,4 +10,11 @@ double normal_force(const Params& P, double h) {
          (s.repulsion * std::exp(-s.decay * h) - s.attraction * std::exp(-s.attraction_decay * h * h));
 }
 
+double normal_stiffness(const Params& P, double h) {
+  const ModelSpec& s = P.spec;
+  return 6.0 * M_PI * P.l *
+         (s.decay * s.repulsion * std::exp(-s.decay * h) -
+          2.0 * s.attraction_decay * h * s.attraction * std::exp(-s.attraction_decay * h * h));
+}
+
 }  // namespace flocsim

@@ -26,6 +26,20 @@ void append_stuck_contact_rows(const Contact& c, const LeesEdwardsBox& box,
   }
 }
 
+void append_normal_contact_row(const Contact& c, const LeesEdwardsBox& box, double dt,
+                               std::vector<ConstraintRow>& rows) {
+  ConstraintRow row;
+  row.seg_a = c.seg_a;
+  row.seg_b = c.seg_b;
+  row.J_a.head<3>() = -c.n;
+  row.J_a.tail<3>() = -c.G_a.cross(c.n);
+  row.J_b.head<3>() = c.n;
+  row.J_b.tail<3>() = c.G_b.cross(c.n);
+  row.target = -c.n.dot(box.image_velocity(c.nz));
+  row.compliance = 1.0 / (c.k * dt);
+  rows.push_back(row);
+}
+
 Vec3 static_friction_force(const ConstraintRow& t1, const ConstraintRow& t2, double lambda1,
                            double lambda2) {
   return lambda1 * t1.J_a.head<3>() + lambda2 * t2.J_a.head<3>();

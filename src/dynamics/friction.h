@@ -31,6 +31,10 @@ inline constexpr double kStuckContactCompliance = 1e-9;
 void append_stuck_contact_rows(const Contact& c, const LeesEdwardsBox& box,
                                std::vector<ConstraintRow>& rows);
 
+// The compliant normal row of a contact with stiffness c.k > 0 (contacts.h).
+void append_normal_contact_row(const Contact& c, const LeesEdwardsBox& box, double dt,
+                               std::vector<ConstraintRow>& rows);
+
 // Friction force on a carried by the two rows of a stuck contact.
 Vec3 static_friction_force(const ConstraintRow& t1, const ConstraintRow& t2, double lambda1,
                            double lambda2);

@@ -81,6 +81,7 @@ void Simulation::find_contacts() {
   for (int c = 0; c < static_cast<int>(contacts_.size()); ++c) {
     Contact& k = contacts_[c];
     k.F_N = normal_force(P_, k.h);
+    k.k = normal_stiffness(P_, k.h);
     // Every contact starts stuck; without any friction the rows would only be released again.
     k.stuck = P_.spec.mu_stat > 0.0 || P_.spec.mu_kin > 0.0;
     k.friction.setZero();
@@ -120,6 +121,12 @@ Vec3 Simulation::contact_slip_velocity(const Contact& c) const {
   return du - du.dot(c.n) * c.n;  // tangential part
 }
 
+// A contact joins its fibers' solves when a row of its own (implicit normal force, stuck
+// friction) or its kinetic friction ties their velocities together.
+bool Simulation::couples(int c) const {
+  return normal_row_[c] >= 0 || contacts_[c].stuck || P_.spec.mu_kin > 0.0;
+}
+
 void Simulation::solve_constraints() {
   const int n = s_.segments();
   const double dt = P_.spec.dt;
@@ -136,12 +143,22 @@ void Simulation::solve_constraints() {
   for (int f = 0; f < s_.fibers(); ++f) append_joint_rows(P_, s_, f, dt, rows_);
   joint_rows_ = static_cast<int>(rows_.size());
   const LeesEdwardsBox b = box();
-  contact_row_.assign(contacts_.size(), -1);
-  stick_force_.assign(contacts_.size(), 0.0);
-  for (int c = 0; c < static_cast<int>(contacts_.size()); ++c) {
-    if (!contacts_[c].stuck) continue;
-    contact_row_[c] = static_cast<int>(rows_.size());
-    append_stuck_contact_rows(contacts_[c], b, rows_);
+  const int ncontacts = static_cast<int>(contacts_.size());
+  contact_row_.assign(ncontacts, -1);
+  normal_row_.assign(ncontacts, -1);
+  explicit_F_N_.resize(ncontacts);
+  stick_force_.assign(ncontacts, 0.0);
+  for (int c = 0; c < ncontacts; ++c) {
+    const Contact& k = contacts_[c];
+    explicit_F_N_[c] = k.F_N;
+    if (k.k > 0.0) {
+      normal_row_[c] = static_cast<int>(rows_.size());
+      append_normal_contact_row(k, b, dt, rows_);
+    }
+    if (k.stuck) {
+      contact_row_[c] = static_cast<int>(rows_.size());
+      append_stuck_contact_rows(k, b, rows_);
+    }
   }
   lambda_.assign(rows_.size(), 0.0);
 
@@ -153,9 +170,9 @@ void Simulation::solve_constraints() {
     while (parent[f] != f) f = parent[f] = parent[parent[f]];
     return f;
   };
-  for (const Contact& c : contacts_) {
-    if (!c.stuck) continue;
-    const int ra = root(s_.fiber_of(c.seg_a)), rb = root(s_.fiber_of(c.seg_b));
+  for (int c = 0; c < ncontacts; ++c) {
+    if (!couples(c)) continue;
+    const int ra = root(s_.fiber_of(contacts_[c].seg_a)), rb = root(s_.fiber_of(contacts_[c].seg_b));
     if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
   }
   std::vector<std::vector<int>> clusters;
@@ -193,9 +210,14 @@ void Simulation::solve_constraints() {
     }
   }
 
-  // Loads of the constraint rows, by term.
+  // Loads of the constraint rows, by term: joints, implicit normal increments, static friction.
+  std::vector<char> is_normal_row(rows_.size(), 0);
+  for (int c = 0; c < ncontacts; ++c)
+    if (normal_row_[c] >= 0) is_normal_row[normal_row_[c]] = 1;
   for (int r = 0; r < static_cast<int>(rows_.size()); ++r) {
-    auto& term = r < joint_rows_ ? loads_.joint : loads_.friction_static;
+    auto& term = r < joint_rows_ ? loads_.joint
+                 : is_normal_row[r] ? loads_.contact
+                                    : loads_.friction_static;
     term[rows_[r].seg_a] += lambda_[r] * rows_[r].J_a;
     term[rows_[r].seg_b] += lambda_[r] * rows_[r].J_b;
   }
@@ -209,8 +231,7 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, RowSystemSolver& 
   std::vector<int> cluster_contacts;  // contacts whose friction this cluster decides
   for (int f : fibers)
     for (int c : contacts_of_fiber_[f])
-      if (contacts_[c].stuck && s_.fiber_of(contacts_[c].seg_a) == f)
-        cluster_contacts.push_back(c);
+      if (couples(c) && s_.fiber_of(contacts_[c].seg_a) == f) cluster_contacts.push_back(c);
   std::sort(cluster_contacts.begin(), cluster_contacts.end());
 
   const double mu_stat = P_.spec.mu_stat, mu_kin = P_.spec.mu_kin;
@@ -219,11 +240,13 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, RowSystemSolver& 
     row_ids.clear();
     for (int f : fibers)
       for (int k = 0; k < rows_per_fiber; ++k) row_ids.push_back(f * rows_per_fiber + k);
-    for (int c : cluster_contacts)
+    for (int c : cluster_contacts) {
+      if (normal_row_[c] >= 0) row_ids.push_back(normal_row_[c]);
       if (contacts_[c].stuck) {
         row_ids.push_back(contact_row_[c]);
         row_ids.push_back(contact_row_[c] + 1);
       }
+    }
     const bool chain = row_ids.size() == static_cast<std::size_t>(rows_per_fiber);
     if (!solver.solve(rows_, row_ids, M_, V_, lambda_, chain ? 2 * rpj - 1 : -1)) return false;
 
@@ -232,6 +255,7 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, RowSystemSolver& 
     bool released = false, redirected = false;
     for (int c : cluster_contacts) {
       Contact& k = contacts_[c];
+      k.F_N = explicit_F_N_[c] + (normal_row_[c] >= 0 ? lambda_[normal_row_[c]] : 0.0);
       if (k.stuck) {
         const int r = contact_row_[c];
         k.friction = static_friction_force(rows_[r], rows_[r + 1], lambda_[r], lambda_[r + 1]);

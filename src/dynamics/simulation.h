@@ -87,6 +87,7 @@ class Simulation {
   void wrap();
 
   bool solve_cluster(const std::vector<int>& fibers, RowSystemSolver& solver, int& iterations);
+  bool couples(int contact) const;
   void set_free_velocity(int seg);
   Vec3 contact_slip_velocity(const Contact& c) const;
 
@@ -105,6 +106,8 @@ class Simulation {
   std::vector<std::vector<int>> contacts_of_fiber_;
   std::vector<int> contact_row_;  // first of the two rows of each stuck contact, or -1
   std::vector<double> stick_force_;  // |F_fric| that held a released contact stuck
+  std::vector<int> normal_row_;      // implicit normal-force row of each contact, or -1
+  std::vector<double> explicit_F_N_; // F_N(h) at the start of the step
   SegmentLoads loads_;
   StepDiagnostics diag_;
   StageTimes times_;

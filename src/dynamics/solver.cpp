@@ -56,11 +56,17 @@ bool RowSystemSolver::solve(const std::vector<ConstraintRow>& rows,
       for (int e : list)
         for (int f : list)
           if (e / 2 >= f / 2) band_.at(e / 2, f / 2) += J_of(e).dot(MJ_[f]);
-    for (int k = 0; k < n; ++k) band_.at(k, k) *= 1.0 + rows[row_ids[k]].relative_compliance;
+    for (int k = 0; k < n; ++k) {
+      const ConstraintRow& row = rows[row_ids[k]];
+      band_.at(k, k) = band_.at(k, k) * (1.0 + row.relative_compliance) + row.compliance;
+    }
     ok = band_.factorize();
     if (ok) band_.solve(rhs_.data());
   } else {
     triplets_.clear();
+    for (int k = 0; k < n; ++k)
+      if (rows[row_ids[k]].compliance != 0.0)
+        triplets_.emplace_back(k, k, rows[row_ids[k]].compliance);
     for (const auto& list : incidence_)
       for (int e : list)
         for (int f : list)

@@ -49,7 +49,16 @@ TEST(ContactForce, EqualOppositeAndThePapersLaw) {
     const Vec6 Fa = sim.loads().contact[c.seg_a], Fb = sim.loads().contact[c.seg_b];
     // F = 900 pi eta0 l b gammadot exp(-20 h), repulsive: a pushed down, b up.
     const double expected = 900.0 * M_PI * P.l * std::exp(-20.0 * h0);
-    EXPECT_REL_NEAR(-Fa(2), expected, 1e-12);
+    EXPECT_REL_NEAR(normal_force(P, h0), expected, 1e-12);
+    // Integrated linearly implicitly: the force is the law at the gap the step ends with,
+    // F(h) - k dt dh/dt, k = -dF/dh = 20 F(h); the solve meets it to round-off.
+    const auto& V = sim.velocities();
+    const Vec3 du = V[c.seg_b].head<3>() + V[c.seg_b].tail<3>().cross(c.G_b) -
+                    V[c.seg_a].head<3>() - V[c.seg_a].tail<3>().cross(c.G_a);
+    const double implicit = expected - 20.0 * expected * spec.dt * c.n.dot(du);
+    EXPECT_REL_NEAR(c.F_N, implicit, 1e-9);
+    EXPECT_GT(c.n.dot(du), 0.0);  // pushed apart, so the force is below F(h)
+    EXPECT_REL_NEAR(-Fa(2), c.F_N, 1e-9);
     EXPECT_LE((Fa.head<3>() + Fb.head<3>()).norm(), 1e-12 * expected);
   }
   // Beyond the range h_c = 0.33 b there is no contact.
