@@ -5,6 +5,7 @@
 #include <map>
 #include <memory>
 
+#include <Eigen/IterativeLinearSolvers>
 #include <benchmark/benchmark.h>
 
 #include "dynamics/initial_configuration.h"
@@ -95,6 +96,79 @@ void BM_ScalingWithFibers(benchmark::State& bm) {
 }
 BENCHMARK(BM_ScalingWithFibers)->Arg(80)->Arg(160)->Arg(320)->Arg(640)->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
+
+// The cluster solve alone, late in a Fig. 3(a) run (one stuck cluster of ~110 of 160 fibers):
+// the whole system (J M J^T + compliances) lambda = b with b = A lambda* for the multipliers
+// lambda* of the step, by the sparse LDL^T the engine uses (factorisation included, as in every
+// step) and by Jacobi-preconditioned conjugate gradients to a relative residual of 1e-10, from
+// zero and warm-started from the previous step's joint multipliers (contact rows are new each
+// step and start at zero).
+struct LateSystem {
+  Eigen::SparseMatrix<double> A;  // lower triangle
+  Eigen::SparseMatrix<double> full;
+  Eigen::VectorXd b, previous;
+};
+
+const LateSystem& late_system() {
+  static const LateSystem system = [] {
+    const Params P = fig3a_params(160, 2.0);
+    Simulation sim(P, sheared_state(P, 4.0), 1);
+    sim.step();
+    const std::vector<double> previous = sim.multipliers();
+    const int joint_rows = 12 * P.N_fib;
+    sim.evaluate();
+    std::vector<SegmentMobility> M;
+    for (const Quat& q : sim.state().q) M.push_back(segment_mobility(P, axis(q)));
+    std::vector<int> ids(sim.rows().size());
+    for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = static_cast<int>(k);
+    LateSystem out;
+    Eigen::VectorXd unused;
+    RowSystemSolver().assemble(sim.rows(), ids, M, sim.velocities(), out.A, unused);
+    out.full = out.A.selfadjointView<Eigen::Lower>();
+    const Eigen::VectorXd lambda =
+        Eigen::Map<const Eigen::VectorXd>(sim.multipliers().data(), static_cast<Eigen::Index>(ids.size()));
+    out.b = out.full * lambda;
+    out.previous = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(ids.size()));
+    for (int k = 0; k < joint_rows; ++k) out.previous[k] = previous[k];
+    return out;
+  }();
+  return system;
+}
+
+void BM_ClusterSolveLDLT(benchmark::State& bm) {
+  const LateSystem& s = late_system();
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>> ldlt;
+  for (auto _ : bm) {
+    ldlt.compute(s.A);
+    Eigen::VectorXd x = ldlt.solve(s.b);
+    benchmark::DoNotOptimize(x.data());
+  }
+  bm.counters["rows"] = static_cast<double>(s.b.size());
+}
+BENCHMARK(BM_ClusterSolveLDLT)->Unit(benchmark::kMicrosecond);
+
+void BM_ClusterSolveCG(benchmark::State& bm) {
+  const LateSystem& s = late_system();
+  const bool warm = bm.range(0) != 0;
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> cg;
+  cg.setTolerance(1e-10);
+  cg.setMaxIterations(100000);
+  long iterations = 0, runs = 0;
+  for (auto _ : bm) {
+    cg.compute(s.full);
+    Eigen::VectorXd x;
+    if (warm)
+      x = cg.solveWithGuess(s.b, s.previous);
+    else
+      x = cg.solve(s.b);
+    benchmark::DoNotOptimize(x.data());
+    iterations += cg.iterations();
+    ++runs;
+  }
+  bm.counters["iterations"] = static_cast<double>(iterations) / static_cast<double>(runs);
+  bm.counters["rows"] = static_cast<double>(s.b.size());
+}
+BENCHMARK(BM_ClusterSolveCG)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace flocsim

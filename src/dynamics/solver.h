@@ -45,7 +45,19 @@ class RowSystemSolver {
              const std::vector<SegmentMobility>& M, std::vector<Vec6>& V,
              std::vector<double>& lambda, int band_width);
 
+  // The same system, (J M J^T + compliances) lambda = target - J V (lower triangle), without
+  // solving it: for measuring other solvers against this one (bench/).
+  void assemble(const std::vector<ConstraintRow>& rows, const std::vector<int>& row_ids,
+                const std::vector<SegmentMobility>& M, const std::vector<Vec6>& V,
+                Eigen::SparseMatrix<double>& A, Eigen::VectorXd& b);
+
  private:
+  // Incidence, M J^T and the right-hand side of `row_ids`; release() undoes the segment map.
+  void prepare(const std::vector<ConstraintRow>& rows, const std::vector<int>& row_ids,
+               const std::vector<SegmentMobility>& M, const std::vector<Vec6>& V);
+  void fill_sparse(const std::vector<ConstraintRow>& rows, const std::vector<int>& row_ids,
+                   Eigen::SparseMatrix<double>& A);
+  void release();
   void build_incidence(const std::vector<ConstraintRow>& rows, const std::vector<int>& row_ids,
                        int segment_count);
   std::vector<int> local_of_segment_;        // global segment -> local slot (-1 = untouched)
