@@ -17,7 +17,8 @@ namespace {
 
 using namespace flocsim;
 
-bool stable(double stiffness, double dt, double energy_bound) {
+// One Fig. 3(a) fiber, bent by the shear from a tilted start, at stiffness S_eff and step dt.
+Simulation free_fiber(double stiffness, double dt) {
   ModelSpec spec;
   spec.fibers = 1;
   spec.box = 4.0;
@@ -29,33 +30,25 @@ bool stable(double stiffness, double dt, double energy_bound) {
   s.segments_per_fiber = P.N_seg;
   append_equilibrium_fiber(P, Vec3::Constant(P.box_side / 2),
                            Quat(Eigen::AngleAxisd(1.0, Vec3(1, 1, 0).normalized())), s);
-  Simulation sim(P, s);
-  const long steps = std::lround(2.0 / dt);
-  for (long k = 0; k < steps; ++k) {
+  return Simulation(P, s);
+}
+
+bool stable(double stiffness, double dt, double energy_bound) {
+  Simulation sim = free_fiber(stiffness, dt);
+  for (long k = 0, steps = std::lround(2.0 / dt); k < steps; ++k) {
     sim.step();
     if (!(sim.diagnostics().max_rotation_per_step < 0.5)) return false;
   }
-  const double U = bending_energy(P, sim.state());
+  const double U = bending_energy(sim.params(), sim.state());
   return std::isfinite(U) && U < energy_bound;
 }
 
 double max_energy(double stiffness, double dt) {
-  ModelSpec spec;
-  spec.fibers = 1;
-  spec.box = 4.0;
-  spec.mu_stat = 0.0;
-  spec.stiffness = stiffness;
-  spec.dt = dt;
-  const Params P = make_params(spec);
-  State s;
-  s.segments_per_fiber = P.N_seg;
-  append_equilibrium_fiber(P, Vec3::Constant(P.box_side / 2),
-                           Quat(Eigen::AngleAxisd(1.0, Vec3(1, 1, 0).normalized())), s);
-  Simulation sim(P, s);
+  Simulation sim = free_fiber(stiffness, dt);
   double U = 0.0;
   for (long k = 0, steps = std::lround(2.0 / dt); k < steps; ++k) {
     sim.step();
-    U = std::max(U, bending_energy(P, sim.state()));
+    U = std::max(U, bending_energy(sim.params(), sim.state()));
   }
   return U;
 }

@@ -13,7 +13,8 @@ function(flocsim_add_tests folder)
         FLOCSIM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
         FLOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
         FLOCSIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder}
+                         ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
   endforeach()
 endfunction()
 

@@ -54,6 +54,9 @@ class Simulation {
  public:
   Simulation(const Params& P, State initial, int threads = 1);
   ~Simulation();
+  // The contact finder refers to params(): a Simulation stays where it was built.
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
 
   void step();
 
