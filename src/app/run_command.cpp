@@ -41,11 +41,11 @@ struct Instability {
 
 // NaN/Inf anywhere, a joint opened beyond the bound, or a segment turned too far in one step.
 std::optional<Instability> check_state(const Params& P, const State& s, const StepDiagnostics& d) {
-  if (d.max_joint_correction > kUnstableJointGap * P.l)
-    return Instability{s.step, 0, fmt::format("a joint opened by {:.3g} b in one step (bound {:.3g} b)",
+  if (!(d.max_joint_correction <= kUnstableJointGap * P.l))
+    return Instability{s.step, d.max_correction_segment, fmt::format("a joint opened by {:.3g} b in one step (bound {:.3g} b)",
                                               d.max_joint_correction, kUnstableJointGap * P.l)};
-  if (d.max_rotation_per_step > kUnstableRotation)
-    return Instability{s.step, 0, fmt::format("a segment turned {:.3g} rad in one step (bound {})",
+  if (!(d.max_rotation_per_step <= kUnstableRotation))
+    return Instability{s.step, d.max_rotation_segment, fmt::format("a segment turned {:.3g} rad in one step (bound {})",
                                               d.max_rotation_per_step, kUnstableRotation)};
   for (int i = 0; i < s.segments(); ++i) {
     if (!s.r[i].allFinite()) return Instability{s.step, i, "position is not finite"};

@@ -301,8 +301,13 @@ void Simulation::integrate_euler(double dt) {
     s_.q[i].normalize();
   }
   for (int f = 0; f < s_.fibers(); ++f) close_joints(f);
-  for (int i = 0; i < s_.segments(); ++i)
-    diag_.max_rotation_per_step = std::max(diag_.max_rotation_per_step, V_[i].tail<3>().norm() * dt);
+  for (int i = 0; i < s_.segments(); ++i) {
+    const double turn = V_[i].tail<3>().norm() * dt;
+    if (!(turn <= diag_.max_rotation_per_step)) {  // NaN counts as the largest
+      diag_.max_rotation_per_step = turn;
+      diag_.max_rotation_segment = i;
+    }
+  }
   ++s_.step;
   s_.strain = static_cast<double>(s_.step) * dt;  // not accumulated: frame strains stay exact
 }
@@ -321,7 +326,11 @@ void Simulation::close_joints(int fiber) {
   const Vec3 shift = (com - x_sum) / n;
   for (int i = 0; i < n; ++i) {
     const Vec3 closed = chain_[i] + shift;
-    diag_.max_joint_correction = std::max(diag_.max_joint_correction, (closed - s_.r[first + i]).norm());
+    const double move = (closed - s_.r[first + i]).norm();
+    if (!(move <= diag_.max_joint_correction)) {
+      diag_.max_joint_correction = move;
+      diag_.max_correction_segment = first + i;
+    }
     s_.r[first + i] = closed;
   }
 }

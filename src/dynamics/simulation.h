@@ -37,7 +37,9 @@ struct StepDiagnostics {
   int largest_cluster = 0;      // fibers in the largest such cluster
   int solver_failures = 0;      // singular cluster systems (should stay 0)
   double max_rotation_per_step = 0.0;  // largest |w| dt of the step [rad]
+  int max_rotation_segment = -1;       // ... on this segment
   double max_joint_correction = 0.0;   // largest move that closed the joints after the step [b]
+  int max_correction_segment = -1;     // ... of this segment
 };
 
 // Wall time spent in each stage since construction or reset_stage_times() [s].
