@@ -22,17 +22,13 @@ void SegmentLoads::reset(int segments) {
     term->assign(segments, Vec6::Zero());
 }
 
-class ContactFinder : public NeighborSearch {
-  using NeighborSearch::NeighborSearch;
-};
-
 Simulation::Simulation(const Params& P, State initial, int threads)
     : P_(P), s_(std::move(initial)), threads_(std::max(1, threads)) {
   if (s_.segments_per_fiber != P_.N_seg)
     throw std::invalid_argument(fmt::format("state has {} segments per fiber, parameters {}",
                                             s_.segments_per_fiber, P_.N_seg));
   for (int t = 0; t < threads_; ++t) solvers_.push_back(std::make_unique<RowSystemSolver>());
-  finder_ = std::make_unique<ContactFinder>(P_, threads_);
+  finder_ = std::make_unique<NeighborSearch>(P_, threads_);
   contacts_of_fiber_.resize(s_.fibers());
 }
 

@@ -50,7 +50,7 @@ struct StageTimes {
   double integrate = 0.0;      // positions, orientations, joint closing, wrapping
 };
 
-class ContactFinder;
+class NeighborSearch;
 
 class Simulation {
  public:
@@ -117,7 +117,7 @@ class Simulation {
   StepDiagnostics diag_;
   StageTimes times_;
   std::vector<std::unique_ptr<RowSystemSolver>> solvers_;  // one per thread
-  std::unique_ptr<ContactFinder> finder_;
+  std::unique_ptr<NeighborSearch> finder_;
 };
 
 }  // namespace flocsim
