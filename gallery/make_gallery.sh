@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Regenerates the paper's Fig. 3 and Fig. 4 as flocsim reproduces them:
+#   1. runs scenes/fig3{a,b,c,d}.toml, two at a time (resuming any trajectory already started),
+#   2. analyses each (`flocsim analyze --json`),
+#   3. draws the Fig. 3 contact sheet in one colour and coloured by floc,
+#   4. plots g(r) and <n_c>(strain) of the four runs (Fig. 4),
+#   5. writes gallery/fig3/summary.json.
+# Trajectories go to runs/ (not in git). Extra arguments are passed to every `flocsim run`, e.g.
+#   bash gallery/make_gallery.sh --set run.strain=50 --set analysis.from_strain=25
+# for a short preview (write it elsewhere with OUT=/tmp/preview RUNS=/tmp/preview-runs).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+FLOCSIM=${FLOCSIM:-./build/flocsim}
+OUT=${OUT:-gallery/fig3}
+RUNS=${RUNS:-runs}
+mkdir -p "$OUT" "$RUNS"
+[ -x "$FLOCSIM" ] || { echo "make_gallery: build flocsim first (README.md)" >&2; exit 2; }
+
+run_case() {
+  local c=$1; shift
+  local file="$RUNS/fig3$c.h5" resume=()
+  [ -f "$file" ] && resume=(--resume)
+  "$FLOCSIM" run "scenes/fig3$c.toml" -o "$file" "${resume[@]}" --set render.snapshots=none "$@" \
+    > "$RUNS/fig3$c.log" 2>&1
+}
+
+start=$(date +%s)
+for pair in "a b" "c d"; do
+  pids=()
+  for c in $pair; do run_case "$c" "$@" & pids+=($!); done
+  for p in "${pids[@]}"; do wait "$p" || { echo "make_gallery: a run failed, see $RUNS/*.log" >&2; exit 3; }; done
+done
+echo "make_gallery: runs done in $(( $(date +%s) - start )) s"
+
+for c in a b c d; do "$FLOCSIM" analyze "$RUNS/fig3$c.h5" --json > "$OUT/fig3$c.json"; done
+files=("$RUNS"/fig3a.h5 "$RUNS"/fig3b.h5 "$RUNS"/fig3c.h5 "$RUNS"/fig3d.h5)
+"$FLOCSIM" sheet "${files[@]}" --color single --size 700x700 -o "$OUT/fig3_sheet.png"
+"$FLOCSIM" sheet "${files[@]}" --color floc --size 700x700 -o "$OUT/fig3_sheet_flocs.png"
+/usr/bin/python3 gallery/plot_metrics.py "${files[@]}" --labels fig3a,fig3b,fig3c,fig3d --out "$OUT"
+/usr/bin/python3 - "$OUT" <<'PY'
+import json, sys
+out = sys.argv[1]
+summary = {}
+for c in "abcd":
+    a = json.load(open(f"{out}/fig3{c}.json"))
+    summary[f"fig3{c}"] = {k: a[k] for k in ("g_001L", "n_c", "eta_sp", "flocculated", "steady",
+                                             "strain_reached", "from_strain")}
+json.dump(summary, open(f"{out}/summary.json", "w"), indent=2)
+print(f"wrote {out}/summary.json")
+PY
