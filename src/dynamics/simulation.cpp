@@ -99,9 +99,9 @@ void Simulation::add_contact_forces() {
 }
 
 void Simulation::add_bending() {
-  std::vector<Vec3> torque(s_.segments(), Vec3::Zero());
-  add_bending_torques(P_, s_, torque);
-  for (int i = 0; i < s_.segments(); ++i) loads_.elastic[i].tail<3>() = torque[i];
+  bending_torque_.assign(s_.segments(), Vec3::Zero());
+  add_bending_torques(P_, s_, bending_torque_);
+  for (int i = 0; i < s_.segments(); ++i) loads_.elastic[i].tail<3>() = bending_torque_[i];
 }
 
 void Simulation::set_free_velocity(int seg) {
@@ -206,14 +206,12 @@ void Simulation::solve_constraints() {
     }
   }
 
-  // Loads of the constraint rows, by term: joints, implicit normal increments, static friction.
-  std::vector<char> is_normal_row(rows_.size(), 0);
-  for (int c = 0; c < ncontacts; ++c)
-    if (normal_row_[c] >= 0) is_normal_row[normal_row_[c]] = 1;
+  // Loads of the constraint rows, by term: joints, implicit normal increments (the only rows
+  // with an absolute compliance), static friction.
   for (int r = 0; r < static_cast<int>(rows_.size()); ++r) {
     auto& term = r < joint_rows_ ? loads_.joint
-                 : is_normal_row[r] ? loads_.contact
-                                    : loads_.friction_static;
+                 : rows_[r].compliance > 0.0 ? loads_.contact
+                                             : loads_.friction_static;
     term[rows_[r].seg_a] += lambda_[r] * rows_[r].J_a;
     term[rows_[r].seg_b] += lambda_[r] * rows_[r].J_b;
   }

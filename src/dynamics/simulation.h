@@ -105,6 +105,7 @@ class Simulation {
   std::vector<SegmentMobility> M_;
   std::vector<Vec6> V_inf_, V_;
   std::vector<Vec3> chain_;     // close_joints scratch
+  std::vector<Vec3> bending_torque_;  // add_bending scratch
   State stage_start_;           // Heun: state at the start of the step
   std::vector<Vec6> V_stage_;   // Heun: velocities of the first stage
   std::vector<Contact> contacts_;
