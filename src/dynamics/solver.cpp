@@ -106,13 +106,18 @@ bool RowSystemSolver::solve(const std::vector<ConstraintRow>& rows,
     if (ok) band_.solve(rhs_.data());
   } else {
     fill_sparse(rows, row_ids, sparse_);
-    ldlt_.compute(sparse_);
-    ok = ldlt_.info() == Eigen::Success;
-    if (ok) {
-      Eigen::Map<Eigen::VectorXd> b(rhs_.data(), n);
-      Eigen::VectorXd x = ldlt_.solve(b);
-      b = x;
+    Eigen::Map<Eigen::VectorXd> b(rhs_.data(), n);
+    Eigen::VectorXd x;
+    if (n < kAmdFromRows) {
+      ldlt_natural_.compute(sparse_);
+      ok = ldlt_natural_.info() == Eigen::Success;
+      if (ok) x = ldlt_natural_.solve(b);
+    } else {
+      ldlt_amd_.compute(sparse_);
+      ok = ldlt_amd_.info() == Eigen::Success;
+      if (ok) x = ldlt_amd_.solve(b);
     }
+    if (ok) b = x;
   }
 
   release();

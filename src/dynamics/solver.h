@@ -68,12 +68,17 @@ class RowSystemSolver {
   BandCholesky band_;
   std::vector<Eigen::Triplet<double>> triplets_;
   Eigen::SparseMatrix<double> sparse_;
-  // Natural ordering: rows come fiber by fiber (each a band) with the contact rows last, so the
-  // elimination fills only the contact block. Measured on the Fig. 3(a) system at strain 4
-  // (a 30-fiber cluster): 0.67 ms per step against 1.04 ms with AMD, whose ordering pass
-  // dominated.
+  // Ordering of the sparse LDL^T, by cluster size. Natural order (rows fiber by fiber, contact
+  // rows last) fills only the contact block and needs no ordering pass: best for the small
+  // clusters of a homogeneous suspension. In a floc the contact block fills badly under it and
+  // AMD wins. Measured on fixed states (one thread): a 98-fiber cluster of 160 fibers at strain 4,
+  // natural 3.5 ms/step against AMD 3.0; the 63-fiber floc of the 68-fiber Fig. 3(a) system at
+  // strain 20, natural 3.2 against AMD 2.7; freshly placed 160 fibers (clusters of <= 10 fibers),
+  // natural 0.70 against AMD 0.88.
+  static constexpr int kAmdFromRows = 400;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>>
-      ldlt_;
+      ldlt_natural_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_amd_;
 };
 
 }  // namespace flocsim
