@@ -40,24 +40,21 @@ struct Instability {
 };
 
 // NaN/Inf anywhere, a joint opened beyond the bound, or a segment turned too far in one step.
+// Joints are closed after every step (Simulation), so the opening the step made is the measure;
+// the gap left afterwards is round-off.
 std::optional<Instability> check_state(const Params& P, const State& s, const StepDiagnostics& d) {
   if (!(d.max_joint_correction <= kUnstableJointGap * P.l))
-    return Instability{s.step, d.max_correction_segment, fmt::format("a joint opened by {:.3g} b in one step (bound {:.3g} b)",
-                                              d.max_joint_correction, kUnstableJointGap * P.l)};
+    return Instability{s.step, d.max_correction_segment,
+                       fmt::format("a joint opened by {:.3g} b in one step (bound {:.3g} b)",
+                                   d.max_joint_correction, kUnstableJointGap * P.l)};
   if (!(d.max_rotation_per_step <= kUnstableRotation))
-    return Instability{s.step, d.max_rotation_segment, fmt::format("a segment turned {:.3g} rad in one step (bound {})",
-                                              d.max_rotation_per_step, kUnstableRotation)};
+    return Instability{s.step, d.max_rotation_segment,
+                       fmt::format("a segment turned {:.3g} rad in one step (bound {})",
+                                   d.max_rotation_per_step, kUnstableRotation)};
   for (int i = 0; i < s.segments(); ++i) {
     if (!s.r[i].allFinite()) return Instability{s.step, i, "position is not finite"};
     if (!s.q[i].coeffs().allFinite()) return Instability{s.step, i, "orientation is not finite"};
   }
-  for (int f = 0; f < s.fibers(); ++f)
-    for (int i = s.first_segment(f); i + 1 < s.first_segment(f) + s.segments_per_fiber; ++i) {
-      const double gap = (s.r[i] + P.l * axis(s.q[i]) - s.r[i + 1] + P.l * axis(s.q[i + 1])).norm();
-      if (gap > kUnstableJointGap * P.l)
-        return Instability{s.step, i,
-                           fmt::format("joint gap {:.3g} b > {:.3g} b", gap, kUnstableJointGap * P.l)};
-    }
   return std::nullopt;
 }
 

@@ -20,9 +20,9 @@ State one_fiber(const Params& P, const Quat& q0) {
 }
 
 TEST(Joints, GapsStayBelowBoundOverLongShear) {
-  // Fig. 3(a) fiber at its production time step, 1e5 steps (strain 20) of shear. The drift
-  // correction removes beta = 0.2 of the gap each step, so the gap settles near
-  // (per-step Euler error ~ dt^2 |w|^2 l) / beta ~ 3e-6 b: the bound 1e-6 l = 1.5e-5 b.
+  // Fig. 3(a) fiber at its production time step, 1e5 steps (strain 20) of shear. Each step
+  // rebuilds the chain along its joints (and the rows carry drift correction), so what is left
+  // is round-off accumulated in the rebuild; the bound 1e-6 l = 1.5e-5 b is the issue's.
   ModelSpec spec = test::single_fiber_spec();
   spec.dt = 2e-4;
   const Params P = make_params(spec);
