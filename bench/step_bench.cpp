@@ -115,7 +115,7 @@ const LateSystem& late_system() {
     Simulation sim(P, sheared_state(P, 4.0), 1);
     sim.step();
     const std::vector<double> previous = sim.multipliers();
-    const int joint_rows = 12 * P.N_fib;
+    const int joint_rows = rows_per_joint(P) * (P.N_seg - 1) * P.N_fib;
     sim.evaluate();
     std::vector<SegmentMobility> M;
     for (const Quat& q : sim.state().q) M.push_back(segment_mobility(P, axis(q)));

@@ -1,5 +1,7 @@
 #include "dynamics/constraints.h"
 
+#include "dynamics/elastic.h"
+
 namespace flocsim {
 
 namespace {
@@ -15,11 +17,19 @@ Vec6 point_velocity_row(const Vec3& t, const Vec3& G) {
 
 }  // namespace
 
-int rows_per_joint(const Params& P) { return P.spec.joint == JointType::pin ? 4 : 3; }
+int rows_per_joint(const Params& P) {
+  int rows = P.spec.joint == JointType::pin ? 4 : 3;
+  if (P.spec.bending == Bending::implicit) {
+    const Vec3 K = joint_stiffness(P);
+    for (int k = 0; k < 3; ++k) rows += K[k] > 0.0 ? 1 : 0;
+  }
+  return rows;
+}
 
 void append_joint_rows(const Params& P, const State& s, int fiber, double dt,
                        std::vector<ConstraintRow>& rows) {
   const double beta_over_dt = P.spec.drift_beta / dt;
+  const Vec3 K = joint_stiffness(P);
   const int first = s.first_segment(fiber);
   for (int i = first; i + 1 < first + s.segments_per_fiber; ++i) {
     const Vec3 p_i = axis(s.q[i]), p_n = axis(s.q[i + 1]);
@@ -45,6 +55,19 @@ void append_joint_rows(const Params& P, const State& s, int fiber, double dt,
       row.J_b.tail<3>() = -n;
       row.target = -beta_over_dt * e2_i.dot(p_n);
       rows.push_back(row);
+    }
+    if (P.spec.bending == Bending::implicit) {
+      for (int k = 0; k < 3; ++k) {
+        if (K[k] <= 0.0) continue;
+        const Vec3 e_k = s.q[i + 1] * Vec3::Unit(k);
+        ConstraintRow row;
+        row.seg_a = i;
+        row.seg_b = i + 1;
+        row.J_a.tail<3>() = -e_k;
+        row.J_b.tail<3>() = e_k;
+        row.compliance = 1.0 / (K[k] * dt);
+        rows.push_back(row);
+      }
     }
   }
 }

@@ -10,6 +10,13 @@
 //        du = v_b + w_b x G_b - v_a - w_a x G_a + (Lees–Edwards image velocity).
 //  - normal contact (1 compliant row): n . du = -lambda / (k dt), lambda the implicit increment
 //    of the normal force (contacts.h).
+//  - implicit bending (1 compliant row per elastic axis e_k of a joint, run.bending = implicit):
+//    e_k . (w_{i+1} - w_i) = -lambda / (K_k dt). The explicit torque -R K psi of elastic.h is
+//    the torque at the start of the step; since d(psi_k)/dt = e_k . (w_{i+1} - w_i) to first
+//    order in psi, lambda = -K_k dt dpsi_k/dt is its increment over the step, so the joint
+//    torque is taken at the end of the step (linearly implicit Euler). Explicit torques are
+//    stable only for gammadot dt below ~3e-5/S_eff (bench/README.md); these rows remove that
+//    limit at the price of up to 3 more rows per joint.
 // Rows are plain data so that new kinds (implicit stiffness, later) add rows, not code paths.
 #pragma once
 
@@ -33,7 +40,17 @@ struct ConstraintRow {
   double compliance = 0.0;
 };
 
-// Rows of one fiber's joints, in joint order (rows_per_joint(P) rows each).
+// A row that holds nothing: lambda = 0 with the pattern of a row between a and b.
+inline ConstraintRow dead_row(int seg_a, int seg_b) {
+  ConstraintRow row;
+  row.seg_a = seg_a;
+  row.seg_b = seg_b;
+  row.compliance = 1.0;
+  return row;
+}
+
+// Rows of one fiber's joints, in joint order (rows_per_joint(P) rows each: the 3 position rows,
+// the pin row, then the implicit bending rows).
 int rows_per_joint(const Params& P);
 void append_joint_rows(const Params& P, const State& s, int fiber, double dt,
                        std::vector<ConstraintRow>& rows);

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <tuple>
 #include <random>
 #include <stdexcept>
 
@@ -206,12 +207,14 @@ void Simulation::solve_constraints() {
     }
   }
 
-  // Loads of the constraint rows, by term: joints, implicit normal increments (the only rows
-  // with an absolute compliance), static friction.
+  // Loads of the constraint rows, by term: joints and implicit bending increments (the joint
+  // rows with an absolute compliance), implicit normal increments (the contact rows with one),
+  // static friction.
   for (int r = 0; r < static_cast<int>(rows_.size()); ++r) {
-    auto& term = r < joint_rows_ ? loads_.joint
-                 : rows_[r].compliance > 0.0 ? loads_.contact
-                                             : loads_.friction_static;
+    const bool compliant = rows_[r].compliance > 0.0;
+    auto& term = r < joint_rows_ ? (compliant ? loads_.elastic : loads_.joint)
+                 : compliant     ? loads_.contact
+                                 : loads_.friction_static;
     term[rows_[r].seg_a] += lambda_[r] * rows_[r].J_a;
     term[rows_[r].seg_b] += lambda_[r] * rows_[r].J_b;
   }
@@ -226,7 +229,12 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, RowSystemSolver& 
   for (int f : fibers)
     for (int c : contacts_of_fiber_[f])
       if (couples(c) && s_.fiber_of(contacts_[c].seg_a) == f) cluster_contacts.push_back(c);
-  std::sort(cluster_contacts.begin(), cluster_contacts.end());
+  // By segment pair, so that a cluster keeping its contacts keeps its row order from step to
+  // step (the sparse solver then reuses its symbolic factorisation).
+  std::sort(cluster_contacts.begin(), cluster_contacts.end(), [&](int x, int y) {
+    const Contact &a = contacts_[x], &b = contacts_[y];
+    return std::tie(a.seg_a, a.seg_b, x) < std::tie(b.seg_a, b.seg_b, y);
+  });
 
   const double mu_stat = P_.spec.mu_stat, mu_kin = P_.spec.mu_kin;
   std::vector<int> row_ids;
@@ -236,7 +244,7 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, RowSystemSolver& 
       for (int k = 0; k < rows_per_fiber; ++k) row_ids.push_back(f * rows_per_fiber + k);
     for (int c : cluster_contacts) {
       if (normal_row_[c] >= 0) row_ids.push_back(normal_row_[c]);
-      if (contacts_[c].stuck) {
+      if (contact_row_[c] >= 0) {  // released contacts keep theirs as dead rows
         row_ids.push_back(contact_row_[c]);
         row_ids.push_back(contact_row_[c] + 1);
       }
@@ -256,6 +264,9 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, RowSystemSolver& 
         if (k.friction.norm() > mu_stat * std::abs(k.F_N)) {
           k.stuck = false;
           lambda_[r] = lambda_[r + 1] = 0.0;
+          // Dead rows: unit diagonal, no coupling, zero right-hand side, so lambda = 0 and the
+          // cluster's pattern (and its symbolic factorisation) stays the same.
+          for (ConstraintRow* row : {&rows_[r], &rows_[r + 1]}) *row = dead_row(row->seg_a, row->seg_b);
           stick_force_[c] = k.friction.norm();
           k.friction = kinetic_friction_force(mu_kin, k.F_N, k.friction, stick_force_[c]);
           released = true;

@@ -20,7 +20,7 @@ namespace flocsim {
 
 // Generalised loads (force, torque) on every segment, by term [eta0 gammadot b^2, ... b^3].
 struct SegmentLoads {
-  std::vector<Vec6> elastic;           // bending and twisting (Eq. 3)
+  std::vector<Vec6> elastic;           // bending and twisting (Eq. 3), with the implicit increment
   std::vector<Vec6> contact;           // normal repulsion / attraction
   std::vector<Vec6> friction_kinetic;  // sliding contacts (Eq. 7)
   std::vector<Vec6> joint;             // J^T lambda of joint and pin rows (X_i, hinge torques)

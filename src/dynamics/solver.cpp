@@ -79,6 +79,108 @@ void RowSystemSolver::assemble(const std::vector<ConstraintRow>& rows,
   release();
 }
 
+RowSystemSolver::Symbolic& RowSystemSolver::symbolic_for(const std::vector<ConstraintRow>& rows,
+                                                          const std::vector<int>& row_ids) {
+  const int n = static_cast<int>(row_ids.size());
+  key_.clear();
+  for (int id : row_ids) key_.emplace_back(rows[id].seg_a, rows[id].seg_b);
+  ++solves_;
+  Symbolic* found = nullptr;
+  for (auto& entry : symbolic_)
+    if (entry->key == key_) found = entry.get();
+  std::erase_if(symbolic_, [&](const std::unique_ptr<Symbolic>& entry) {
+    return entry.get() != found && entry->last_use < solves_ - kForgetAfterSolves;
+  });
+  if (found) {
+    found->last_use = solves_;
+    return *found;
+  }
+
+  auto entry = std::make_unique<Symbolic>();
+  Symbolic& sym = *entry;
+  sym.key = key_;
+  sym.last_use = solves_;
+  // The products of the incidence sweep (the same sweep fills the values on every solve).
+  std::vector<std::pair<int, int>> terms;
+  for (const auto& list : incidence_)
+    for (int e : list)
+      for (int f : list)
+        if (e / 2 >= f / 2) terms.emplace_back(e / 2, f / 2);
+
+  sym.new_of_row.resize(n);
+  if (n < kAmdFromRows) {
+    for (int k = 0; k < n; ++k) sym.new_of_row[k] = k;
+  } else {
+    triplets_.clear();
+    for (const auto& [r, c] : terms) {
+      triplets_.emplace_back(r, c, 1.0);
+      triplets_.emplace_back(c, r, 1.0);
+    }
+    Eigen::SparseMatrix<double> pattern(n, n);
+    pattern.setFromTriplets(triplets_.begin(), triplets_.end());
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> inverse;
+    Eigen::AMDOrdering<int>()(pattern, inverse);  // the ordering comes as its inverse
+    const Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> order = inverse.inverse();
+    for (int k = 0; k < n; ++k) sym.new_of_row[k] = order.indices()[k];
+  }
+
+  // Upper triangle of the permuted matrix: entry (min, max) of the new positions.
+  triplets_.clear();
+  for (const auto& [r, c] : terms) {
+    const int i = sym.new_of_row[r], j = sym.new_of_row[c];
+    triplets_.emplace_back(std::min(i, j), std::max(i, j), 0.0);
+  }
+  sym.A.resize(n, n);
+  sym.A.setFromTriplets(triplets_.begin(), triplets_.end());
+  sym.A.makeCompressed();
+  auto slot = [&](int i, int j) {
+    const int row = std::min(i, j), col = std::max(i, j);
+    const int* begin = sym.A.innerIndexPtr() + sym.A.outerIndexPtr()[col];
+    const int* end = sym.A.innerIndexPtr() + sym.A.outerIndexPtr()[col + 1];
+    return static_cast<int>(std::lower_bound(begin, end, row) - sym.A.innerIndexPtr());
+  };
+  sym.value_of_term.resize(terms.size());
+  for (std::size_t t = 0; t < terms.size(); ++t)
+    sym.value_of_term[t] = slot(sym.new_of_row[terms[t].first], sym.new_of_row[terms[t].second]);
+  sym.value_of_diagonal.resize(n);
+  for (int k = 0; k < n; ++k) sym.value_of_diagonal[k] = slot(sym.new_of_row[k], sym.new_of_row[k]);
+  sym.ldlt.analyzePattern(sym.A);
+  symbolic_.push_back(std::move(entry));
+  return sym;
+}
+
+// (J M J^T)_rs = sum over segments shared by rows r and s of J_r . M J_s^T, assembled straight
+// into the cached permuted pattern; diagonal scaled by (1 + relative compliance) plus the
+// absolute compliance.
+bool RowSystemSolver::solve_sparse(const std::vector<ConstraintRow>& rows,
+                                   const std::vector<int>& row_ids) {
+  const int n = static_cast<int>(row_ids.size());
+  Symbolic& sym = symbolic_for(rows, row_ids);
+  double* value = sym.A.valuePtr();
+  std::fill(value, value + sym.A.nonZeros(), 0.0);
+  auto J_of = [&](int entry) -> const Vec6& {
+    const ConstraintRow& row = rows[row_ids[entry / 2]];
+    return entry % 2 == 0 ? row.J_a : row.J_b;
+  };
+  std::size_t t = 0;
+  for (const auto& list : incidence_)
+    for (int e : list)
+      for (int f : list)
+        if (e / 2 >= f / 2) value[sym.value_of_term[t++]] += J_of(e).dot(MJ_[f]);
+  for (int k = 0; k < n; ++k) {
+    const ConstraintRow& row = rows[row_ids[k]];
+    double& d = value[sym.value_of_diagonal[k]];
+    d = d * (1.0 + row.relative_compliance) + row.compliance;
+  }
+  sym.ldlt.factorize(sym.A);
+  if (sym.ldlt.info() != Eigen::Success) return false;
+  permuted_rhs_.resize(n);
+  for (int k = 0; k < n; ++k) permuted_rhs_[sym.new_of_row[k]] = rhs_[k];
+  solution_ = sym.ldlt.solve(permuted_rhs_);
+  for (int k = 0; k < n; ++k) rhs_[k] = solution_[sym.new_of_row[k]];
+  return true;
+}
+
 bool RowSystemSolver::solve(const std::vector<ConstraintRow>& rows,
                             const std::vector<int>& row_ids,
                             const std::vector<SegmentMobility>& M, std::vector<Vec6>& V,
@@ -105,19 +207,7 @@ bool RowSystemSolver::solve(const std::vector<ConstraintRow>& rows,
     ok = band_.factorize();
     if (ok) band_.solve(rhs_.data());
   } else {
-    fill_sparse(rows, row_ids, sparse_);
-    Eigen::Map<Eigen::VectorXd> b(rhs_.data(), n);
-    Eigen::VectorXd x;
-    if (n < kAmdFromRows) {
-      ldlt_natural_.compute(sparse_);
-      ok = ldlt_natural_.info() == Eigen::Success;
-      if (ok) x = ldlt_natural_.solve(b);
-    } else {
-      ldlt_amd_.compute(sparse_);
-      ok = ldlt_amd_.info() == Eigen::Success;
-      if (ok) x = ldlt_amd_.solve(b);
-    }
-    if (ok) b = x;
+    ok = solve_sparse(rows, row_ids);
   }
 
   release();

@@ -17,6 +17,8 @@
 // the others (and therefore of the thread count).
 #pragma once
 
+#include <memory>
+#include <utility>
 #include <vector>
 
 #include <Eigen/SparseCholesky>
@@ -67,7 +69,26 @@ class RowSystemSolver {
   std::vector<double> rhs_;
   BandCholesky band_;
   std::vector<Eigen::Triplet<double>> triplets_;
-  Eigen::SparseMatrix<double> sparse_;
+
+  // The symbolic part of a cluster's sparse LDL^T, kept while the cluster keeps the same rows.
+  // The pattern of J M J^T depends only on which segments each row couples, so a cluster whose
+  // rows couple the same segment pairs in the same order (a floc from one step to the next, or
+  // the same step re-solved after the Coulomb law released a contact, whose rows then stay as
+  // dead rows) reuses its fill-reducing order, elimination tree and assembly map: only the
+  // values are summed in and factorised. The numbers do not depend on whether the entry was
+  // cached, so results stay independent of the thread count.
+  struct Symbolic {
+    std::vector<std::pair<int, int>> key;  // (seg_a, seg_b) of every row, in order
+    std::vector<int> new_of_row;           // fill-reducing order: position of each row
+    std::vector<int> value_of_term;        // value slot of each product of the incidence sweep
+    std::vector<int> value_of_diagonal;    // value slot of each row's diagonal
+    Eigen::SparseMatrix<double> A;         // J M J^T + compliances, permuted, upper triangle
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>>
+        ldlt;
+    long last_use = 0;
+  };
+  Symbolic& symbolic_for(const std::vector<ConstraintRow>& rows, const std::vector<int>& row_ids);
+  bool solve_sparse(const std::vector<ConstraintRow>& rows, const std::vector<int>& row_ids);
   // Ordering of the sparse LDL^T, by cluster size. Natural order (rows fiber by fiber, contact
   // rows last) fills only the contact block and needs no ordering pass: best for the small
   // clusters of a homogeneous suspension. In a floc the contact block fills badly under it and
@@ -76,9 +97,12 @@ class RowSystemSolver {
   // strain 20, natural 3.2 against AMD 2.7; freshly placed 160 fibers (clusters of <= 10 fibers),
   // natural 0.70 against AMD 0.88.
   static constexpr int kAmdFromRows = 400;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>>
-      ldlt_natural_;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_amd_;
+  // Entries unused for this many solves are dropped (a step solves every cluster at least once).
+  static constexpr long kForgetAfterSolves = 4096;
+  std::vector<std::unique_ptr<Symbolic>> symbolic_;
+  long solves_ = 0;
+  std::vector<std::pair<int, int>> key_;
+  Eigen::VectorXd permuted_rhs_, solution_;
 };
 
 }  // namespace flocsim

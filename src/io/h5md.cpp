@@ -689,6 +689,7 @@ std::vector<NamedValue> parameter_attributes(const Params& p) {
       {"dt", s.dt, "gammadot dt [strain]"},
       {"strain", s.strain, "total strain gamma"},
       {"integrator", std::string(to_string(s.integrator)), "time integrator"},
+      {"bending", std::string(to_string(s.bending)), "joint torques implicit or explicit"},
       {"shear_rate", s.shear_rate,
        "ambient shear rate / gammadot (run.flow: 1 shear, 0 quiescent)"},
       {"drift_beta", s.drift_beta, "constraint drift correction per step"},

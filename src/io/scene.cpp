@@ -80,6 +80,9 @@ std::string_view to_string(JointType j) {
 std::string_view to_string(Integrator i) {
   return i == Integrator::heun ? "heun" : "euler";
 }
+std::string_view to_string(Bending b) {
+  return b == Bending::explicit_ ? "explicit" : "implicit";
+}
 
 namespace {
 
@@ -385,6 +388,12 @@ const std::vector<KeyDef>& schema() {
         "run", "integrator", "\"euler\" (forward Euler) or \"heun\" (2nd-order explicit).",
         [](auto& s) -> auto& { return s.model.integrator; },
         Choices<Integrator>{{"euler", Integrator::euler}, {"heun", Integrator::heun}}));
+    k.push_back(choice_key(
+        "run", "bending",
+        "\"implicit\" (joint torques linearly implicit: stable at any stiffness) or "
+        "\"explicit\" (the paper's explicit torques: gammadot dt must shrink as 1/S_eff).",
+        [](auto& s) -> auto& { return s.model.bending; },
+        Choices<Bending>{{"implicit", Bending::implicit}, {"explicit", Bending::explicit_}}));
     {
       KeyDef seed{"run", "seed", "Seed of the random initial configuration.", {}, {}};
       seed.read = [](Scene& s, const toml::node& v, const KeyContext& at) {

@@ -106,5 +106,6 @@ std::string_view to_string(View v);
 std::string_view to_string(ColorBy c);
 std::string_view to_string(JointType j);
 std::string_view to_string(Integrator i);
+std::string_view to_string(Bending b);
 
 }  // namespace flocsim

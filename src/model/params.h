@@ -12,6 +12,9 @@ namespace flocsim {
 
 enum class JointType { ball, pin };
 enum class Integrator { euler, heun };
+// How the joint torques enter a step: explicitly (the paper), or linearly implicitly as compliant
+// rows of the solver, which removes the time-step limit that stiffness sets (DESIGN §4.7).
+enum class Bending { implicit, explicit_ };
 
 // What a user chooses. Defaults are the paper's Fig. 3(a) values where it gives them.
 struct ModelSpec {
@@ -44,6 +47,7 @@ struct ModelSpec {
   double dt = 2e-4;               // gammadot dt
   double strain = 10.0;           // total strain gamma
   Integrator integrator = Integrator::euler;
+  Bending bending = Bending::implicit;
   double drift_beta = 0.2;        // fraction of a constraint violation removed per step
   double shear_rate = 1.0;        // ambient shear rate / gammadot: 1 = simple shear, 0 = quiescent
   std::uint64_t seed = 1;

@@ -196,8 +196,10 @@ TEST_F(Cli, OverfullBoxFailsFastSayingWhatToChange) {
 }
 
 TEST_F(Cli, InstabilityStopsWithExitThreeAndKeepsTheCheckpoint) {
-  // gammadot dt = 0.05 is 250 times the stable step of the contact repulsion.
+  // Explicit joint torques at S_eff = 1 are stable for gammadot dt < 2.7e-5 (bench/README.md);
+  // 0.05 is 1800 times that.
   const Result r = run({"run", "small.toml", "-o", "bad.h5", "--set", "run.dt=0.05",
+                        "--set", "run.bending=explicit", "--set", "fiber.stiffness=1",
                         "--set", "run.strain=20", "--set", "analysis.from_strain=1"});
   EXPECT_EQ(r.status, 3) << r.err;
   EXPECT_NE(r.err.find("instability at step"), std::string::npos) << r.err;

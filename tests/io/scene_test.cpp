@@ -319,7 +319,10 @@ TEST(Scene, ShippedScenesParseAndValidate) {
     EXPECT_FALSE(s.description.empty());
     EXPECT_EQ(s.model.segments, 5);
     EXPECT_EQ(s.model.aspect_ratio, 75.0);
-    EXPECT_EQ(s.model.dt, 2e-4);
+    // The Fig. 3 runs take the 1e-3 step that the implicit joint torques allow (convergence
+    // check in gallery/README.md); quick keeps the smaller default.
+    EXPECT_EQ(s.model.dt, std::string(name) == "quick" ? 2e-4 : 1e-3);
+    EXPECT_EQ(s.model.bending, Bending::implicit);
     EXPECT_EQ(s.model.mu_kin, 0.0);
     const Params p = make_params(s.model);
     if (std::string(name) == "quick") {
