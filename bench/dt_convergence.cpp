@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
   const double span = argc > 2 ? std::atof(argv[2]) : 0.2;
 
   const Params P0 = fig3a(1e-3, Bending::implicit);
-  Simulation warmup(P0, random_suspension(P0, 1), 2);
+  Simulation warmup(P0, random_suspension(P0, 1), 1);
   while (warmup.state().strain < start_strain) warmup.step();
   const State start = warmup.state();
   warmup.step();

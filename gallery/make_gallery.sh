@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates the paper's Fig. 3 and Fig. 4 as flocsim reproduces them:
-#   1. runs scenes/fig3{a,b,c,d}.toml, two at a time (resuming any trajectory already started),
+#   1. runs scenes/fig3{a,b,c,d}.toml, all four at once (resuming any trajectory already started;
+#      a finished one is left as it is),
 #   2. analyses each (`flocsim analyze --json`),
 #   3. draws the Fig. 3 contact sheet in one colour and coloured by floc,
 #   4. plots g(r) and <n_c>(strain) of the four runs (Fig. 4),
@@ -21,15 +22,15 @@ run_case() {
   local file="$RUNS/fig3$c.h5" resume=()
   [ -f "$file" ] && resume=(--resume)
   "$FLOCSIM" run "scenes/fig3$c.toml" -o "$file" "${resume[@]}" --set render.snapshots=none "$@" \
-    > "$RUNS/fig3$c.log" 2>&1
+    >> "$RUNS/fig3$c.log" 2>&1  # appended: a resumed run keeps the earlier parts' lines
 }
 
+# All four at once: fig3a (the floc) takes longest, and the other three share the second core
+# meanwhile. One thread each: a run's results do not depend on its thread count.
 start=$(date +%s)
-for pair in "a b" "c d"; do
-  pids=()
-  for c in $pair; do run_case "$c" "$@" & pids+=($!); done
-  for p in "${pids[@]}"; do wait "$p" || { echo "make_gallery: a run failed, see $RUNS/*.log" >&2; exit 3; }; done
-done
+pids=()
+for c in a b c d; do run_case "$c" "$@" & pids+=($!); done
+for p in "${pids[@]}"; do wait "$p" || { echo "make_gallery: a run failed, see $RUNS/*.log" >&2; exit 3; }; done
 echo "make_gallery: runs done in $(( $(date +%s) - start )) s"
 
 for c in a b c d; do "$FLOCSIM" analyze "$RUNS/fig3$c.h5" --json > "$OUT/fig3$c.json"; done
@@ -37,14 +38,23 @@ files=("$RUNS"/fig3a.h5 "$RUNS"/fig3b.h5 "$RUNS"/fig3c.h5 "$RUNS"/fig3d.h5)
 "$FLOCSIM" sheet "${files[@]}" --color single --size 700x700 -o "$OUT/fig3_sheet.png"
 "$FLOCSIM" sheet "${files[@]}" --color floc --size 700x700 -o "$OUT/fig3_sheet_flocs.png"
 /usr/bin/python3 gallery/plot_metrics.py "${files[@]}" --labels fig3a,fig3b,fig3c,fig3d --out "$OUT"
-/usr/bin/python3 - "$OUT" <<'PY'
-import json, sys
-out = sys.argv[1]
+/usr/bin/python3 - "$OUT" "$RUNS" <<'PY'
+import json, re, sys
+out, runs = sys.argv[1], sys.argv[2]
 summary = {}
 for c in "abcd":
     a = json.load(open(f"{out}/fig3{c}.json"))
-    summary[f"fig3{c}"] = {k: a[k] for k in ("g_001L", "n_c", "eta_sp", "flocculated", "steady",
-                                             "strain_reached", "from_strain")}
+    entry = {k: a[k] for k in ("g_001L", "n_c", "eta_sp", "flocculated", "steady", "strain_reached",
+                               "from_strain", "flocs", "largest_floc_share",
+                               "largest_floc_spans_share")}
+    # Wall time: every part of the run (first start and resumes) as the log reports it.
+    try:
+        log = open(f"{runs}/fig3{c}.log").read()
+        parts = [float(s) for s in re.findall(r"^  run +\d+ steps in ([0-9.]+) s", log, re.M)]
+        entry["wall_s"] = round(sum(parts), 1)
+    except OSError:
+        pass
+    summary[f"fig3{c}"] = entry
 json.dump(summary, open(f"{out}/summary.json", "w"), indent=2)
 print(f"wrote {out}/summary.json")
 PY

@@ -26,7 +26,8 @@ if(TARGET flocsim_io)
 endif()
 if(TARGET flocsim)
   flocsim_add_tests(app flocsim_io)
-  add_dependencies(cli_test flocsim)  # runs the binary
+  add_dependencies(cli_test flocsim)  # run the binary
+  add_dependencies(fig3_regression_test flocsim)
 endif()
 if(TARGET flocsim_render)
   flocsim_add_tests(render flocsim_render)

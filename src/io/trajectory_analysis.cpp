@@ -5,7 +5,9 @@
 
 #include <fmt/format.h>
 
+#include "io/scene.h"
 #include "metrics/orientation.h"
+#include "metrics/percolation.h"
 
 namespace flocsim {
 
@@ -17,6 +19,14 @@ double attribute_double(const std::map<std::string, AttributeValue>& attrs, cons
   if (const auto* d = std::get_if<double>(&it->second)) return *d;
   if (const auto* i = std::get_if<std::int64_t>(&it->second)) return static_cast<double>(*i);
   throw TrajectoryError("/parameters/" + key + " is not a number");
+}
+
+// "x z" for a floc connected to its images along x and z; "none".
+std::string axes_text(const std::array<bool, 3>& spans) {
+  std::string s;
+  for (int k = 0; k < 3; ++k)
+    if (spans[k]) s += std::string(s.empty() ? "" : " ") + "xyz"[k];
+  return s.empty() ? "none" : s;
 }
 
 }  // namespace
@@ -52,13 +62,19 @@ TrajectoryAnalysis analyze_trajectory(const TrajectoryReader& reader,
   State s;
   s.segments_per_fiber = reader.segments_per_fiber();
   Mat3 pp_sum = Mat3::Zero();
+  const Params P = make_params(parse_scene(reader.scene_text(), "/parameters/scene").model);
+  int spanning_frames = 0;
   for (std::size_t k = window.begin; k < window.end; ++k) {
     s.r = frames[k].r;
     s.q = frames[k].q;
     const std::vector<Vec3> centres = fiber_centers(s);
     acc.add_frame(centres, frames[k].box);
     pp_sum += orientation_tensor(std::span<const Quat>(frames[k].q));
+    const FlocPercolation spans = floc_percolation(P, s, frames[k].box);
+    spanning_frames += spans.largest_spans() ? 1 : 0;
+    if (k + 1 == window.end && !spans.spans.empty()) a.largest_floc_spans = spans.spans[0];
   }
+  a.largest_floc_spans_share = static_cast<double>(spanning_frames) / static_cast<double>(window.size());
   a.g = acc.result();
   a.g_001L = g_first_bin(a.g);
   a.flocculated = is_flocculated(a.g, options.g_threshold);
@@ -108,6 +124,8 @@ AnalysisRecord to_record(const TrajectoryAnalysis& a) {
   r.attributes["to_strain"] = a.to_strain;
   r.attributes["frames"] = static_cast<std::int64_t>(a.frames);
   r.attributes["largest_floc_share"] = a.largest_floc_share;
+  r.attributes["largest_floc_spans_share"] = a.largest_floc_spans_share;
+  r.attributes["largest_floc_spans"] = axes_text(a.largest_floc_spans);
   if (a.eta_sp) r.attributes["eta_sp"] = *a.eta_sp;
   const std::size_t bins = a.g.g.size();
   Array table{{bins, 3}, {}};
@@ -148,11 +166,14 @@ std::string to_json(const TrajectoryAnalysis& a) {
       "{{\"g_001L\": {}, \"flocculated\": {}, \"g_threshold\": {}, \"n_c\": {}, \"steady\": {}, "
       "\"n_c_relative_change\": {}, \"eta_sp\": {}, \"pp\": {}, \"from_strain\": {}, "
       "\"to_strain\": {}, \"strain_reached\": {}, \"frames\": {}, \"flocs\": {}, "
-      "\"largest_floc_share\": {}, \"g_r\": {}}}",
+      "\"largest_floc_share\": {}, \"largest_floc_spans_share\": {}, "
+      "\"largest_floc_spans\": [{}, {}, {}], \"g_r\": {}}}",
       num(a.g_001L), a.flocculated ? "true" : "false", num(a.g_threshold), num(a.n_c),
       a.n_c_plateau.steady ? "true" : "false", num(a.n_c_plateau.relative_change),
       a.eta_sp ? num(*a.eta_sp) : "null", pp, num(a.from_strain), num(a.to_strain),
-      num(a.strain_reached), a.frames, flocs, num(a.largest_floc_share), g);
+      num(a.strain_reached), a.frames, flocs, num(a.largest_floc_share),
+      num(a.largest_floc_spans_share), a.largest_floc_spans[0], a.largest_floc_spans[1],
+      a.largest_floc_spans[2], g);
 }
 
 std::string summary_text(const TrajectoryAnalysis& a) {
@@ -176,6 +197,10 @@ std::string summary_text(const TrajectoryAnalysis& a) {
   if (a.floc_sizes.size() > 8) sizes += " ...";
   s += fmt::format("  flocs         {} (sizes {}; largest holds {:.0f}% of fibers)\n",
                    a.floc_sizes.size(), sizes.empty() ? "-" : sizes, 100.0 * a.largest_floc_share);
+  if (!a.floc_sizes.empty())
+    s += fmt::format("  box spanning  largest floc joined to its own image in {:.0f}% of window "
+                     "frames (last frame: {})\n",
+                     100.0 * a.largest_floc_spans_share, axes_text(a.largest_floc_spans));
   return s;
 }
 

@@ -3,6 +3,7 @@
 // <n_c>(strain) is tested for a plateau over the same window, flocs are those of the last frame.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,6 +34,10 @@ struct TrajectoryAnalysis {
   std::optional<double> eta_sp;   // window mean of sigma_p,xz / (eta0 gammadot), if recorded
   std::vector<int> floc_sizes;    // last frame, descending
   double largest_floc_share = 0.0;
+  // Percolation (metrics/percolation.h): the share of window frames whose largest floc is
+  // connected to its own periodic image, and the axes along which it is in the last frame.
+  double largest_floc_spans_share = 0.0;
+  std::array<bool, 3> largest_floc_spans{false, false, false};
   double strain_reached = 0.0;
 };
 

@@ -1,0 +1,85 @@
+#include "metrics/percolation.h"
+
+#include <cmath>
+#include <queue>
+
+#include "dynamics/neighbor_search.h"
+#include "metrics/contact_graph.h"
+
+namespace flocsim {
+
+FlocPercolation floc_percolation(const State& s, const LeesEdwardsBox& box,
+                                 const std::vector<Contact>& contacts) {
+  const int nf = s.fibers(), nseg = s.segments_per_fiber;
+  std::vector<FiberPair> pairs;
+  for (const Contact& c : contacts)
+    if (c.seg_a / nseg != c.seg_b / nseg) pairs.push_back({c.seg_a / nseg, c.seg_b / nseg});
+  const Flocs flocs = find_flocs(nf, pairs);
+
+  std::vector<Vec3> com(nf, Vec3::Zero());
+  for (int i = 0; i < s.segments(); ++i) com[i / nseg] += s.r[i] / nseg;
+  // Edges: b's unwrapped centre = a's + (segment a -> its centre offset) + contact vector.
+  struct Edge {
+    int to;
+    Vec3 shift;
+  };
+  std::vector<std::vector<Edge>> edges(nf);
+  for (const Contact& c : contacts) {
+    const int fa = c.seg_a / nseg, fb = c.seg_b / nseg;
+    if (fa == fb) continue;
+    // Touching segments are closer than 2l + 2b + h_c, far below half the box: the minimum
+    // image is the one the contact uses.
+    const Vec3 d = box.minimum_image(s.r[c.seg_b] - s.r[c.seg_a]);
+    const Vec3 shift = (s.r[c.seg_a] - com[fa]) + d - (s.r[c.seg_b] - com[fb]);
+    edges[fa].push_back({fb, shift});
+    edges[fb].push_back({fa, -shift});
+  }
+
+  FlocPercolation out;
+  out.floc_of_fiber = flocs.floc_of_fiber;
+  out.sizes = flocs.sizes;
+  out.spans.assign(flocs.sizes.size(), {false, false, false});
+  std::vector<Vec3> unwrapped(nf);
+  std::vector<char> seen(nf, 0);
+  const double side = box.side;
+  for (int start = 0; start < nf; ++start) {
+    const int floc = flocs.floc_of_fiber[start];
+    if (floc < 0 || seen[start]) continue;
+    std::queue<int> queue;
+    queue.push(start);
+    seen[start] = 1;
+    unwrapped[start] = com[start];
+    while (!queue.empty()) {
+      const int a = queue.front();
+      queue.pop();
+      for (const Edge& e : edges[a]) {
+        const Vec3 x = unwrapped[a] + e.shift;
+        if (!seen[e.to]) {
+          seen[e.to] = 1;
+          unwrapped[e.to] = x;
+          queue.push(e.to);
+          continue;
+        }
+        // A second path to the same fiber: the two positions differ by a lattice vector
+        // (nz delta + mx side, my side, nz side); zero unless the loop crosses the boundary.
+        const Vec3 loop = x - unwrapped[e.to];
+        const double nz = std::round(loop.z() / side);
+        const double my = std::round(loop.y() / side);
+        const double mx = std::round((loop.x() - nz * box.offset) / side);
+        if (mx != 0.0) out.spans[floc][0] = true;
+        if (my != 0.0) out.spans[floc][1] = true;
+        if (nz != 0.0) out.spans[floc][2] = true;
+      }
+    }
+  }
+  return out;
+}
+
+FlocPercolation floc_percolation(const Params& P, const State& s, const LeesEdwardsBox& box) {
+  NeighborSearch search(P, 1);
+  std::vector<Contact> contacts;
+  search.find(s, box, contacts);
+  return floc_percolation(s, box, contacts);
+}
+
+}  // namespace flocsim
