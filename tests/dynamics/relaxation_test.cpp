@@ -1,5 +1,7 @@
 // Fibers bent away from equilibrium relax back in quiescent fluid (no flow).
 #include <cmath>
+#include <string>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -25,15 +27,19 @@ struct Relaxation {
   double max_deviation = 0.0;  // largest |psi| at the end [rad]
 };
 
-Relaxation relax(const Case& c, double stiffness, double t_end) {
+Relaxation relax(const Case& c, double stiffness, double t_end,
+                 Bending bending = Bending::implicit, double dt = 2e-4) {
   ModelSpec spec = test::single_fiber_spec();
+  spec.bending = bending;
   spec.shear_rate = 0.0;
   spec.stiffness = stiffness;
   spec.stiffness_hard = c.hard_ratio * stiffness;
   spec.joint = c.joint;
   spec.theta_eq = c.theta_eq;
   spec.phi_eq = c.phi_eq;
-  spec.dt = 2e-4;  // the twist mode (rate ~ 2 kappa_t/(8 pi l^3 XC) ~ 4e3) limits the step
+  // Explicit torques: the twist mode (rate ~ 2 kappa_t/(8 pi l^3 XC) ~ 4e3 at S_eff = 0.05)
+  // limits the step to ~5e-4.
+  spec.dt = dt;
   const Params P = make_params(spec);
 
   ModelSpec initial_spec = spec;
@@ -64,11 +70,11 @@ double decay_time(const Relaxation& r, double fraction) {
   return NAN;
 }
 
-class Relax : public ::testing::TestWithParam<Case> {};
+class Relax : public ::testing::TestWithParam<std::tuple<Case, Bending>> {};
 
 TEST_P(Relax, ReturnsToEquilibriumWithFallingEnergy) {
-  const Case c = GetParam();
-  const Relaxation r = relax(c, 0.05, 6.0);
+  const auto [c, bending] = GetParam();
+  const Relaxation r = relax(c, 0.05, 6.0, bending);
   ASSERT_GT(r.energy.front(), 0.0);
   for (std::size_t k = 1; k < r.energy.size(); ++k)
     ASSERT_LE(r.energy[k], r.energy[k - 1] * (1.0 + 1e-12) + 1e-15 * r.energy[0])  // round-off floor
@@ -83,20 +89,44 @@ TEST_P(Relax, DecayTimeScalesAsOneOverStiffness) {
   // Inertialess dynamics with loads proportional to S_eff: the trajectory in S_eff t is the same
   // for every S_eff. The time step and the drift correction break this only at O(dt rate):
   // 2% covers it at these settings.
-  const Case c = GetParam();
-  const double t1 = decay_time(relax(c, 0.05, 3.0), 0.01);
-  const double t2 = decay_time(relax(c, 0.025, 6.0), 0.01);
+  const auto [c, bending] = GetParam();
+  const double t1 = decay_time(relax(c, 0.05, 3.0, bending), 0.01);
+  const double t2 = decay_time(relax(c, 0.025, 6.0, bending), 0.01);
   ASSERT_TRUE(std::isfinite(t1) && std::isfinite(t2)) << c.name;
   EXPECT_REL_NEAR(t2 / t1, 2.0, 0.02) << c.name;
 }
 
+const Case kCases[] = {Case{"u_shape", 0.6, 0.0, 0.0, 0.0, 0.0, JointType::ball},
+                       Case{"non_planar", 0.8, 0.7, 0.2, -0.3, 0.0, JointType::ball},
+                       Case{"anisotropic", 0.8, 0.7, 0.2, -0.3, 2.0, JointType::ball},
+                       Case{"pin", 0.6, 0.0, 0.1, 0.3, 0.0, JointType::pin}};
+
 INSTANTIATE_TEST_SUITE_P(
     Shapes, Relax,
-    ::testing::Values(Case{"u_shape", 0.6, 0.0, 0.0, 0.0, 0.0, JointType::ball},
-                      Case{"non_planar", 0.8, 0.7, 0.2, -0.3, 0.0, JointType::ball},
-                      Case{"anisotropic", 0.8, 0.7, 0.2, -0.3, 2.0, JointType::ball},
-                      Case{"pin", 0.6, 0.0, 0.1, 0.3, 0.0, JointType::pin}),
-    [](const ::testing::TestParamInfo<Case>& p) { return std::string(p.param.name); });
+    ::testing::Combine(::testing::ValuesIn(kCases),
+                       ::testing::Values(Bending::implicit, Bending::explicit_)),
+    [](const ::testing::TestParamInfo<std::tuple<Case, Bending>>& p) {
+      return std::string(std::get<0>(p.param).name) +
+             (std::get<1>(p.param) == Bending::implicit ? "_implicit" : "_explicit");
+    });
+
+TEST(Relax, ImplicitTorquesRelaxAStiffFiberAtFifteenTimesTheExplicitStep) {
+  // S_eff = 4: the explicit torques are unstable above gammadot dt = 6.7e-6 (bench/README.md).
+  // With the implicit rows at 1e-4 the fiber relaxes with monotonically falling energy, and by
+  // the scaling of the test above its decay time is 0.05/4 of the S_eff = 0.05 one. Implicit
+  // Euler decays a mode of rate k as ln(1 + k dt)/dt, slower by ~k dt/2: the slow bending modes
+  // (k ~ 10 S_eff/0.05 ~ 800 per strain) give 4%, so 6% is allowed; the fast twist mode
+  // (k dt ~ 30) is damped within a step, as backward Euler does.
+  const Case c = kCases[1];
+  const Relaxation stiff = relax(c, 4.0, 0.05, Bending::implicit, 1e-4);
+  for (std::size_t k = 1; k < stiff.energy.size(); ++k)
+    ASSERT_LE(stiff.energy[k], stiff.energy[k - 1] * (1.0 + 1e-12) + 1e-15 * stiff.energy[0])
+        << "at t " << stiff.time[k];
+  const double t_stiff = decay_time(stiff, 0.01);
+  const double t_ref = decay_time(relax(c, 0.05, 3.0, Bending::explicit_), 0.01);
+  ASSERT_TRUE(std::isfinite(t_stiff) && std::isfinite(t_ref));
+  EXPECT_REL_NEAR(t_stiff / (t_ref * 0.05 / 4.0), 1.0, 0.06);
+}
 
 TEST(Anisotropic, BendsMoreEasilyAboutE2) {
   // The same deviation angle about the body e1 and e2 axes of a joint stores energy in the
