@@ -19,7 +19,7 @@ Params fig3a_params(int fibers, double zeta) {
   ModelSpec s;
   s.fibers = fibers;
   s.box = zeta;
-  s.dt = 2e-4;
+  s.dt = 1e-3;  // the Fig. 3 scenes' step (implicit joint torques)
   return make_params(s);
 }
 
@@ -107,6 +107,11 @@ struct LateSystem {
   Eigen::SparseMatrix<double> A;  // lower triangle
   Eigen::SparseMatrix<double> full;
   Eigen::VectorXd b, previous;
+  // The step's rows and inputs, for RowSystemSolver itself.
+  std::vector<ConstraintRow> rows;
+  std::vector<int> ids;
+  std::vector<SegmentMobility> M;
+  std::vector<Vec6> V;
 };
 
 const LateSystem& late_system() {
@@ -130,6 +135,10 @@ const LateSystem& late_system() {
     out.b = out.full * lambda;
     out.previous = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(ids.size()));
     for (int k = 0; k < joint_rows; ++k) out.previous[k] = previous[k];
+    out.rows = sim.rows();
+    out.ids = ids;
+    out.M = M;
+    out.V = sim.velocities();
     return out;
   }();
   return system;
@@ -146,6 +155,27 @@ void BM_ClusterSolveLDLT(benchmark::State& bm) {
   bm.counters["rows"] = static_cast<double>(s.b.size());
 }
 BENCHMARK(BM_ClusterSolveLDLT)->Unit(benchmark::kMicrosecond);
+
+// The engine's own cluster solve (RowSystemSolver::solve, assembly included) of the same rows:
+// Arg(0) a fresh solver each time (fill-reducing order and symbolic factorisation computed
+// every solve, as for a cluster whose rows changed), Arg(1) one solver reused (a cluster that
+// kept its rows: assembly into the cached pattern and numeric factorisation only).
+void BM_ClusterSolveRows(benchmark::State& bm) {
+  const LateSystem& s = late_system();
+  const bool reuse = bm.range(0) != 0;
+  RowSystemSolver kept;
+  std::vector<double> lambda(s.rows.size());
+  std::vector<Vec6> V;
+  for (auto _ : bm) {
+    V = s.V;
+    RowSystemSolver fresh;
+    RowSystemSolver& solver = reuse ? kept : fresh;
+    if (!solver.solve(s.rows, s.ids, s.M, V, lambda, -1)) bm.SkipWithError("singular");
+    benchmark::DoNotOptimize(lambda.data());
+  }
+  bm.counters["rows"] = static_cast<double>(s.ids.size());
+}
+BENCHMARK(BM_ClusterSolveRows)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_ClusterSolveCG(benchmark::State& bm) {
   const LateSystem& s = late_system();
