@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "dynamics/neighbor_search.h"
 #include "io/scene.h"
 #include "metrics/orientation.h"
 #include "metrics/percolation.h"
@@ -63,6 +64,8 @@ TrajectoryAnalysis analyze_trajectory(const TrajectoryReader& reader,
   s.segments_per_fiber = reader.segments_per_fiber();
   Mat3 pp_sum = Mat3::Zero();
   const Params P = make_params(parse_scene(reader.scene_text(), "/parameters/scene").model);
+  NeighborSearch search(P, 1);  // one cell list for every window frame
+  std::vector<Contact> contacts;
   int spanning_frames = 0;
   for (std::size_t k = window.begin; k < window.end; ++k) {
     s.r = frames[k].r;
@@ -70,7 +73,8 @@ TrajectoryAnalysis analyze_trajectory(const TrajectoryReader& reader,
     const std::vector<Vec3> centres = fiber_centers(s);
     acc.add_frame(centres, frames[k].box);
     pp_sum += orientation_tensor(std::span<const Quat>(frames[k].q));
-    const FlocPercolation spans = floc_percolation(P, s, frames[k].box);
+    search.find(s, frames[k].box, contacts);
+    const FlocPercolation spans = floc_percolation(s, frames[k].box, contacts);
     spanning_frames += spans.largest_spans() ? 1 : 0;
     if (k + 1 == window.end && !spans.spans.empty()) a.largest_floc_spans = spans.spans[0];
   }
