@@ -40,12 +40,14 @@ void run_steps(benchmark::State& bm, const Params& P, const State& start, int th
   Simulation sim(P, start, threads);
   for (int k = 0; k < 20; ++k) sim.step();  // warm the buffers
   sim.reset_stage_times();
-  std::int64_t steps = 0, contacts = 0, iterations = 0, largest = 0;
+  std::int64_t steps = 0, contacts = 0, iterations = 0, largest = 0, factorizations = 0, cg = 0;
   for (auto _ : bm) {
     sim.step();
     ++steps;
     contacts += sim.diagnostics().contacts;
     iterations += sim.diagnostics().coulomb_iterations;
+    factorizations += sim.diagnostics().factorizations;
+    cg += sim.diagnostics().cg_iterations;
     largest = std::max<std::int64_t>(largest, sim.diagnostics().largest_cluster);
   }
   const StageTimes& t = sim.stage_times();
@@ -60,6 +62,8 @@ void run_steps(benchmark::State& bm, const Params& P, const State& start, int th
   bm.counters["contacts"] = static_cast<double>(contacts) / n;
   bm.counters["coulomb_iter"] = static_cast<double>(iterations) / n;
   bm.counters["largest_cluster"] = static_cast<double>(largest);
+  bm.counters["factor/step"] = static_cast<double>(factorizations) / n;
+  bm.counters["cg_iter/step"] = static_cast<double>(cg) / n;
 }
 
 // 160 fibers x 5 segments in a box so large (zeta = 6, nL^3 = 0.74) that they hardly touch:
@@ -157,20 +161,24 @@ void BM_ClusterSolveLDLT(benchmark::State& bm) {
 BENCHMARK(BM_ClusterSolveLDLT)->Unit(benchmark::kMicrosecond);
 
 // The engine's own cluster solve (RowSystemSolver::solve, assembly included) of the same rows:
-// Arg(0) a fresh solver each time (fill-reducing order and symbolic factorisation computed
-// every solve, as for a cluster whose rows changed), Arg(1) one solver reused (a cluster that
-// kept its rows: assembly into the cached pattern and numeric factorisation only).
+// Arg(0) a fresh cache each time (fill-reducing order and symbolic factorisation computed every
+// solve, as for a cluster whose rows changed), Arg(1) one cache kept with its numeric part
+// dropped before each solve (a cluster that kept its rows, at an epoch start: assembly into the
+// cached pattern and numeric factorisation only). Between epoch starts the engine solves such a
+// cluster by conjugate gradients on the kept factor: BM_Fig3aLate measures that in the step.
 void BM_ClusterSolveRows(benchmark::State& bm) {
   const LateSystem& s = late_system();
   const bool reuse = bm.range(0) != 0;
-  RowSystemSolver kept;
+  RowSystemSolver solver;
+  ClusterFactorization kept;
   std::vector<double> lambda(s.rows.size());
   std::vector<Vec6> V;
   for (auto _ : bm) {
     V = s.V;
-    RowSystemSolver fresh;
-    RowSystemSolver& solver = reuse ? kept : fresh;
-    if (!solver.solve(s.rows, s.ids, s.M, V, lambda, -1)) bm.SkipWithError("singular");
+    ClusterFactorization fresh;
+    kept.start_epoch();
+    if (!solver.solve(s.rows, s.ids, s.M, V, lambda, -1, reuse ? &kept : &fresh))
+      bm.SkipWithError("singular");
     benchmark::DoNotOptimize(lambda.data());
   }
   bm.counters["rows"] = static_cast<double>(s.ids.size());

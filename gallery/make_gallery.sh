@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates the paper's Fig. 3 and Fig. 4 as flocsim reproduces them:
-#   1. runs scenes/fig3{a,b,c,d}.toml and the box-size check fig3a_zeta2.toml, all at once
-#      (resuming any trajectory already started; a finished one is left as it is),
+#   1. runs scenes/fig3{a,b,c,d}.toml (2 L box) and the box-size check, fig3a in the 1.5 L box
+#      (runs/fig3a_box1.5.h5), all at once (resuming any trajectory already started; a finished
+#      one is left as it is),
 #   2. analyses each (`flocsim analyze --json`),
 #   3. draws the Fig. 3 contact sheet in one colour and coloured by floc,
 #   4. plots g(r) and <n_c>(strain) of the four runs (Fig. 4),
@@ -17,11 +18,12 @@ RUNS=${RUNS:-runs}
 mkdir -p "$OUT" "$RUNS"
 [ -x "$FLOCSIM" ] || { echo "make_gallery: build flocsim first (README.md)" >&2; exit 2; }
 
+# run_case <output name> <scene> [flocsim run arguments...]
 run_case() {
-  local name=$1; shift
+  local name=$1 scene=$2; shift 2
   local file="$RUNS/$name.h5" resume=()
   [ -f "$file" ] && resume=(--resume)
-  "$FLOCSIM" run "scenes/$name.toml" -o "$file" "${resume[@]}" --set render.snapshots=none "$@" \
+  "$FLOCSIM" run "scenes/$scene.toml" -o "$file" "${resume[@]}" --set render.snapshots=none "$@" \
     >> "$RUNS/$name.log" 2>&1  # appended: a resumed run keeps the earlier parts' lines
 }
 
@@ -29,7 +31,8 @@ run_case() {
 # One thread each: a run's results do not depend on its thread count.
 start=$(date +%s)
 pids=()
-for name in fig3a fig3b fig3c fig3d fig3a_zeta2; do run_case "$name" "$@" & pids+=($!); done
+for name in fig3a fig3b fig3c fig3d; do run_case "$name" "$name" "$@" & pids+=($!); done
+run_case fig3a_box1.5 fig3a --set suspension.box=1.5 "$@" & pids+=($!)
 for p in "${pids[@]}"; do wait "$p" || { echo "make_gallery: a run failed, see $RUNS/*.log" >&2; exit 3; }; done
 echo "make_gallery: runs done in $(( $(date +%s) - start )) s"
 
@@ -37,9 +40,9 @@ for c in a b c d; do "$FLOCSIM" analyze "$RUNS/fig3$c.h5" --json > "$OUT/fig3$c.
 files=("$RUNS"/fig3a.h5 "$RUNS"/fig3b.h5 "$RUNS"/fig3c.h5 "$RUNS"/fig3d.h5)
 "$FLOCSIM" sheet "${files[@]}" --color single --size 700x700 -o "$OUT/fig3_sheet.png"
 "$FLOCSIM" sheet "${files[@]}" --color floc --size 700x700 -o "$OUT/fig3_sheet_flocs.png"
-# The box-size check: Fig. 3(a) in the 1.5 L box of the scenes and in a 2 L box, by floc.
-"$FLOCSIM" analyze "$RUNS/fig3a_zeta2.h5" --json > "$OUT/fig3a_zeta2.json"
-"$FLOCSIM" sheet "$RUNS/fig3a.h5" "$RUNS/fig3a_zeta2.h5" --color floc --size 700x700 \
+# The box-size check: Fig. 3(a) in a 1.5 L box and in the scenes' 2 L box, by floc.
+"$FLOCSIM" analyze "$RUNS/fig3a_box1.5.h5" --json > "$OUT/fig3a_box1.5.json"
+"$FLOCSIM" sheet "$RUNS/fig3a_box1.5.h5" "$RUNS/fig3a.h5" --color floc --size 700x700 \
   -o "$OUT/box_size_flocs.png"
 /usr/bin/python3 gallery/plot_metrics.py "${files[@]}" --labels fig3a,fig3b,fig3c,fig3d --out "$OUT"
 /usr/bin/python3 - "$OUT" "$RUNS" <<'PY'
@@ -59,8 +62,8 @@ for c in "abcd":
     except OSError:
         pass
     summary[f"fig3{c}"] = entry
-check = json.load(open(f"{out}/fig3a_zeta2.json"))
-summary["box_size_check"] = {"scene": "fig3a_zeta2", "zeta": 2, **{k: check[k] for k in (
+check = json.load(open(f"{out}/fig3a_box1.5.json"))
+summary["box_size_check"] = {"scene": "fig3a", "overrides": ["suspension.box=1.5"], "zeta": 1.5, **{k: check[k] for k in (
     "g_001L", "n_c", "eta_sp", "flocculated", "strain_reached", "from_strain", "flocs",
     "largest_floc_spans_share")}}
 json.dump(summary, open(f"{out}/summary.json", "w"), indent=2)

@@ -152,6 +152,7 @@ int run_command(const RunOptions& o) {
     sim.evaluate();
     writer->append_frame(sim.state(), sim.box(), observe(sim));
     writer->write_checkpoint(sim.state());
+    sim.forget_factorizations();
   }
 
   g_signal.store(0);
@@ -194,10 +195,16 @@ int run_command(const RunOptions& o) {
         n_c = *obs.contacts_per_fiber;
         writer->append_frame(sim.state(), sim.box(), obs);
       }
-      if (checkpoint) writer->write_checkpoint(sim.state());
+      if (checkpoint) {
+        writer->write_checkpoint(sim.state());
+        sim.forget_factorizations();
+      }
       seconds_writing += std::chrono::duration<double>(clock::now() - t0).count();
     }
-    if (const int sig = g_signal.load()) {
+    // Stop at the next boundary of the solver's factorisation epochs (at most a few steps on),
+    // where the cluster solves restart as a resumed run's do.
+    const int sig = g_signal.load();
+    if (sig && step % ClusterFactorization::kEpochSteps == 0) {
       writer->write_checkpoint(sim.state());
       if (tty) fmt::print(stderr, "\n");
       fmt::print(stderr, "flocsim: interrupted at strain {:.6g}; checkpoint written to {}. "

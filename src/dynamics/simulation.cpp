@@ -43,6 +43,8 @@ double seconds_since(Clock::time_point t0) {
 }  // namespace
 
 void Simulation::step() {
+  if (s_.step % ClusterFactorization::kEpochSteps == 0)
+    for (auto& entry : factorization_of_cluster_) entry.second.start_epoch();
   evaluate();
   const auto t0 = Clock::now();
   switch (P_.spec.integrator) {
@@ -190,17 +192,40 @@ void Simulation::solve_constraints() {
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(),
                    [&](int x, int y) { return clusters[x].size() > clusters[y].size(); });
+  // Each cluster keeps its factorisation under its first fiber (set up here, serially, so the
+  // parallel loop only reads the map); a cluster is solved by one thread, so what it reuses
+  // does not depend on which.
+  ++evaluations_;
+  std::vector<ClusterFactorization*> cache(nc, nullptr);
+  for (int k = 0; k < nc; ++k)
+    if (clusters[k].size() > 1 || !contacts_of_fiber_[clusters[k][0]].empty()) {
+      cache[k] = &factorization_of_cluster_[clusters[k][0]];
+      cache[k]->last_evaluation = evaluations_;
+    }
+  std::erase_if(factorization_of_cluster_,
+                [&](const auto& entry) { return entry.second.last_evaluation != evaluations_; });
+  std::vector<long> factorizations_before(nc, 0), cg_before(nc, 0);
+  for (int k = 0; k < nc; ++k)
+    if (cache[k]) {
+      factorizations_before[k] = cache[k]->factorizations;
+      cg_before[k] = cache[k]->cg_iterations;
+    }
   std::vector<int> iterations(nc, 0), failures(nc, 0);
 #pragma omp parallel for num_threads(threads_) schedule(guided)
   for (int k = 0; k < nc; ++k) {
     const int cluster = order[k];
-    if (!solve_cluster(clusters[cluster], *solvers_[omp_get_thread_num()], iterations[cluster]))
+    if (!solve_cluster(clusters[cluster], *solvers_[omp_get_thread_num()], cache[cluster],
+                       iterations[cluster]))
       failures[cluster] = 1;
   }
 
   for (int k = 0; k < nc; ++k) {
     diag_.coulomb_iterations += iterations[k];
     diag_.solver_failures += failures[k];
+    if (cache[k]) {
+      diag_.factorizations += static_cast<int>(cache[k]->factorizations - factorizations_before[k]);
+      diag_.cg_iterations += static_cast<int>(cache[k]->cg_iterations - cg_before[k]);
+    }
     if (clusters[k].size() > 1) {
       ++diag_.clusters;
       diag_.largest_cluster = std::max(diag_.largest_cluster, static_cast<int>(clusters[k].size()));
@@ -222,7 +247,7 @@ void Simulation::solve_constraints() {
 }
 
 bool Simulation::solve_cluster(const std::vector<int>& fibers, RowSystemSolver& solver,
-                               int& iterations) {
+                               ClusterFactorization* cache, int& iterations) {
   const int rpj = rows_per_joint(P_);
   const int rows_per_fiber = rpj * (P_.N_seg - 1);
   std::vector<int> cluster_contacts;  // contacts whose friction this cluster decides
@@ -250,7 +275,8 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, RowSystemSolver& 
       }
     }
     const bool chain = row_ids.size() == static_cast<std::size_t>(rows_per_fiber);
-    if (!solver.solve(rows_, row_ids, M_, V_, lambda_, chain ? 2 * rpj - 1 : -1)) return false;
+    if (!solver.solve(rows_, row_ids, M_, V_, lambda_, chain ? 2 * rpj - 1 : -1, cache))
+      return false;
 
     // Coulomb law (Eq. 7): a stuck contact over mu_stat |F_N| slides, first along the static
     // force (the direction of impending slip), then along its slip velocity.

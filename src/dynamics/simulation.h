@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -36,6 +37,8 @@ struct StepDiagnostics {
   int clusters = 0;             // clusters with stuck contacts (>= 2 fibers or self-contact)
   int largest_cluster = 0;      // fibers in the largest such cluster
   int solver_failures = 0;      // singular cluster systems (should stay 0)
+  int factorizations = 0;       // sparse LDL^T numeric factorisations
+  int cg_iterations = 0;        // conjugate-gradient iterations between them
   double max_rotation_per_step = 0.0;  // largest |w| dt of the step [rad]
   int max_rotation_segment = -1;       // ... on this segment
   double max_joint_correction = 0.0;   // largest move that closed the joints after the step [b]
@@ -81,6 +84,12 @@ class Simulation {
   // accessors above). step() calls it.
   void evaluate();
 
+  // Drops the clusters' kept factorisations (ClusterFactorization), so that the next solves
+  // start as those of a Simulation built from this state do. A run calls it at every checkpoint:
+  // a run resumed from one then takes exactly the steps the uninterrupted run takes. step()
+  // drops their numeric part itself every ClusterFactorization::kEpochSteps steps.
+  void forget_factorizations() { factorization_of_cluster_.clear(); }
+
  private:
   void find_contacts();
   void add_contact_forces();
@@ -91,7 +100,8 @@ class Simulation {
   void close_joints(int fiber);
   void wrap();
 
-  bool solve_cluster(const std::vector<int>& fibers, RowSystemSolver& solver, int& iterations);
+  bool solve_cluster(const std::vector<int>& fibers, RowSystemSolver& solver,
+                     ClusterFactorization* cache, int& iterations);
   bool couples(int contact) const;
   void set_free_velocity(int seg);
   Vec3 contact_slip_velocity(const Contact& c) const;
@@ -118,6 +128,8 @@ class Simulation {
   StepDiagnostics diag_;
   StageTimes times_;
   std::vector<std::unique_ptr<RowSystemSolver>> solvers_;  // one per thread
+  std::map<int, ClusterFactorization> factorization_of_cluster_;  // by the cluster's first fiber
+  long evaluations_ = 0;
   std::unique_ptr<NeighborSearch> finder_;
 };
 

@@ -79,27 +79,30 @@ void RowSystemSolver::assemble(const std::vector<ConstraintRow>& rows,
   release();
 }
 
-RowSystemSolver::Symbolic& RowSystemSolver::symbolic_for(const std::vector<ConstraintRow>& rows,
-                                                          const std::vector<int>& row_ids) {
+void ClusterFactorization::start_epoch() {
+  std::erase_if(patterns, [](const std::unique_ptr<Pattern>& p) { return !p->used; });
+  for (auto& p : patterns) {
+    p->factored = false;
+    p->last_solution.resize(0);
+    p->used = false;
+  }
+}
+
+RowSystemSolver::Pattern& RowSystemSolver::pattern_for(ClusterFactorization& cache,
+                                                       const std::vector<ConstraintRow>& rows,
+                                                       const std::vector<int>& row_ids) {
   const int n = static_cast<int>(row_ids.size());
   key_.clear();
   for (int id : row_ids) key_.emplace_back(rows[id].seg_a, rows[id].seg_b);
-  ++solves_;
-  Symbolic* found = nullptr;
-  for (auto& entry : symbolic_)
-    if (entry->key == key_) found = entry.get();
-  std::erase_if(symbolic_, [&](const std::unique_ptr<Symbolic>& entry) {
-    return entry.get() != found && entry->last_use < solves_ - kForgetAfterSolves;
-  });
-  if (found) {
-    found->last_use = solves_;
-    return *found;
-  }
+  for (auto& entry : cache.patterns)
+    if (entry->key == key_) {
+      entry->used = true;
+      return *entry;
+    }
 
-  auto entry = std::make_unique<Symbolic>();
-  Symbolic& sym = *entry;
+  auto entry = std::make_unique<Pattern>();
+  Pattern& sym = *entry;
   sym.key = key_;
-  sym.last_use = solves_;
   // The products of the incidence sweep (the same sweep fills the values on every solve).
   std::vector<std::pair<int, int>> terms;
   for (const auto& list : incidence_)
@@ -145,7 +148,7 @@ RowSystemSolver::Symbolic& RowSystemSolver::symbolic_for(const std::vector<Const
   sym.value_of_diagonal.resize(n);
   for (int k = 0; k < n; ++k) sym.value_of_diagonal[k] = slot(sym.new_of_row[k], sym.new_of_row[k]);
   sym.ldlt.analyzePattern(sym.A);
-  symbolic_.push_back(std::move(entry));
+  cache.patterns.push_back(std::move(entry));
   return sym;
 }
 
@@ -153,9 +156,9 @@ RowSystemSolver::Symbolic& RowSystemSolver::symbolic_for(const std::vector<Const
 // into the cached permuted pattern; diagonal scaled by (1 + relative compliance) plus the
 // absolute compliance.
 bool RowSystemSolver::solve_sparse(const std::vector<ConstraintRow>& rows,
-                                   const std::vector<int>& row_ids) {
+                                   const std::vector<int>& row_ids, ClusterFactorization& cache) {
   const int n = static_cast<int>(row_ids.size());
-  Symbolic& sym = symbolic_for(rows, row_ids);
+  Pattern& sym = pattern_for(cache, rows, row_ids);
   double* value = sym.A.valuePtr();
   std::fill(value, value + sym.A.nonZeros(), 0.0);
   auto J_of = [&](int entry) -> const Vec6& {
@@ -172,19 +175,63 @@ bool RowSystemSolver::solve_sparse(const std::vector<ConstraintRow>& rows,
     double& d = value[sym.value_of_diagonal[k]];
     d = d * (1.0 + row.relative_compliance) + row.compliance;
   }
-  sym.ldlt.factorize(sym.A);
-  if (sym.ldlt.info() != Eigen::Success) return false;
   permuted_rhs_.resize(n);
   for (int k = 0; k < n; ++k) permuted_rhs_[sym.new_of_row[k]] = rhs_[k];
-  solution_ = sym.ldlt.solve(permuted_rhs_);
+
+  bool solved = false;
+  if (n >= kIterativeFromRows && sym.factored) {
+    if (sym.last_solution.size() == n)
+      solution_ = sym.last_solution;
+    else
+      solution_ = sym.ldlt.solve(permuted_rhs_);
+    solved = refine(sym, cache);
+  }
+  if (!solved) {
+    sym.ldlt.factorize(sym.A);
+    ++cache.factorizations;
+    sym.factored = sym.ldlt.info() == Eigen::Success;
+    if (!sym.factored) return false;
+    solution_ = sym.ldlt.solve(permuted_rhs_);
+  }
+  sym.last_solution = solution_;
   for (int k = 0; k < n; ++k) rhs_[k] = solution_[sym.new_of_row[k]];
   return true;
+}
+
+bool RowSystemSolver::refine(Pattern& sym, ClusterFactorization& cache) {
+  const double b_norm = permuted_rhs_.norm();
+  if (b_norm == 0.0) {
+    solution_.setZero();
+    return true;
+  }
+  const auto A = sym.A.selfadjointView<Eigen::Upper>();
+  const double tolerance = kRelativeResidual * b_norm;
+  residual_ = permuted_rhs_ - A * solution_;
+  preconditioned_ = sym.ldlt.solve(residual_);
+  direction_ = preconditioned_;
+  double rz = residual_.dot(preconditioned_);
+  for (int it = 0;; ++it) {
+    if (residual_.norm() <= tolerance) return true;
+    if (it == kMaxIterations) return false;
+    ++cache.cg_iterations;
+    A_direction_ = A * direction_;
+    const double curvature = direction_.dot(A_direction_);
+    if (!(curvature > 0.0) || !(rz > 0.0)) return false;  // breakdown: refactorise
+    const double alpha = rz / curvature;
+    solution_ += alpha * direction_;
+    residual_ -= alpha * A_direction_;
+    preconditioned_ = sym.ldlt.solve(residual_);
+    const double rz_next = residual_.dot(preconditioned_);
+    direction_ = preconditioned_ + (rz_next / rz) * direction_;
+    rz = rz_next;
+  }
 }
 
 bool RowSystemSolver::solve(const std::vector<ConstraintRow>& rows,
                             const std::vector<int>& row_ids,
                             const std::vector<SegmentMobility>& M, std::vector<Vec6>& V,
-                            std::vector<double>& lambda, int band_width) {
+                            std::vector<double>& lambda, int band_width,
+                            ClusterFactorization* cache) {
   const int n = static_cast<int>(row_ids.size());
   if (n == 0) return true;
   prepare(rows, row_ids, M, V);
@@ -207,7 +254,12 @@ bool RowSystemSolver::solve(const std::vector<ConstraintRow>& rows,
     ok = band_.factorize();
     if (ok) band_.solve(rhs_.data());
   } else {
-    ok = solve_sparse(rows, row_ids);
+    if (cache) {
+      ok = solve_sparse(rows, row_ids, *cache);
+    } else {
+      ClusterFactorization transient;
+      ok = solve_sparse(rows, row_ids, transient);
+    }
   }
 
   release();

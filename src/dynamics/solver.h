@@ -36,16 +36,67 @@ inline Vec6 apply_mobility(const SegmentMobility& M, const Vec6& f) {
   return V;
 }
 
+// The sparse LDL^T of one cluster, kept from step to step by the caller (Simulation keeps one
+// per cluster, so what a cluster's solve reuses does not depend on which thread solves it).
+//
+// Symbolic part: the pattern of J M J^T depends only on which segments each row couples, so a
+// cluster whose rows couple the same segment pairs in the same order (a floc from one step to
+// the next, or the same step re-solved after the Coulomb law released a contact, whose rows then
+// stay as dead rows) reuses its fill-reducing order, elimination tree and assembly map. The
+// numbers do not depend on whether a pattern was kept.
+//
+// Numeric part: a floc's J M J^T changes by O(gammadot dt) per step, so a factor made a few
+// steps ago is a preconditioner that conjugate gradients converges with in a few iterations
+// (each one triangular solve, a small fraction of a factorisation). Large clusters are solved
+// that way, started from the pattern's previous multipliers, and refactorised when conjugate
+// gradients has not converged in RowSystemSolver::kMaxIterations. The numbers depend on the
+// factor and the start, so both are dropped on a fixed schedule of steps (start_epoch()): a run
+// resumed at an epoch boundary repeats the uninterrupted run bit for bit.
+struct ClusterFactorization {
+  // Steps between start_epoch() calls (Simulation::step calls it when step % kEpochSteps == 0).
+  static constexpr int kEpochSteps = 20;
+
+  // One pattern the cluster has had.
+  struct Pattern {
+    std::vector<std::pair<int, int>> key;  // (seg_a, seg_b) of every row, in order
+    std::vector<int> new_of_row;           // fill-reducing order: position of each row
+    std::vector<int> value_of_term;        // value slot of each product of the incidence sweep
+    std::vector<int> value_of_diagonal;    // value slot of each row's diagonal
+    Eigen::SparseMatrix<double> A;         // J M J^T + compliances, permuted, upper triangle
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>>
+        ldlt;
+    bool factored = false;          // ldlt holds the factor of an A of this epoch
+    Eigen::VectorXd last_solution;  // permuted multipliers of the last solve of this epoch
+    bool used = true;               // in this epoch
+  };
+  std::vector<std::unique_ptr<Pattern>> patterns;
+  long last_evaluation = 0;  // owner's evaluation counter at the last use
+  long factorizations = 0, cg_iterations = 0;  // totals, for diagnostics
+
+  // Drops the numeric state and the patterns unused in the epoch that ends.
+  void start_epoch();
+};
+
 // Per-thread scratch space; reused across solves to avoid allocation in the time step.
 class RowSystemSolver {
  public:
   // Solves the rows `row_ids` (of `rows`) for their multipliers and adds M J^T lambda to V.
   // On entry V holds V_free = V_inf + M f of every segment touched; lambda is indexed like rows.
   // `band_width` >= 0: the rows are one fiber's joints in chain order with that half-bandwidth
-  // (band Cholesky); -1: general sparse LDL^T. Returns false if the system is singular.
+  // (band Cholesky); -1: general sparse LDL^T, reusing and updating `cache` (none: a fresh one).
+  // Returns false if the system is singular.
   bool solve(const std::vector<ConstraintRow>& rows, const std::vector<int>& row_ids,
              const std::vector<SegmentMobility>& M, std::vector<Vec6>& V,
-             std::vector<double>& lambda, int band_width);
+             std::vector<double>& lambda, int band_width, ClusterFactorization* cache = nullptr);
+
+  // Clusters from this many rows are solved by preconditioned conjugate gradients between
+  // factorisations (bench/README.md has the figures).
+  static constexpr int kIterativeFromRows = 400;
+  static constexpr int kMaxIterations = 15;
+  // Relative residual |b - A lambda| / |b|. At 1e-10 the floc's stick-slip decisions drift from
+  // those of the direct solve within 300 steps; at 1e-12 they stay identical and the positions
+  // agree with the direct solve's to 2e-10 b after 300 steps.
+  static constexpr double kRelativeResidual = 1e-12;
 
   // The same system, (J M J^T + compliances) lambda = target - J V (lower triangle), without
   // solving it: for measuring other solvers against this one (bench/).
@@ -70,25 +121,13 @@ class RowSystemSolver {
   BandCholesky band_;
   std::vector<Eigen::Triplet<double>> triplets_;
 
-  // The symbolic part of a cluster's sparse LDL^T, kept while the cluster keeps the same rows.
-  // The pattern of J M J^T depends only on which segments each row couples, so a cluster whose
-  // rows couple the same segment pairs in the same order (a floc from one step to the next, or
-  // the same step re-solved after the Coulomb law released a contact, whose rows then stay as
-  // dead rows) reuses its fill-reducing order, elimination tree and assembly map: only the
-  // values are summed in and factorised. The numbers do not depend on whether the entry was
-  // cached, so results stay independent of the thread count.
-  struct Symbolic {
-    std::vector<std::pair<int, int>> key;  // (seg_a, seg_b) of every row, in order
-    std::vector<int> new_of_row;           // fill-reducing order: position of each row
-    std::vector<int> value_of_term;        // value slot of each product of the incidence sweep
-    std::vector<int> value_of_diagonal;    // value slot of each row's diagonal
-    Eigen::SparseMatrix<double> A;         // J M J^T + compliances, permuted, upper triangle
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>>
-        ldlt;
-    long last_use = 0;
-  };
-  Symbolic& symbolic_for(const std::vector<ConstraintRow>& rows, const std::vector<int>& row_ids);
-  bool solve_sparse(const std::vector<ConstraintRow>& rows, const std::vector<int>& row_ids);
+  using Pattern = ClusterFactorization::Pattern;
+  Pattern& pattern_for(ClusterFactorization& cache, const std::vector<ConstraintRow>& rows,
+                       const std::vector<int>& row_ids);
+  bool solve_sparse(const std::vector<ConstraintRow>& rows, const std::vector<int>& row_ids,
+                    ClusterFactorization& cache);
+  // Preconditioned conjugate gradients on pattern.A, from solution_; true if converged.
+  bool refine(Pattern& pattern, ClusterFactorization& cache);
   // Ordering of the sparse LDL^T, by cluster size. Natural order (rows fiber by fiber, contact
   // rows last) fills only the contact block and needs no ordering pass: best for the small
   // clusters of a homogeneous suspension. In a floc the contact block fills badly under it and
@@ -97,12 +136,8 @@ class RowSystemSolver {
   // strain 20, natural 3.2 against AMD 2.7; freshly placed 160 fibers (clusters of <= 10 fibers),
   // natural 0.70 against AMD 0.88.
   static constexpr int kAmdFromRows = 400;
-  // Entries unused for this many solves are dropped (a step solves every cluster at least once).
-  static constexpr long kForgetAfterSolves = 4096;
-  std::vector<std::unique_ptr<Symbolic>> symbolic_;
-  long solves_ = 0;
   std::vector<std::pair<int, int>> key_;
-  Eigen::VectorXd permuted_rhs_, solution_;
+  Eigen::VectorXd permuted_rhs_, solution_, residual_, preconditioned_, direction_, A_direction_;
 };
 
 }  // namespace flocsim

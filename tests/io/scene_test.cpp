@@ -331,8 +331,9 @@ TEST(Scene, ShippedScenesParseAndValidate) {
       continue;
     }
     EXPECT_EQ(s.model.concentration, 20.0);
-    EXPECT_EQ(s.model.box, 1.5);
-    EXPECT_EQ(p.N_fib, 68);
+    // A 2 L box: in 1.5 L the Fig. 3(a) floc spans the box (gallery/README.md).
+    EXPECT_EQ(s.model.box, 2.0);
+    EXPECT_EQ(p.N_fib, 160);
     EXPECT_EQ(s.model.strain, 1500.0);
     EXPECT_EQ(s.run.frame_every, 5.0);
     EXPECT_NE(s.text.find("Switzer & Klingenberg"), std::string::npos);

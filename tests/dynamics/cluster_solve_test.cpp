@@ -1,0 +1,187 @@
+// The sparse cluster solve between factorisations (ClusterFactorization): conjugate gradients
+// on a kept factor against the direct LDL^T, the fall-back to refactorising, the epoch reset,
+// and the bit-for-bit repeat of a floc's steps from an epoch boundary.
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "dynamics/initial_configuration.h"
+#include "dynamics/simulation.h"
+#include "dynamics/solver.h"
+
+namespace flocsim {
+namespace {
+
+// A synthetic cluster over `segments` segments: 3 rows per neighbouring pair (a chain) and
+// `extra` rows between random pairs (contacts), with random Jacobians, a random SPD mobility
+// per segment and a small compliance on the contact rows, like the engine's.
+struct SyntheticCluster {
+  std::vector<ConstraintRow> rows;
+  std::vector<int> ids;
+  std::vector<SegmentMobility> M;
+  std::vector<Vec6> V_free;
+};
+
+SyntheticCluster make_cluster(int segments, int extra, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_int_distribution<int> pick(0, segments - 1);
+  SyntheticCluster c;
+  auto random_row = [&](int a, int b, double compliance) {
+    ConstraintRow row;
+    row.seg_a = a;
+    row.seg_b = b;
+    for (int k = 0; k < 6; ++k) {
+      row.J_a[k] = u(rng);
+      row.J_b[k] = u(rng);
+    }
+    row.target = u(rng);
+    row.compliance = compliance;
+    c.rows.push_back(row);
+  };
+  for (int s = 0; s + 1 < segments; ++s)
+    for (int k = 0; k < 3; ++k) random_row(s, s + 1, 0.0);
+  for (int k = 0; k < extra; ++k) {
+    const int a = pick(rng);
+    int b = pick(rng);
+    if (b == a) b = (a + 1) % segments;
+    random_row(std::min(a, b), std::max(a, b), 1e-3);
+  }
+  for (int s = 0; s < segments; ++s) {
+    Mat3 X, Y;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        X(i, j) = u(rng);
+        Y(i, j) = u(rng);
+      }
+    c.M.push_back({X * X.transpose() + Mat3::Identity(), Y * Y.transpose() + Mat3::Identity()});
+    Vec6 v;
+    for (int k = 0; k < 6; ++k) v[k] = u(rng);
+    c.V_free.push_back(v);
+  }
+  for (int k = 0; k < static_cast<int>(c.rows.size()); ++k) c.ids.push_back(k);
+  return c;
+}
+
+// Every Jacobian entry changed by a relative `amount` (the same pattern, new values).
+void perturb(SyntheticCluster& c, double amount, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (ConstraintRow& row : c.rows)
+    for (int k = 0; k < 6; ++k) {
+      row.J_a[k] *= 1.0 + amount * u(rng);
+      row.J_b[k] *= 1.0 + amount * u(rng);
+    }
+}
+
+std::vector<double> solve(RowSystemSolver& solver, const SyntheticCluster& c,
+                          ClusterFactorization& cache) {
+  std::vector<double> lambda(c.rows.size(), 0.0);
+  std::vector<Vec6> V = c.V_free;
+  EXPECT_TRUE(solver.solve(c.rows, c.ids, c.M, V, lambda, -1, &cache));
+  return lambda;
+}
+
+double max_relative_difference(const std::vector<double>& x, const std::vector<double>& y) {
+  double diff = 0.0, scale = 0.0;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    diff = std::max(diff, std::abs(x[k] - y[k]));
+    scale = std::max(scale, std::abs(y[k]));
+  }
+  return diff / scale;
+}
+
+TEST(ClusterSolve, SyntheticClusterIsLargeEnoughForTheIterativePath) {
+  const SyntheticCluster c = make_cluster(150, 80, 1);
+  EXPECT_GE(static_cast<int>(c.rows.size()), RowSystemSolver::kIterativeFromRows);
+}
+
+TEST(ClusterSolve, ConjugateGradientsOnAKeptFactorMatchesTheDirectSolve) {
+  SyntheticCluster c = make_cluster(150, 80, 1);
+  RowSystemSolver solver;
+  ClusterFactorization kept;
+  (void)solve(solver, c, kept);
+  ASSERT_EQ(kept.factorizations, 1);
+
+  // The next "step": Jacobians moved by 1%, as a floc's do over a few steps.
+  perturb(c, 0.01, 2);
+  const std::vector<double> iterative = solve(solver, c, kept);
+  ClusterFactorization fresh;
+  const std::vector<double> direct = solve(solver, c, fresh);
+  EXPECT_EQ(kept.factorizations, 1) << "solved by refactorising instead of iterating";
+  EXPECT_GT(kept.cg_iterations, 0);
+  EXPECT_LE(kept.cg_iterations, RowSystemSolver::kMaxIterations);
+  // Stopped at a relative residual of 1e-12; this system's condition number is ~1e3, so the
+  // multipliers agree to ~1e-9 of the largest.
+  EXPECT_LT(max_relative_difference(iterative, direct), 1e-9);
+}
+
+TEST(ClusterSolve, AFactorTooStaleToConvergeIsReplaced) {
+  SyntheticCluster c = make_cluster(150, 80, 1);
+  RowSystemSolver solver;
+  ClusterFactorization kept;
+  (void)solve(solver, c, kept);
+  // New Jacobian values altogether: the old factor is no preconditioner for them.
+  perturb(c, 1.0, 3);
+  const std::vector<double> replaced = solve(solver, c, kept);
+  ClusterFactorization fresh;
+  const std::vector<double> direct = solve(solver, c, fresh);
+  EXPECT_EQ(kept.factorizations, 2);
+  EXPECT_EQ(kept.cg_iterations, RowSystemSolver::kMaxIterations);
+  EXPECT_EQ(replaced, direct);  // refactorised: the direct solve's own numbers
+}
+
+TEST(ClusterSolve, EpochStartDropsTheNumericStateButKeepsThePattern) {
+  SyntheticCluster c = make_cluster(150, 80, 1);
+  RowSystemSolver solver;
+  ClusterFactorization kept;
+  (void)solve(solver, c, kept);
+  perturb(c, 0.01, 2);
+  kept.start_epoch();
+  const std::vector<double> after_epoch = solve(solver, c, kept);
+  ClusterFactorization fresh;
+  EXPECT_EQ(after_epoch, solve(solver, c, fresh));  // bit for bit: the kept pattern changes nothing
+  EXPECT_EQ(kept.factorizations, 2);
+  EXPECT_EQ(kept.patterns.size(), 1u);
+  // A pattern unused through a whole epoch is dropped at the next.
+  kept.start_epoch();
+  kept.start_epoch();
+  EXPECT_TRUE(kept.patterns.empty());
+}
+
+// The Fig. 3(a) system, 68 fibers, sheared until a stuck cluster is solved iteratively; from
+// the next epoch boundary a Simulation built from the state (as a resumed run is) repeats the
+// running one's steps bit for bit, with one thread or two.
+TEST(ClusterSolve, FlocStepsRepeatFromAnEpochBoundary) {
+  ModelSpec spec;
+  spec.fibers = 68;
+  spec.box = 1.5;
+  spec.dt = 1e-3;
+  const Params P = make_params(spec);
+  Simulation running(P, random_suspension(P, 1), 1);
+  bool iterated = false;
+  while (!iterated && running.state().strain < 6.0) {
+    running.step();
+    iterated = running.diagnostics().cg_iterations > 0;
+  }
+  ASSERT_TRUE(iterated) << "no cluster reached the iterative path by strain 6";
+  while (running.state().step % ClusterFactorization::kEpochSteps != 0) running.step();
+
+  const State boundary = running.state();
+  Simulation resumed(P, boundary, 1), resumed_two_threads(P, boundary, 2);
+  long cg_iterations = 0;
+  for (int k = 0; k < 3 * ClusterFactorization::kEpochSteps; ++k) {
+    running.step();
+    resumed.step();
+    resumed_two_threads.step();
+    cg_iterations += running.diagnostics().cg_iterations;
+  }
+  EXPECT_GT(cg_iterations, 0);
+  EXPECT_EQ(running.state().r, resumed.state().r);
+  EXPECT_EQ(running.state().r, resumed_two_threads.state().r);
+  for (int s = 0; s < running.state().segments(); ++s)
+    EXPECT_EQ(running.state().q[s].coeffs(), resumed.state().q[s].coeffs());
+}
+
+}  // namespace
+}  // namespace flocsim
