@@ -8,6 +8,9 @@ add_library(flocsim_core STATIC ${flocsim_core_sources})
 target_include_directories(flocsim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(flocsim_core PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads OpenMP::OpenMP_CXX flocsim_options
                                    PRIVATE flocsim_warnings)
+# The engine parallelises over clusters itself (one thread each); Eigen's own OpenMP loops (the
+# sparse matrix-vector products of the cluster solve) would spin a second team inside each.
+target_compile_definitions(flocsim_core PUBLIC EIGEN_DONT_PARALLELIZE)
 
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(tomlplusplus REQUIRED)

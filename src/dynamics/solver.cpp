@@ -1,6 +1,7 @@
 #include "dynamics/solver.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace flocsim {
 
@@ -77,6 +78,23 @@ void RowSystemSolver::assemble(const std::vector<ConstraintRow>& rows,
   fill_sparse(rows, row_ids, A);
   b = Eigen::Map<const Eigen::VectorXd>(rhs_.data(), static_cast<Eigen::Index>(rhs_.size()));
   release();
+}
+
+// Multiply-adds of a numeric factorisation (sum of the squared column counts of L) over those
+// of one conjugate-gradient iteration (two triangular solves, the product with A, the vector
+// updates): what iterating may spend on a solve before a refactorisation would have been
+// cheaper, halved so that a solve that fails to converge costs at most half a factorisation.
+// The pattern alone fixes it, so the choice is the same in every run.
+int RowSystemSolver::iteration_budget(const Pattern& sym, int n) {
+  const auto& L = sym.ldlt.matrixL().nestedExpression();
+  double factor = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const double c = L.outerIndexPtr()[j + 1] - L.outerIndexPtr()[j];
+    factor += c * c;
+  }
+  const double iteration = 2.0 * static_cast<double>(L.nonZeros()) +
+                           2.0 * static_cast<double>(sym.A.nonZeros()) + 5.0 * n;
+  return static_cast<int>(std::min<double>(kMaxIterations, std::floor(0.5 * factor / iteration)));
 }
 
 void ClusterFactorization::start_epoch() {
@@ -179,7 +197,7 @@ bool RowSystemSolver::solve_sparse(const std::vector<ConstraintRow>& rows,
   for (int k = 0; k < n; ++k) permuted_rhs_[sym.new_of_row[k]] = rhs_[k];
 
   bool solved = false;
-  if (n >= kIterativeFromRows && sym.factored) {
+  if (sym.factored && sym.iteration_budget >= kMinIterationBudget) {
     if (sym.last_solution.size() == n)
       solution_ = sym.last_solution;
     else
@@ -191,6 +209,7 @@ bool RowSystemSolver::solve_sparse(const std::vector<ConstraintRow>& rows,
     ++cache.factorizations;
     sym.factored = sym.ldlt.info() == Eigen::Success;
     if (!sym.factored) return false;
+    if (sym.iteration_budget < 0) sym.iteration_budget = iteration_budget(sym, n);
     solution_ = sym.ldlt.solve(permuted_rhs_);
   }
   sym.last_solution = solution_;
@@ -212,7 +231,7 @@ bool RowSystemSolver::refine(Pattern& sym, ClusterFactorization& cache) {
   double rz = residual_.dot(preconditioned_);
   for (int it = 0;; ++it) {
     if (residual_.norm() <= tolerance) return true;
-    if (it == kMaxIterations) return false;
+    if (it == sym.iteration_budget) return false;
     ++cache.cg_iterations;
     A_direction_ = A * direction_;
     const double curvature = direction_.dot(A_direction_);

@@ -47,9 +47,10 @@ inline Vec6 apply_mobility(const SegmentMobility& M, const Vec6& f) {
 //
 // Numeric part: a floc's J M J^T changes by O(gammadot dt) per step, so a factor made a few
 // steps ago is a preconditioner that conjugate gradients converges with in a few iterations
-// (each one triangular solve, a small fraction of a factorisation). Large clusters are solved
-// that way, started from the pattern's previous multipliers, and refactorised when conjugate
-// gradients has not converged in RowSystemSolver::kMaxIterations. The numbers depend on the
+// (each one pair of triangular solves). Clusters whose factorisation costs much more than an
+// iteration (the fill of a dense floc; RowSystemSolver::iteration_budget) are solved that way,
+// started from the pattern's previous multipliers, and refactorised when conjugate gradients has
+// not converged within the budget. Sparse clusters with little fill are refactorised every time. The numbers depend on the
 // factor and the start, so both are dropped on a fixed schedule of steps (start_epoch()): a run
 // resumed at an epoch boundary repeats the uninterrupted run bit for bit.
 struct ClusterFactorization {
@@ -65,6 +66,7 @@ struct ClusterFactorization {
     Eigen::SparseMatrix<double> A;         // J M J^T + compliances, permuted, upper triangle
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>>
         ldlt;
+    int iteration_budget = -1;      // conjugate-gradient iterations a solve may take (-1: unknown)
     bool factored = false;          // ldlt holds the factor of an A of this epoch
     Eigen::VectorXd last_solution;  // permuted multipliers of the last solve of this epoch
     bool used = true;               // in this epoch
@@ -89,9 +91,12 @@ class RowSystemSolver {
              const std::vector<SegmentMobility>& M, std::vector<Vec6>& V,
              std::vector<double>& lambda, int band_width, ClusterFactorization* cache = nullptr);
 
-  // Clusters from this many rows are solved by preconditioned conjugate gradients between
-  // factorisations (bench/README.md has the figures).
-  static constexpr int kIterativeFromRows = 400;
+  // Conjugate gradients on a kept factor needs ~9 iterations on a floc (bench/README.md): it is
+  // tried on clusters whose iteration budget allows at least kMinIterationBudget, for at most
+  // kMaxIterations. Measured (one thread): the 93-fiber floc of a 2 L box at strain 150, budget
+  // 15, 13-16 ms per step refactorising every solve against 5.8 ms; a 111-fiber cluster at
+  // strain 4 has little fill (budget 1) and is refactorised every time.
+  static constexpr int kMinIterationBudget = 8;
   static constexpr int kMaxIterations = 15;
   // Relative residual |b - A lambda| / |b|. At 1e-10 the floc's stick-slip decisions drift from
   // those of the direct solve within 300 steps; at 1e-12 they stay identical and the positions
@@ -128,6 +133,7 @@ class RowSystemSolver {
                     ClusterFactorization& cache);
   // Preconditioned conjugate gradients on pattern.A, from solution_; true if converged.
   bool refine(Pattern& pattern, ClusterFactorization& cache);
+  static int iteration_budget(const Pattern& pattern, int n);
   // Ordering of the sparse LDL^T, by cluster size. Natural order (rows fiber by fiber, contact
   // rows last) fills only the contact block and needs no ordering pass: best for the small
   // clusters of a homogeneous suspension. In a floc the contact block fills badly under it and

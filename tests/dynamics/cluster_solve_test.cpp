@@ -1,11 +1,10 @@
 // The sparse cluster solve between factorisations (ClusterFactorization): conjugate gradients
-// on a kept factor against the direct LDL^T, the fall-back to refactorising, the epoch reset,
-// and the bit-for-bit repeat of a floc's steps from an epoch boundary.
+// on a kept factor against the direct LDL^T, the budget that decides when to iterate, the
+// fall-back to refactorising and the epoch reset. tests/io/floc_solve_test.cpp runs a real floc.
 #include <random>
 
 #include <gtest/gtest.h>
 
-#include "dynamics/initial_configuration.h"
 #include "dynamics/simulation.h"
 #include "dynamics/solver.h"
 
@@ -74,6 +73,9 @@ void perturb(SyntheticCluster& c, double amount, std::uint64_t seed) {
     }
 }
 
+// Enough random contacts that the factor fills like a floc's.
+constexpr int kContacts = 300;
+
 std::vector<double> solve(RowSystemSolver& solver, const SyntheticCluster& c,
                           ClusterFactorization& cache) {
   std::vector<double> lambda(c.rows.size(), 0.0);
@@ -91,13 +93,31 @@ double max_relative_difference(const std::vector<double>& x, const std::vector<d
   return diff / scale;
 }
 
-TEST(ClusterSolve, SyntheticClusterIsLargeEnoughForTheIterativePath) {
-  const SyntheticCluster c = make_cluster(150, 80, 1);
-  EXPECT_GE(static_cast<int>(c.rows.size()), RowSystemSolver::kIterativeFromRows);
+TEST(ClusterSolve, ContactsAcrossTheClusterFillTheFactorAndAllowIterating) {
+  const SyntheticCluster c = make_cluster(150, kContacts, 1);
+  RowSystemSolver solver;
+  ClusterFactorization kept;
+  (void)solve(solver, c, kept);
+  ASSERT_EQ(kept.patterns.size(), 1u);
+  EXPECT_GE(kept.patterns[0]->iteration_budget, RowSystemSolver::kMinIterationBudget);
+}
+
+// A bare chain (no contacts) factorises with no fill, as cheaply as a few iterations would
+// cost: it is refactorised on every solve.
+TEST(ClusterSolve, AClusterWithLittleFillIsRefactorisedEveryTime) {
+  SyntheticCluster c = make_cluster(150, 0, 1);
+  RowSystemSolver solver;
+  ClusterFactorization kept;
+  (void)solve(solver, c, kept);
+  EXPECT_LT(kept.patterns[0]->iteration_budget, RowSystemSolver::kMinIterationBudget);
+  perturb(c, 0.01, 2);
+  (void)solve(solver, c, kept);
+  EXPECT_EQ(kept.factorizations, 2);
+  EXPECT_EQ(kept.cg_iterations, 0);
 }
 
 TEST(ClusterSolve, ConjugateGradientsOnAKeptFactorMatchesTheDirectSolve) {
-  SyntheticCluster c = make_cluster(150, 80, 1);
+  SyntheticCluster c = make_cluster(150, kContacts, 1);
   RowSystemSolver solver;
   ClusterFactorization kept;
   (void)solve(solver, c, kept);
@@ -110,14 +130,13 @@ TEST(ClusterSolve, ConjugateGradientsOnAKeptFactorMatchesTheDirectSolve) {
   const std::vector<double> direct = solve(solver, c, fresh);
   EXPECT_EQ(kept.factorizations, 1) << "solved by refactorising instead of iterating";
   EXPECT_GT(kept.cg_iterations, 0);
-  EXPECT_LE(kept.cg_iterations, RowSystemSolver::kMaxIterations);
-  // Stopped at a relative residual of 1e-12; this system's condition number is ~1e3, so the
-  // multipliers agree to ~1e-9 of the largest.
+  EXPECT_LE(kept.cg_iterations, kept.patterns[0]->iteration_budget);
+  // Stopped at a relative residual of 1e-12: 1e-9 leaves room for a condition number of 1e3.
   EXPECT_LT(max_relative_difference(iterative, direct), 1e-9);
 }
 
 TEST(ClusterSolve, AFactorTooStaleToConvergeIsReplaced) {
-  SyntheticCluster c = make_cluster(150, 80, 1);
+  SyntheticCluster c = make_cluster(150, kContacts, 1);
   RowSystemSolver solver;
   ClusterFactorization kept;
   (void)solve(solver, c, kept);
@@ -127,12 +146,12 @@ TEST(ClusterSolve, AFactorTooStaleToConvergeIsReplaced) {
   ClusterFactorization fresh;
   const std::vector<double> direct = solve(solver, c, fresh);
   EXPECT_EQ(kept.factorizations, 2);
-  EXPECT_EQ(kept.cg_iterations, RowSystemSolver::kMaxIterations);
+  EXPECT_EQ(kept.cg_iterations, kept.patterns[0]->iteration_budget);
   EXPECT_EQ(replaced, direct);  // refactorised: the direct solve's own numbers
 }
 
 TEST(ClusterSolve, EpochStartDropsTheNumericStateButKeepsThePattern) {
-  SyntheticCluster c = make_cluster(150, 80, 1);
+  SyntheticCluster c = make_cluster(150, kContacts, 1);
   RowSystemSolver solver;
   ClusterFactorization kept;
   (void)solve(solver, c, kept);
@@ -147,40 +166,6 @@ TEST(ClusterSolve, EpochStartDropsTheNumericStateButKeepsThePattern) {
   kept.start_epoch();
   kept.start_epoch();
   EXPECT_TRUE(kept.patterns.empty());
-}
-
-// The Fig. 3(a) system, 68 fibers, sheared until a stuck cluster is solved iteratively; from
-// the next epoch boundary a Simulation built from the state (as a resumed run is) repeats the
-// running one's steps bit for bit, with one thread or two.
-TEST(ClusterSolve, FlocStepsRepeatFromAnEpochBoundary) {
-  ModelSpec spec;
-  spec.fibers = 68;
-  spec.box = 1.5;
-  spec.dt = 1e-3;
-  const Params P = make_params(spec);
-  Simulation running(P, random_suspension(P, 1), 1);
-  bool iterated = false;
-  while (!iterated && running.state().strain < 6.0) {
-    running.step();
-    iterated = running.diagnostics().cg_iterations > 0;
-  }
-  ASSERT_TRUE(iterated) << "no cluster reached the iterative path by strain 6";
-  while (running.state().step % ClusterFactorization::kEpochSteps != 0) running.step();
-
-  const State boundary = running.state();
-  Simulation resumed(P, boundary, 1), resumed_two_threads(P, boundary, 2);
-  long cg_iterations = 0;
-  for (int k = 0; k < 3 * ClusterFactorization::kEpochSteps; ++k) {
-    running.step();
-    resumed.step();
-    resumed_two_threads.step();
-    cg_iterations += running.diagnostics().cg_iterations;
-  }
-  EXPECT_GT(cg_iterations, 0);
-  EXPECT_EQ(running.state().r, resumed.state().r);
-  EXPECT_EQ(running.state().r, resumed_two_threads.state().r);
-  for (int s = 0; s < running.state().segments(); ++s)
-    EXPECT_EQ(running.state().q[s].coeffs(), resumed.state().q[s].coeffs());
 }
 
 }  // namespace

@@ -1,0 +1,70 @@
+// The cluster solve on a real floc: the Fig. 3(a) suspension in a 2 L box at strain 150
+// (tests/data/fig3a_floc_state.h5, 160 fibers, one stuck floc of 93). Its factor fills, so
+// the floc is solved by conjugate gradients between refactorisations (ClusterFactorization);
+// from an epoch boundary a Simulation built from the state, as a resumed run's is, repeats the
+// running one's steps bit for bit, on one thread or two.
+#include <gtest/gtest.h>
+
+#include "dynamics/simulation.h"
+#include "io/h5md.h"
+#include "io/scene.h"
+
+namespace flocsim {
+namespace {
+
+struct Floc {
+  Params P;
+  State state;
+};
+
+Floc load_floc() {
+  const auto reader =
+      TrajectoryReader::open(std::string(FLOCSIM_TEST_DATA_DIR) + "/fig3a_floc_state.h5");
+  const Scene scene = parse_scene(reader.scene_text(), "fig3a_floc_state.h5");
+  return {make_params(scene.model), reader.read_state(reader.frames() - 1)};
+}
+
+TEST(FlocSolve, TheFlocIsSolvedByIteratingOnAKeptFactor) {
+  const Floc floc = load_floc();
+  Simulation sim(floc.P, floc.state, 1);
+  long solves = 0, factorizations = 0, iterations = 0;
+  for (int k = 0; k < ClusterFactorization::kEpochSteps; ++k) {
+    sim.step();
+    EXPECT_EQ(sim.diagnostics().solver_failures, 0);
+    solves += 1 + sim.diagnostics().coulomb_iterations;
+    factorizations += sim.diagnostics().factorizations;
+    iterations += sim.diagnostics().cg_iterations;
+  }
+  EXPECT_GE(sim.diagnostics().largest_cluster, 80);
+  // One factorisation of the floc per epoch (plus those of the small clusters, one each per
+  // solve) instead of one per solve of the floc.
+  EXPECT_GT(iterations, 0);
+  EXPECT_LT(factorizations, solves);
+}
+
+TEST(FlocSolve, StepsRepeatBitForBitFromAnEpochBoundary) {
+  const Floc floc = load_floc();
+  ASSERT_EQ(floc.state.step % ClusterFactorization::kEpochSteps, 0);
+  Simulation running(floc.P, floc.state, 1);
+  // One epoch in, so that the running Simulation has kept factors to drop at the boundary.
+  for (int k = 0; k < ClusterFactorization::kEpochSteps; ++k) running.step();
+  const State boundary = running.state();
+  Simulation resumed(floc.P, boundary, 1), resumed_two_threads(floc.P, boundary, 2);
+  long iterations = 0;
+  for (int k = 0; k < 2 * ClusterFactorization::kEpochSteps + 3; ++k) {
+    running.step();
+    resumed.step();
+    resumed_two_threads.step();
+    iterations += running.diagnostics().cg_iterations;
+  }
+  EXPECT_GT(iterations, 0);
+  EXPECT_EQ(running.state().r, resumed.state().r);
+  EXPECT_EQ(running.state().r, resumed_two_threads.state().r);
+  for (int s = 0; s < running.state().segments(); ++s) {
+    EXPECT_EQ(running.state().q[s].coeffs(), resumed.state().q[s].coeffs());
+    EXPECT_EQ(running.state().q[s].coeffs(), resumed_two_threads.state().q[s].coeffs());
+  }
+}
+
+}  // namespace
+}  // namespace flocsim
