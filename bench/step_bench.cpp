@@ -4,12 +4,16 @@
 //   ./build/bench/step_bench --benchmark_counters_tabular=true
 #include <map>
 #include <memory>
+#include <string>
+#include <utility>
 
 #include <Eigen/IterativeLinearSolvers>
 #include <benchmark/benchmark.h>
 
 #include "dynamics/initial_configuration.h"
 #include "dynamics/simulation.h"
+#include "io/h5md.h"
+#include "io/scene.h"
 
 namespace flocsim {
 namespace {
@@ -36,8 +40,10 @@ const State& sheared_state(const Params& P, double strain) {
   return it->second;
 }
 
-void run_steps(benchmark::State& bm, const Params& P, const State& start, int threads) {
+void run_steps(benchmark::State& bm, const Params& P, const State& start, int threads,
+               bool iterative = true) {
   Simulation sim(P, start, threads);
+  sim.set_iterative_cluster_solves(iterative);
   for (int k = 0; k < 20; ++k) sim.step();  // warm the buffers
   sim.reset_stage_times();
   std::int64_t steps = 0, contacts = 0, iterations = 0, largest = 0, factorizations = 0, cg = 0;
@@ -87,6 +93,20 @@ void BM_Fig3aLate(benchmark::State& bm) {
   run_steps(bm, P, sheared_state(P, 4.0), static_cast<int>(bm.range(0)));
 }
 BENCHMARK(BM_Fig3aLate)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
+
+// The Fig. 3(a) suspension in a 2 L box at strain 150 (tests/data/fig3a_floc_state.h5): one
+// stuck floc of 93 of the 160 fibers, ~3100 rows whose factor fills. Arg(1) as the engine runs
+// (conjugate gradients on a factor kept through the epoch), Arg(0) refactorising every solve.
+void BM_Fig3aFloc(benchmark::State& bm) {
+  static const auto floc = [] {
+    const auto reader = TrajectoryReader::open(std::string(FLOCSIM_SOURCE_DIR) +
+                                               "/tests/data/fig3a_floc_state.h5");
+    const Scene scene = parse_scene(reader.scene_text(), "fig3a_floc_state.h5");
+    return std::make_pair(make_params(scene.model), reader.read_state(reader.frames() - 1));
+  }();
+  run_steps(bm, floc.first, floc.second, 1, bm.range(0) != 0);
+}
+BENCHMARK(BM_Fig3aFloc)->Arg(0)->Arg(1)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 // Cost per step against N_fib at fixed nL^3 = 20 (box grows with N): should be linear.
 void BM_ScalingWithFibers(benchmark::State& bm) {

@@ -89,6 +89,11 @@ class Simulation {
   // a run resumed from one then takes exactly the steps the uninterrupted run takes. step()
   // drops their numeric part itself every ClusterFactorization::kEpochSteps steps.
   void forget_factorizations() { factorization_of_cluster_.clear(); }
+  // Off: every sparse cluster solve refactorises instead of iterating on a kept factor (for
+  // measuring; results then differ at the iteration's tolerance, RowSystemSolver).
+  void set_iterative_cluster_solves(bool on) {
+    for (auto& solver : solvers_) solver->set_iterative(on);
+  }
 
  private:
   void find_contacts();

@@ -197,7 +197,7 @@ bool RowSystemSolver::solve_sparse(const std::vector<ConstraintRow>& rows,
   for (int k = 0; k < n; ++k) permuted_rhs_[sym.new_of_row[k]] = rhs_[k];
 
   bool solved = false;
-  if (sym.factored && sym.iteration_budget >= kMinIterationBudget) {
+  if (iterate_ && sym.factored && sym.iteration_budget >= kMinIterationBudget) {
     if (sym.last_solution.size() == n)
       solution_ = sym.last_solution;
     else

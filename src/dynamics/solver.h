@@ -97,6 +97,8 @@ class RowSystemSolver {
   // 15, 13-16 ms per step refactorising every solve against 5.8 ms; a 111-fiber cluster at
   // strain 4 has little fill (budget 1) and is refactorised every time.
   static constexpr int kMinIterationBudget = 8;
+  // Off: every sparse solve refactorises (for measuring the iterative path against it).
+  void set_iterative(bool on) { iterate_ = on; }
   static constexpr int kMaxIterations = 15;
   // Relative residual |b - A lambda| / |b|. At 1e-10 the floc's stick-slip decisions drift from
   // those of the direct solve within 300 steps; at 1e-12 they stay identical and the positions
@@ -142,6 +144,7 @@ class RowSystemSolver {
   // strain 20, natural 3.2 against AMD 2.7; freshly placed 160 fibers (clusters of <= 10 fibers),
   // natural 0.70 against AMD 0.88.
   static constexpr int kAmdFromRows = 400;
+  bool iterate_ = true;
   std::vector<std::pair<int, int>> key_;
   Eigen::VectorXd permuted_rhs_, solution_, residual_, preconditioned_, direction_, A_direction_;
 };
