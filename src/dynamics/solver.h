@@ -50,9 +50,10 @@ inline Vec6 apply_mobility(const SegmentMobility& M, const Vec6& f) {
 // (each one pair of triangular solves). Clusters whose factorisation costs much more than an
 // iteration (the fill of a dense floc; RowSystemSolver::iteration_budget) are solved that way,
 // started from the pattern's previous multipliers, and refactorised when conjugate gradients has
-// not converged within the budget. Sparse clusters with little fill are refactorised every time. The numbers depend on the
-// factor and the start, so both are dropped on a fixed schedule of steps (start_epoch()): a run
-// resumed at an epoch boundary repeats the uninterrupted run bit for bit.
+// not converged within the budget. Sparse clusters with little fill are refactorised every
+// time. The numbers depend on the factor and the start, so both are dropped on a fixed schedule
+// of steps (start_epoch()): a run resumed at an epoch boundary repeats the uninterrupted run bit
+// for bit.
 struct ClusterFactorization {
   // Steps between start_epoch() calls (Simulation::step calls it when step % kEpochSteps == 0).
   static constexpr int kEpochSteps = 20;
