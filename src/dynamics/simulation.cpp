@@ -201,15 +201,10 @@ void Simulation::solve_constraints() {
     if (clusters[k].size() > 1 || !contacts_of_fiber_[clusters[k][0]].empty()) {
       cache[k] = &factorization_of_cluster_[clusters[k][0]];
       cache[k]->last_evaluation = evaluations_;
+      cache[k]->factorizations = cache[k]->cg_iterations = 0;  // counted for this evaluation
     }
   std::erase_if(factorization_of_cluster_,
                 [&](const auto& entry) { return entry.second.last_evaluation != evaluations_; });
-  std::vector<long> factorizations_before(nc, 0), cg_before(nc, 0);
-  for (int k = 0; k < nc; ++k)
-    if (cache[k]) {
-      factorizations_before[k] = cache[k]->factorizations;
-      cg_before[k] = cache[k]->cg_iterations;
-    }
   std::vector<int> iterations(nc, 0), failures(nc, 0);
 #pragma omp parallel for num_threads(threads_) schedule(guided)
   for (int k = 0; k < nc; ++k) {
@@ -223,8 +218,8 @@ void Simulation::solve_constraints() {
     diag_.coulomb_iterations += iterations[k];
     diag_.solver_failures += failures[k];
     if (cache[k]) {
-      diag_.factorizations += static_cast<int>(cache[k]->factorizations - factorizations_before[k]);
-      diag_.cg_iterations += static_cast<int>(cache[k]->cg_iterations - cg_before[k]);
+      diag_.factorizations += static_cast<int>(cache[k]->factorizations);
+      diag_.cg_iterations += static_cast<int>(cache[k]->cg_iterations);
     }
     if (clusters[k].size() > 1) {
       ++diag_.clusters;

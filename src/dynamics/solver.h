@@ -74,7 +74,8 @@ struct ClusterFactorization {
   };
   std::vector<std::unique_ptr<Pattern>> patterns;
   long last_evaluation = 0;  // owner's evaluation counter at the last use
-  long factorizations = 0, cg_iterations = 0;  // totals, for diagnostics
+  // Counted by the solves since the owner last zeroed them (Simulation: every evaluation).
+  long factorizations = 0, cg_iterations = 0;
 
   // Drops the numeric state and the patterns unused in the epoch that ends.
   void start_epoch();
