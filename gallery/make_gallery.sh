@@ -51,20 +51,38 @@ out, runs = sys.argv[1], sys.argv[2]
 summary = {}
 for c in "abcd":
     a = json.load(open(f"{out}/fig3{c}.json"))
-    entry = {k: a[k] for k in ("g_001L", "n_c", "eta_sp", "flocculated", "steady", "strain_reached",
-                               "from_strain", "flocs", "largest_floc_share",
-                               "largest_floc_spans_share")}
-    # Wall time: every part of the run (first start and resumes) as the log reports it.
+    entry = {k: a[k] for k in ("g_001L", "g_001L_pairs", "g_001L_ideal_pairs", "n_c", "eta_sp",
+                               "flocculated", "steady", "strain_reached", "from_strain", "flocs",
+                               "largest_floc_share", "largest_floc_spans_share")}
+    # Wall time: every part of the run (first start and resumes) as the log reports it. A part
+    # that was killed has no summary line; it counts to its last progress line (the rate there
+    # is the part's mean), so the total is then a lower bound.
     try:
         log = open(f"{runs}/fig3{c}.log").read()
-        parts = [float(s) for s in re.findall(r"^  run +\d+ steps in ([0-9.]+) s", log, re.M)]
-        entry["wall_s"] = round(sum(parts), 1)
     except OSError:
-        pass
+        log = None
+    if log is not None:
+        wall, lower_bound = 0.0, False
+        for part in re.split(r"^(?=flocsim run \S+: \d+ fibers)", log, flags=re.M):
+            done = re.search(r"^  run +\d+ steps in ([0-9.]+) s", part, re.M)
+            start = re.search(r"^flocsim run .*dt ([0-9.e+-]+), to strain.*?(?:resuming at strain ([0-9.e+-]+))?\)?$",
+                              part, re.M)
+            progress = re.findall(r"^  strain ([0-9.e+-]+) / .*?, ([0-9.]+) steps/s", part, re.M)
+            if done:
+                wall += float(done.group(1))
+            elif start and progress:
+                dt, first = float(start.group(1)), float(start.group(2) or 0.0)
+                strain, rate = map(float, progress[-1])
+                if rate > 0:
+                    wall += (strain - first) / dt / rate
+                    lower_bound = True
+        entry["wall_s"] = round(wall, 1)
+        if lower_bound:
+            entry["wall_s_lower_bound"] = True
     summary[f"fig3{c}"] = entry
 check = json.load(open(f"{out}/fig3a_box1.5.json"))
 summary["box_size_check"] = {"scene": "fig3a", "overrides": ["suspension.box=1.5"], "zeta": 1.5, **{k: check[k] for k in (
-    "g_001L", "n_c", "eta_sp", "flocculated", "strain_reached", "from_strain", "flocs",
+    "g_001L", "g_001L_pairs", "g_001L_ideal_pairs", "n_c", "eta_sp", "flocculated", "strain_reached", "from_strain", "flocs",
     "largest_floc_spans_share")}}
 json.dump(summary, open(f"{out}/summary.json", "w"), indent=2)
 print(f"wrote {out}/summary.json")

@@ -81,6 +81,8 @@ TrajectoryAnalysis analyze_trajectory(const TrajectoryReader& reader,
   a.largest_floc_spans_share = static_cast<double>(spanning_frames) / static_cast<double>(window.size());
   a.g = acc.result();
   a.g_001L = g_first_bin(a.g);
+  a.g_001L_pairs = a.g.pairs.front();
+  a.g_001L_ideal_pairs = a.g.ideal_pairs.front();
   a.flocculated = is_flocculated(a.g, options.g_threshold);
   a.pp = pp_sum / static_cast<double>(window.size());
 
@@ -121,6 +123,8 @@ AnalysisRecord to_record(const TrajectoryAnalysis& a) {
   r.attributes["g_001L"] = a.g_001L;
   r.attributes["flocculated"] = static_cast<std::int64_t>(a.flocculated);
   r.attributes["g_threshold"] = a.g_threshold;
+  r.attributes["g_001L_pairs"] = a.g_001L_pairs;
+  r.attributes["g_001L_ideal_pairs"] = a.g_001L_ideal_pairs;
   r.attributes["n_c"] = a.n_c;
   r.attributes["steady"] = static_cast<std::int64_t>(a.n_c_plateau.steady);
   r.attributes["n_c_relative_change"] = a.n_c_plateau.relative_change;
@@ -167,12 +171,14 @@ std::string to_json(const TrajectoryAnalysis& a) {
     g += fmt::format("{}[{}, {}]", k ? ", " : "", num(a.g.r_over_L[k]), num(a.g.g[k]));
   g += "]";
   return fmt::format(
-      "{{\"g_001L\": {}, \"flocculated\": {}, \"g_threshold\": {}, \"n_c\": {}, \"steady\": {}, "
+      "{{\"g_001L\": {}, \"flocculated\": {}, \"g_threshold\": {}, \"g_001L_pairs\": {}, "
+      "\"g_001L_ideal_pairs\": {}, \"n_c\": {}, \"steady\": {}, "
       "\"n_c_relative_change\": {}, \"eta_sp\": {}, \"pp\": {}, \"from_strain\": {}, "
       "\"to_strain\": {}, \"strain_reached\": {}, \"frames\": {}, \"flocs\": {}, "
       "\"largest_floc_share\": {}, \"largest_floc_spans_share\": {}, "
       "\"largest_floc_spans\": [{}, {}, {}], \"g_r\": {}}}",
-      num(a.g_001L), a.flocculated ? "true" : "false", num(a.g_threshold), num(a.n_c),
+      num(a.g_001L), a.flocculated ? "true" : "false", num(a.g_threshold), a.g_001L_pairs,
+      num(a.g_001L_ideal_pairs), num(a.n_c),
       a.n_c_plateau.steady ? "true" : "false", num(a.n_c_plateau.relative_change),
       a.eta_sp ? num(*a.eta_sp) : "null", pp, num(a.from_strain), num(a.to_strain),
       num(a.strain_reached), a.frames, flocs, num(a.largest_floc_share),
@@ -184,8 +190,10 @@ std::string summary_text(const TrajectoryAnalysis& a) {
   std::string s;
   s += fmt::format("  window        strain {:.4g} .. {:.4g} ({} frames; run reached {:.4g})\n",
                    a.from_strain, a.to_strain, a.frames, a.strain_reached);
-  s += fmt::format("  g(0.01L)      {:.3f}  ->  {} (threshold {})\n", a.g_001L,
-                   a.flocculated ? "FLOCCULATED" : "homogeneous", a.g_threshold);
+  s += fmt::format("  g(0.01L)      {:.3f}  ->  {} (threshold {}; from {} centre pairs in the first "
+                   "bin, an ideal gas gives {:.1f})\n",
+                   a.g_001L, a.flocculated ? "FLOCCULATED" : "homogeneous", a.g_threshold,
+                   a.g_001L_pairs, a.g_001L_ideal_pairs);
   const PlateauTest& pt = a.n_c_plateau;
   s += pt.samples < PlateauCriterion{}.min_samples
            ? fmt::format("  <n_c>         {:.3f}  (steady state not judged: {} frames in the window, "
@@ -205,6 +213,12 @@ std::string summary_text(const TrajectoryAnalysis& a) {
     s += fmt::format("  box spanning  largest floc joined to its own image in {:.0f}% of window "
                      "frames (last frame: {})\n",
                      100.0 * a.largest_floc_spans_share, axes_text(a.largest_floc_spans));
+  // A floc joined to its own image cannot turn in the shear: it stays one frozen structure, and
+  // the first bins of g(r) then count the same few pairs in every frame.
+  if (a.largest_floc_spans_share >= 0.5 && a.largest_floc_share >= 0.5)
+    s += "  note          a floc that spans the box in most frames is held by its images; g(r) "
+         "at small r then\n                samples one frozen structure: try a larger box "
+         "(suspension.box)\n";
   return s;
 }
 

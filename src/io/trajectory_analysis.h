@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,6 +28,10 @@ struct TrajectoryAnalysis {
   PairDistribution g;
   double g_001L = 0.0;            // g(r = 0.01 L): first bin
   bool flocculated = false;       // g_001L >= threshold
+  // What g_001L rests on: centre pairs in the first bin over the window, and an ideal gas's
+  // expected number there. With a few pairs the verdict is a count, not a density.
+  std::int64_t g_001L_pairs = 0;
+  double g_001L_ideal_pairs = 0.0;
   double g_threshold = 3.0;
   double n_c = 0.0;               // <n_c> averaged over the window
   PlateauTest n_c_plateau;        // is <n_c>(strain) steady over the window?

@@ -93,6 +93,8 @@ PairDistribution PairDistributionAccumulator::result() const {
   out.r_over_L.resize(n);
   out.g.assign(n, 0.0);
   out.g_error.assign(n, 0.0);
+  out.pairs = counts_;
+  out.ideal_pairs = ideal_counts_;
   for (std::size_t k = 0; k < n; ++k) {
     out.r_over_L[k] = (static_cast<double>(k) + 0.5) * bin_width_ / fiber_length_;
   }

@@ -37,6 +37,11 @@ struct PairDistribution {
   // frames as independent (space them beyond the correlation strain, or read it as a lower
   // bound). With a single frame: the counting estimate sqrt(n_k) / (ideal-gas count).
   std::vector<double> g_error;
+  // The counts behind g, summed over frames: centre pairs found in each shell, and the number
+  // an ideal gas of the same N would put there. A bin fed by a handful of pairs (the first bin
+  // holds ~0.05 ideal pairs per frame at N = 160) resolves g only to about sqrt(pairs)/ideal.
+  std::vector<std::int64_t> pairs;
+  std::vector<double> ideal_pairs;
 };
 
 // Accumulates per-frame g(r) over frames of one box side.

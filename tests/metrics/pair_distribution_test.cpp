@@ -199,6 +199,10 @@ TEST(PairDistribution, PairCloseOnlyThroughTheShiftedZImageIsInTheFirstBin) {
     for (std::size_t k = 1; k < g.g.size(); ++k) EXPECT_EQ(g.g[k], 0.0) << "bin " << k;
     // Counting error of one pair: sqrt(1) / ideal count = g_0.
     EXPECT_DOUBLE_EQ(g.g_error[0], g.g[0]);
+    // The counts behind it: one pair found, an ideal gas's V_0 / V expected.
+    EXPECT_EQ(g.pairs[0], 1);
+    EXPECT_NEAR(g.ideal_pairs[0], V_0 / std::pow(kSide, 3), 1e-12);
+    for (std::size_t k = 1; k < g.pairs.size(); ++k) EXPECT_EQ(g.pairs[k], 0) << "bin " << k;
   }
 
   // Without the shift the nearest image of b is 0.3 side + 0.5 b away in x: not the first bin.
