@@ -43,6 +43,7 @@ files=("$RUNS"/fig3a.h5 "$RUNS"/fig3b.h5 "$RUNS"/fig3c.h5 "$RUNS"/fig3d.h5)
 # The box-size check: Fig. 3(a) in a 1.5 L box and in the scenes' 2 L box, by floc.
 "$FLOCSIM" analyze "$RUNS/fig3a_box1.5.h5" --json > "$OUT/fig3a_box1.5.json"
 "$FLOCSIM" sheet "$RUNS/fig3a_box1.5.h5" "$RUNS/fig3a.h5" --color floc --size 700x700 \
+  --labels "fig3a in a 1.5 L box (68 fibers)" "fig3a in the 2 L box (160 fibers)" \
   -o "$OUT/box_size_flocs.png"
 /usr/bin/python3 gallery/plot_metrics.py "${files[@]}" --labels fig3a,fig3b,fig3c,fig3d --out "$OUT"
 /usr/bin/python3 - "$OUT" "$RUNS" <<'PY'
