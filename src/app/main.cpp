@@ -72,7 +72,9 @@ int main(int argc, char** argv) {
       "sheet", "The last frames of several runs in one labelled grid, like the paper's Fig. 3.");
   sheet_cmd->add_option("files", sheet.files, "Trajectories (.h5), in panel order")->required()
       ->check(CLI::ExistingFile);
-  sheet_cmd->add_option("--labels", sheet.labels, "Panel labels (default: scene names)")
+  sheet_cmd->add_option("--labels", sheet.labels,
+                        "Panel labels, one per file: comma-separated or one argument each, so a "
+                        "label holds no comma (default: scene names)")
       ->delimiter(',');
   sheet_cmd->add_option("-o,--out", sheet.out, "Output PNG")->capture_default_str();
   sheet_cmd->add_option("--size", sheet.size, "Size of each panel, WxH")->capture_default_str();
