@@ -93,14 +93,15 @@ class RowSystemSolver {
              const std::vector<SegmentMobility>& M, std::vector<Vec6>& V,
              std::vector<double>& lambda, int band_width, ClusterFactorization* cache = nullptr);
 
+  // Off: every sparse solve refactorises (for measuring the iterative path against it).
+  void set_iterative(bool on) { iterate_ = on; }
+
   // Conjugate gradients on a kept factor needs ~9 iterations on a floc (bench/README.md): it is
   // tried on clusters whose iteration budget allows at least kMinIterationBudget, for at most
   // kMaxIterations. Measured (one thread): the 93-fiber floc of a 2 L box at strain 150, budget
   // 15, 13-16 ms per step refactorising every solve against 5.8 ms; a 111-fiber cluster at
   // strain 4 has little fill (budget 1) and is refactorised every time.
   static constexpr int kMinIterationBudget = 8;
-  // Off: every sparse solve refactorises (for measuring the iterative path against it).
-  void set_iterative(bool on) { iterate_ = on; }
   static constexpr int kMaxIterations = 15;
   // Relative residual |b - A lambda| / |b|. At 1e-10 the floc's stick-slip decisions drift from
   // those of the direct solve within 300 steps; at 1e-12 they stay identical and the positions

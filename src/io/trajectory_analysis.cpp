@@ -81,8 +81,6 @@ TrajectoryAnalysis analyze_trajectory(const TrajectoryReader& reader,
   a.largest_floc_spans_share = static_cast<double>(spanning_frames) / static_cast<double>(window.size());
   a.g = acc.result();
   a.g_001L = g_first_bin(a.g);
-  a.g_001L_pairs = a.g.pairs.front();
-  a.g_001L_ideal_pairs = a.g.ideal_pairs.front();
   a.flocculated = is_flocculated(a.g, options.g_threshold);
   a.pp = pp_sum / static_cast<double>(window.size());
 
@@ -123,8 +121,8 @@ AnalysisRecord to_record(const TrajectoryAnalysis& a) {
   r.attributes["g_001L"] = a.g_001L;
   r.attributes["flocculated"] = static_cast<std::int64_t>(a.flocculated);
   r.attributes["g_threshold"] = a.g_threshold;
-  r.attributes["g_001L_pairs"] = a.g_001L_pairs;
-  r.attributes["g_001L_ideal_pairs"] = a.g_001L_ideal_pairs;
+  r.attributes["g_001L_pairs"] = a.g.pairs.front();
+  r.attributes["g_001L_ideal_pairs"] = a.g.ideal_pairs.front();
   r.attributes["n_c"] = a.n_c;
   r.attributes["steady"] = static_cast<std::int64_t>(a.n_c_plateau.steady);
   r.attributes["n_c_relative_change"] = a.n_c_plateau.relative_change;
@@ -177,8 +175,8 @@ std::string to_json(const TrajectoryAnalysis& a) {
       "\"to_strain\": {}, \"strain_reached\": {}, \"frames\": {}, \"flocs\": {}, "
       "\"largest_floc_share\": {}, \"largest_floc_spans_share\": {}, "
       "\"largest_floc_spans\": [{}, {}, {}], \"g_r\": {}}}",
-      num(a.g_001L), a.flocculated ? "true" : "false", num(a.g_threshold), a.g_001L_pairs,
-      num(a.g_001L_ideal_pairs), num(a.n_c),
+      num(a.g_001L), a.flocculated ? "true" : "false", num(a.g_threshold), a.g.pairs.front(),
+      num(a.g.ideal_pairs.front()), num(a.n_c),
       a.n_c_plateau.steady ? "true" : "false", num(a.n_c_plateau.relative_change),
       a.eta_sp ? num(*a.eta_sp) : "null", pp, num(a.from_strain), num(a.to_strain),
       num(a.strain_reached), a.frames, flocs, num(a.largest_floc_share),
@@ -193,7 +191,7 @@ std::string summary_text(const TrajectoryAnalysis& a) {
   s += fmt::format("  g(0.01L)      {:.3f}  ->  {} (threshold {}; from {} centre pairs in the first "
                    "bin, an ideal gas gives {:.1f})\n",
                    a.g_001L, a.flocculated ? "FLOCCULATED" : "homogeneous", a.g_threshold,
-                   a.g_001L_pairs, a.g_001L_ideal_pairs);
+                   a.g.pairs.front(), a.g.ideal_pairs.front());
   const PlateauTest& pt = a.n_c_plateau;
   s += pt.samples < PlateauCriterion{}.min_samples
            ? fmt::format("  <n_c>         {:.3f}  (steady state not judged: {} frames in the window, "

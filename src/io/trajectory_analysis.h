@@ -4,7 +4,6 @@
 #pragma once
 
 #include <array>
-#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,13 +24,9 @@ struct AnalysisOptions {
 struct TrajectoryAnalysis {
   double from_strain = 0.0, to_strain = 0.0;
   int frames = 0;                 // frames in the window
-  PairDistribution g;
+  PairDistribution g;             // g.pairs[0], g.ideal_pairs[0]: what g_001L rests on
   double g_001L = 0.0;            // g(r = 0.01 L): first bin
   bool flocculated = false;       // g_001L >= threshold
-  // What g_001L rests on: centre pairs in the first bin over the window, and an ideal gas's
-  // expected number there. With a few pairs the verdict is a count, not a density.
-  std::int64_t g_001L_pairs = 0;
-  double g_001L_ideal_pairs = 0.0;
   double g_threshold = 3.0;
   double n_c = 0.0;               // <n_c> averaged over the window
   PlateauTest n_c_plateau;        // is <n_c>(strain) steady over the window?

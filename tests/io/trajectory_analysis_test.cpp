@@ -4,8 +4,8 @@
 #include "io/trajectory_analysis.h"
 
 #include <cmath>
-#include <numbers>
 #include <filesystem>
+#include <numbers>
 
 #include <gtest/gtest.h>
 #include <toml++/toml.h>
@@ -83,9 +83,9 @@ TEST(TrajectoryAnalysis, PlantedFlocIsFlocculatedAndAlignedFibersGiveXX) {
   // The first bin's counts: all 190 pairs of the packed 20 in each of the 2 frames, against an
   // ideal gas's 2 * (40 * 39 / 2) * V_0 / V; with N fixed, g(0.01L) is their ratio.
   const double V_0 = 4.0 / 3.0 * std::numbers::pi * std::pow(0.02 * P.L, 3);
-  EXPECT_EQ(a.g_001L_pairs, 380);
-  EXPECT_NEAR(a.g_001L_ideal_pairs, 2.0 * 780.0 * V_0 / std::pow(P.box_side, 3), 1e-12);
-  EXPECT_NEAR(a.g_001L, 380.0 / a.g_001L_ideal_pairs, 1e-9 * a.g_001L);
+  EXPECT_EQ(a.g.pairs.front(), 380);
+  EXPECT_NEAR(a.g.ideal_pairs.front(), 2.0 * 780.0 * V_0 / std::pow(P.box_side, 3), 1e-12);
+  EXPECT_NEAR(a.g_001L, 380.0 / a.g.ideal_pairs.front(), 1e-9 * a.g_001L);
   EXPECT_NE(to_json(a).find("\"g_001L_pairs\": 380,"), std::string::npos);
   EXPECT_NE(summary_text(a).find("from 380 centre pairs in the first bin"), std::string::npos);
   EXPECT_NEAR(a.pp(0, 0), 1.0, 1e-12);
