@@ -108,6 +108,21 @@ void BM_Fig3aFloc(benchmark::State& bm) {
 }
 BENCHMARK(BM_Fig3aFloc)->Arg(0)->Arg(1)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
+// The Fig. 3(a) suspension in a 3 L box (540 fibers) at strain 30 (bench/data/
+// fig3a_box3_state.h5, the last frame of `flocsim run scenes/fig3a.toml --set suspension.box=3`):
+// the contact network still forming, one cluster of ~440 fibers (~14 800 rows) whose rows change
+// every step, so most solves build a new pattern and refactorise.
+void BM_Fig3aBox3Forming(benchmark::State& bm) {
+  static const auto forming = [] {
+    const auto reader = TrajectoryReader::open(std::string(FLOCSIM_SOURCE_DIR) +
+                                               "/bench/data/fig3a_box3_state.h5");
+    const Scene scene = parse_scene(reader.scene_text(), "fig3a_box3_state.h5");
+    return std::make_pair(make_params(scene.model), reader.read_state(reader.frames() - 1));
+  }();
+  run_steps(bm, forming.first, forming.second, 1);
+}
+BENCHMARK(BM_Fig3aBox3Forming)->UseRealTime()->Unit(benchmark::kMillisecond);
+
 // Cost per step against N_fib at fixed nL^3 = 20 (box grows with N): should be linear.
 void BM_ScalingWithFibers(benchmark::State& bm) {
   const int fibers = static_cast<int>(bm.range(0));

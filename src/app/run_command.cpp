@@ -2,11 +2,14 @@
 // steps, so a resumed run takes exactly the steps an uninterrupted one takes.
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <csignal>
 #include <filesystem>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -207,9 +210,17 @@ int run_command(const RunOptions& o) {
     if (sig && step % ClusterFactorization::kEpochSteps == 0) {
       writer->write_checkpoint(sim.state());
       if (tty) fmt::print(stderr, "\n");
+      // The hint repeats the overrides: --resume refuses a scene that differs from the stored one.
+      std::string sets;
+      for (const std::string& set : o.overrides) {
+        const bool plain = std::all_of(set.begin(), set.end(), [](unsigned char ch) {
+          return std::isalnum(ch) || std::string_view("._=+-/,:").find(ch) != std::string_view::npos;
+        });
+        sets += plain ? fmt::format(" --set {}", set) : fmt::format(" --set '{}'", set);
+      }
       fmt::print(stderr, "flocsim: interrupted at strain {:.6g}; checkpoint written to {}. "
-                         "Continue with: flocsim run {} -o {} --resume\n",
-                 sim.state().strain, out, o.scene, out);
+                         "Continue with: flocsim run {}{} -o {} --resume\n",
+                 sim.state().strain, out, o.scene, sets, out);
       return 128 + sig;
     }
     if (!o.quiet) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace flocsim {
 
@@ -106,14 +107,81 @@ void ClusterFactorization::start_epoch() {
   }
 }
 
+// Consecutive rows that couple the same segment pair (a joint's rows, a contact's normal and
+// friction rows) have the same neighbours in J M J^T, so AMD can order a graph of these groups
+// instead of the rows, and each group's rows stay together. AMD counts degrees in nodes, so a
+// group is given one node per kRowsPerNode of its rows (a ball joint with implicit torques: 2; a
+// stuck contact: 1): with one node per group the 540-fiber Fig. 3(a) cluster at strain 30 took
+// 40 % more multiply-adds to factorise than the row ordering, with these weights about as many.
+// Groups are adjacent when they share a segment.
+void RowSystemSolver::order_by_groups(std::vector<int>& new_of_row) {
+  const int n = static_cast<int>(key_.size());
+  group_of_row_.resize(n);
+  group_first_row_.clear();
+  for (int k = 0; k < n; ++k) {
+    if (k == 0 || key_[k] != key_[k - 1]) group_first_row_.push_back(k);
+    group_of_row_[k] = static_cast<int>(group_first_row_.size()) - 1;
+  }
+  const int groups = static_cast<int>(group_first_row_.size());
+  group_first_row_.push_back(n);
+  group_first_node_.resize(groups + 1);
+  group_first_node_[0] = 0;
+  for (int g = 0; g < groups; ++g) {
+    const int rows_in_group = group_first_row_[g + 1] - group_first_row_[g];
+    group_first_node_[g + 1] = group_first_node_[g] + std::max(1, rows_in_group / kRowsPerNode);
+  }
+  const int nodes = group_first_node_[groups];
+
+  triplets_.clear();
+  auto connect = [&](int a, int b) {  // every node of group a with every node of group b
+    for (int i = group_first_node_[a]; i < group_first_node_[a + 1]; ++i)
+      for (int j = group_first_node_[b]; j < group_first_node_[b + 1]; ++j) {
+        triplets_.emplace_back(i, j, 1.0);
+        if (i != j) triplets_.emplace_back(j, i, 1.0);
+      }
+  };
+  for (int g = 0; g < groups; ++g) connect(g, g);  // AMD needs the diagonal
+  std::vector<int>& touching = group_scratch_;
+  for (const auto& list : incidence_) {
+    touching.clear();
+    for (int e : list)  // entries in row order: a group's rows are consecutive
+      if (touching.empty() || touching.back() != group_of_row_[e / 2])
+        touching.push_back(group_of_row_[e / 2]);
+    for (std::size_t a = 0; a < touching.size(); ++a)
+      for (std::size_t b = 0; b < a; ++b) connect(touching[a], touching[b]);
+  }
+  Eigen::SparseMatrix<double> graph(nodes, nodes);
+  graph.setFromTriplets(triplets_.begin(), triplets_.end());
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> inverse;
+  Eigen::AMDOrdering<int>()(graph, inverse);  // inverse.indices()[p]: the node at position p
+  // A group goes where its first-ordered node goes.
+  node_group_.resize(nodes);
+  for (int g = 0; g < groups; ++g)
+    for (int i = group_first_node_[g]; i < group_first_node_[g + 1]; ++i) node_group_[i] = g;
+  group_placed_.assign(groups, 0);
+  int position = 0;
+  for (int p = 0; p < nodes; ++p) {
+    const int g = node_group_[inverse.indices()[p]];
+    if (group_placed_[g]) continue;
+    group_placed_[g] = 1;
+    for (int k = group_first_row_[g]; k < group_first_row_[g + 1]; ++k) new_of_row[k] = position++;
+  }
+}
+
 RowSystemSolver::Pattern& RowSystemSolver::pattern_for(ClusterFactorization& cache,
                                                        const std::vector<ConstraintRow>& rows,
                                                        const std::vector<int>& row_ids) {
   const int n = static_cast<int>(row_ids.size());
   key_.clear();
-  for (int id : row_ids) key_.emplace_back(rows[id].seg_a, rows[id].seg_b);
+  std::uint64_t hash = 14695981039346656037ull;  // FNV-1a over the segment pairs
+  for (int id : row_ids) {
+    key_.emplace_back(rows[id].seg_a, rows[id].seg_b);
+    for (int seg : {rows[id].seg_a, rows[id].seg_b})
+      hash = (hash ^ static_cast<std::uint32_t>(seg)) * 1099511628211ull;
+  }
+  // A floc's patterns share their long joint part: the hash spares comparing it.
   for (auto& entry : cache.patterns)
-    if (entry->key == key_) {
+    if (entry->key_hash == hash && entry->key == key_) {
       entry->used = true;
       return *entry;
     }
@@ -121,50 +189,61 @@ RowSystemSolver::Pattern& RowSystemSolver::pattern_for(ClusterFactorization& cac
   auto entry = std::make_unique<Pattern>();
   Pattern& sym = *entry;
   sym.key = key_;
-  // The products of the incidence sweep (the same sweep fills the values on every solve).
-  std::vector<std::pair<int, int>> terms;
-  for (const auto& list : incidence_)
-    for (int e : list)
-      for (int f : list)
-        if (e / 2 >= f / 2) terms.emplace_back(e / 2, f / 2);
-
+  sym.key_hash = hash;
   sym.new_of_row.resize(n);
   if (n < kAmdFromRows) {
     for (int k = 0; k < n; ++k) sym.new_of_row[k] = k;
   } else {
-    triplets_.clear();
-    for (const auto& [r, c] : terms) {
-      triplets_.emplace_back(r, c, 1.0);
-      triplets_.emplace_back(c, r, 1.0);
-    }
-    Eigen::SparseMatrix<double> pattern(n, n);
-    pattern.setFromTriplets(triplets_.begin(), triplets_.end());
-    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> inverse;
-    Eigen::AMDOrdering<int>()(pattern, inverse);  // the ordering comes as its inverse
-    const Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> order = inverse.inverse();
-    for (int k = 0; k < n; ++k) sym.new_of_row[k] = order.indices()[k];
+    order_by_groups(sym.new_of_row);
   }
 
-  // Upper triangle of the permuted matrix: entry (min, max) of the new positions.
-  triplets_.clear();
-  for (const auto& [r, c] : terms) {
-    const int i = sym.new_of_row[r], j = sym.new_of_row[c];
-    triplets_.emplace_back(std::min(i, j), std::max(i, j), 0.0);
-  }
-  sym.A.resize(n, n);
-  sym.A.setFromTriplets(triplets_.begin(), triplets_.end());
-  sym.A.makeCompressed();
-  auto slot = [&](int i, int j) {
-    const int row = std::min(i, j), col = std::max(i, j);
-    const int* begin = sym.A.innerIndexPtr() + sym.A.outerIndexPtr()[col];
-    const int* end = sym.A.innerIndexPtr() + sym.A.outerIndexPtr()[col + 1];
-    return static_cast<int>(std::lower_bound(begin, end, row) - sym.A.innerIndexPtr());
+  // The products of the incidence sweep (the same sweep fills the values on every solve) land
+  // on entry (min, max) of the new positions: the upper triangle of the permuted matrix.
+  term_row_.clear();
+  term_col_.clear();
+  for (const auto& list : incidence_)
+    for (int e : list)
+      for (int f : list)
+        if (e / 2 >= f / 2) {
+          const int i = sym.new_of_row[e / 2], j = sym.new_of_row[f / 2];
+          term_row_.push_back(std::min(i, j));
+          term_col_.push_back(std::max(i, j));
+        }
+  // Compressed columns by two stable counting sorts (by row, then by column): rows ascend in
+  // each column, and repeated entries are adjacent and share a value slot.
+  const int terms = static_cast<int>(term_row_.size());
+  auto sort_by = [&](const std::vector<int>& key, const std::vector<int>& in, std::vector<int>& out) {
+    bucket_.assign(n + 1, 0);
+    for (int t : in) ++bucket_[key[t] + 1];
+    for (int k = 0; k < n; ++k) bucket_[k + 1] += bucket_[k];
+    out.resize(in.size());
+    for (int t : in) out[bucket_[key[t]]++] = t;
   };
-  sym.value_of_term.resize(terms.size());
-  for (std::size_t t = 0; t < terms.size(); ++t)
-    sym.value_of_term[t] = slot(sym.new_of_row[terms[t].first], sym.new_of_row[terms[t].second]);
+  term_order_.resize(terms);
+  for (int t = 0; t < terms; ++t) term_order_[t] = t;
+  sort_by(term_row_, term_order_, term_scratch_);
+  sort_by(term_col_, term_scratch_, term_order_);
+  outer_.assign(n + 1, 0);
+  inner_.clear();
+  sym.value_of_term.resize(terms);
+  for (int u = 0; u < terms; ++u) {
+    const int t = term_order_[u];
+    const bool repeat = u > 0 && term_row_[t] == term_row_[term_order_[u - 1]] &&
+                        term_col_[t] == term_col_[term_order_[u - 1]];
+    if (!repeat) {
+      inner_.push_back(term_row_[t]);
+      ++outer_[term_col_[t] + 1];
+    }
+    sym.value_of_term[t] = static_cast<int>(inner_.size()) - 1;
+  }
+  for (int k = 0; k < n; ++k) outer_[k + 1] += outer_[k];
+  values_.assign(inner_.size(), 0.0);
+  sym.A = Eigen::Map<const Eigen::SparseMatrix<double>>(n, n, static_cast<int>(inner_.size()),
+                                                        outer_.data(), inner_.data(),
+                                                        values_.data());
+  // Every row meets itself in the sweep, and its diagonal ends its column.
   sym.value_of_diagonal.resize(n);
-  for (int k = 0; k < n; ++k) sym.value_of_diagonal[k] = slot(sym.new_of_row[k], sym.new_of_row[k]);
+  for (int k = 0; k < n; ++k) sym.value_of_diagonal[k] = outer_[sym.new_of_row[k] + 1] - 1;
   sym.ldlt.analyzePattern(sym.A);
   cache.patterns.push_back(std::move(entry));
   return sym;

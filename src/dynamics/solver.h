@@ -17,6 +17,7 @@
 // the others (and therefore of the thread count).
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -61,6 +62,7 @@ struct ClusterFactorization {
   // One pattern the cluster has had.
   struct Pattern {
     std::vector<std::pair<int, int>> key;  // (seg_a, seg_b) of every row, in order
+    std::uint64_t key_hash = 0;            // FNV-1a of key, compared first
     std::vector<int> new_of_row;           // fill-reducing order: position of each row
     std::vector<int> value_of_term;        // value slot of each product of the incidence sweep
     std::vector<int> value_of_diagonal;    // value slot of each row's diagonal
@@ -139,6 +141,15 @@ class RowSystemSolver {
   // Preconditioned conjugate gradients on pattern.A, from solution_; true if converged.
   bool refine(Pattern& pattern, ClusterFactorization& cache);
   static int iteration_budget(const Pattern& pattern, int n);
+  // Fill-reducing order of the rows of key_: AMD on the graph of row groups (solver.cpp).
+  void order_by_groups(std::vector<int>& new_of_row);
+  static constexpr int kRowsPerNode = 3;  // AMD nodes per group: rows / 3, at least 1
+  std::vector<int> group_of_row_, group_first_row_, group_first_node_, node_group_, group_scratch_;
+  std::vector<char> group_placed_;
+  // Building a pattern: the sweep's (row, column) per product, their order by column, and the
+  // compressed columns of the permuted upper triangle.
+  std::vector<int> term_row_, term_col_, term_order_, term_scratch_, bucket_, outer_, inner_;
+  std::vector<double> values_;
   // Ordering of the sparse LDL^T, by cluster size. Natural order (rows fiber by fiber, contact
   // rows last) fills only the contact block and needs no ordering pass: best for the small
   // clusters of a homogeneous suspension. In a floc the contact block fills badly under it and

@@ -174,6 +174,21 @@ TEST_F(Cli, InterruptWritesACheckpointAndResumeFinishes) {
   EXPECT_EQ(last_frame_bits(path("cut.h5")), last_frame_bits(path("whole.h5")));
 }
 
+// --resume refuses a scene whose overrides differ from the stored ones, so the hint repeats them.
+TEST_F(Cli, InterruptHintRepeatsTheOverridesAndResumesWithThem) {
+  const Result stopped = run(
+      {"run", "small.toml", "--set", "run.seed=3", "--set", "name=a b", "-o", "cut.h5"}, "(30%)",
+      SIGINT);
+  ASSERT_EQ(stopped.status, 128 + SIGINT) << stopped.err;
+  EXPECT_NE(stopped.err.find("small.toml --set run.seed=3 --set 'name=a b' -o cut.h5 --resume"),
+            std::string::npos)
+      << stopped.err;
+  EXPECT_EQ(run({"run", "small.toml", "-o", "cut.h5", "-q", "--resume"}).status, 2);
+  const Result resumed = run({"run", "small.toml", "--set", "run.seed=3", "--set", "name=a b",
+                              "-o", "cut.h5", "-q", "--resume"});
+  EXPECT_EQ(resumed.status, 0) << resumed.err;
+}
+
 TEST_F(Cli, BadSceneIsExitTwoWithFileLineKeyValue) {
   write("bad.toml", std::string(kSmallScene) + "\n[fiber]\n");  // duplicate table
   write("typo.toml", "[fiber]\nstifness = 0.05\n");
