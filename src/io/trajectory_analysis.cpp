@@ -30,6 +30,12 @@ std::string axes_text(const std::array<bool, 3>& spans) {
   return s.empty() ? "none" : s;
 }
 
+// A window that keeps most of its close pairs, of at least this many, is mostly one arrangement.
+// Over strain 1000-1500 the homogeneous Fig. 3(b)-(d) runs keep none, the frozen Fig. 3(a) slab
+// 83 % (gallery/README.md).
+constexpr double kFrozenShare = 0.5;
+constexpr std::int64_t kFewestClosePairs = 10;
+
 }  // namespace
 
 TrajectoryAnalysis analyze_trajectory(const TrajectoryReader& reader,
@@ -79,6 +85,17 @@ TrajectoryAnalysis analyze_trajectory(const TrajectoryReader& reader,
     if (k + 1 == window.end && !spans.spans.empty()) a.largest_floc_spans = spans.spans[0];
   }
   a.largest_floc_spans_share = static_cast<double>(spanning_frames) / static_cast<double>(window.size());
+  {
+    s.r = frames[window.begin].r;
+    const std::vector<Vec3> first = fiber_centers(s);
+    s.r = frames[window.end - 1].r;
+    const std::vector<Vec3> last = fiber_centers(s);
+    const ClosePairsKept close = close_pairs_kept(first, frames[window.begin].box, last,
+                                                  frames[window.end - 1].box,
+                                                  kClosePairRadiusOverL * L);
+    a.close_pairs = close.pairs;
+    a.close_pairs_kept = close.kept;
+  }
   a.g = acc.result();
   a.g_001L = g_first_bin(a.g);
   a.flocculated = is_flocculated(a.g, options.g_threshold);
@@ -132,6 +149,8 @@ AnalysisRecord to_record(const TrajectoryAnalysis& a) {
   r.attributes["largest_floc_share"] = a.largest_floc_share;
   r.attributes["largest_floc_spans_share"] = a.largest_floc_spans_share;
   r.attributes["largest_floc_spans"] = axes_text(a.largest_floc_spans);
+  r.attributes["close_pairs"] = a.close_pairs;
+  r.attributes["close_pairs_kept"] = a.close_pairs_kept;
   if (a.eta_sp) r.attributes["eta_sp"] = *a.eta_sp;
   const std::size_t bins = a.g.g.size();
   Array table{{bins, 3}, {}};
@@ -174,14 +193,15 @@ std::string to_json(const TrajectoryAnalysis& a) {
       "\"n_c_relative_change\": {}, \"eta_sp\": {}, \"pp\": {}, \"from_strain\": {}, "
       "\"to_strain\": {}, \"strain_reached\": {}, \"frames\": {}, \"flocs\": {}, "
       "\"largest_floc_share\": {}, \"largest_floc_spans_share\": {}, "
-      "\"largest_floc_spans\": [{}, {}, {}], \"g_r\": {}}}",
+      "\"largest_floc_spans\": [{}, {}, {}], \"close_pairs\": {}, \"close_pairs_kept\": {}, "
+      "\"g_r\": {}}}",
       num(a.g_001L), a.flocculated ? "true" : "false", num(a.g_threshold), a.g.pairs.front(),
       num(a.g.ideal_pairs.front()), num(a.n_c),
       a.n_c_plateau.steady ? "true" : "false", num(a.n_c_plateau.relative_change),
       a.eta_sp ? num(*a.eta_sp) : "null", pp, num(a.from_strain), num(a.to_strain),
       num(a.strain_reached), a.frames, flocs, num(a.largest_floc_share),
       num(a.largest_floc_spans_share), a.largest_floc_spans[0], a.largest_floc_spans[1],
-      a.largest_floc_spans[2], g);
+      a.largest_floc_spans[2], a.close_pairs, num(a.close_pairs_kept), g);
 }
 
 std::string summary_text(const TrajectoryAnalysis& a) {
@@ -211,12 +231,21 @@ std::string summary_text(const TrajectoryAnalysis& a) {
     s += fmt::format("  box spanning  largest floc joined to its own image in {:.0f}% of window "
                      "frames (last frame: {})\n",
                      100.0 * a.largest_floc_spans_share, axes_text(a.largest_floc_spans));
-  // A floc joined to its own image cannot turn in the shear: it stays one frozen structure, and
-  // the first bins of g(r) then count the same few pairs in every frame.
-  if (a.largest_floc_spans_share >= 0.5 && a.largest_floc_share >= 0.5)
-    s += "  note          a floc that spans the box in most frames is held by its images; g(r) "
-         "at small r then\n                samples one frozen structure: try a larger box "
-         "(suspension.box)\n";
+  if (a.frames >= 2 && a.close_pairs > 0)
+    s += fmt::format("  close pairs   {:.0f}% of the {} centre pairs within 0.1 L at strain {:.4g} are "
+                     "within it at {:.4g}\n",
+                     100.0 * a.close_pairs_kept, a.close_pairs, a.from_strain, a.to_strain);
+  // A structure that keeps its close pairs through the window is one arrangement: the first
+  // bins of g(r) count the same few pairs in every frame, and g(0.01L) is then one sample. A
+  // floc joined to its own image cannot turn in the shear, which is how a floc freezes.
+  const bool spans = a.largest_floc_spans_share >= 0.5 && a.largest_floc_share >= 0.5;
+  if (a.frames >= 2 && a.close_pairs >= kFewestClosePairs && a.close_pairs_kept >= kFrozenShare) {
+    s += "  note          most close pairs last the window: g(r) at small r samples few arrangements,\n"
+         "                not an average over many (compare windows with --from";
+    s += spans ? "; the largest floc\n                spans the box and is held by its images: "
+                 "try a larger box, suspension.box)\n"
+               : ")\n";
+  }
   return s;
 }
 

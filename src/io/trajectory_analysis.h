@@ -38,6 +38,10 @@ struct TrajectoryAnalysis {
   // connected to its own periodic image, and the axes along which it is in the last frame.
   double largest_floc_spans_share = 0.0;
   std::array<bool, 3> largest_floc_spans{false, false, false};
+  // Rearrangement over the window (metrics/pair_distribution.h): the centre pairs closer than
+  // 0.1 L in its first frame, and the share of them still that close in its last.
+  std::int64_t close_pairs = 0;
+  double close_pairs_kept = 0.0;
   double strain_reached = 0.0;
 };
 

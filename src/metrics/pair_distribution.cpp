@@ -112,6 +112,30 @@ PairDistribution PairDistributionAccumulator::result() const {
   return out;
 }
 
+ClosePairsKept close_pairs_kept(std::span<const Vec3> first, const LeesEdwardsBox& first_box,
+                                std::span<const Vec3> last, const LeesEdwardsBox& last_box,
+                                double radius) {
+  if (first.size() != last.size()) {
+    throw std::invalid_argument(fmt::format(
+        "close pairs: {} centres in the first frame, {} in the last", first.size(), last.size()));
+  }
+  if (std::abs(first_box.side - last_box.side) > 1e-12 * first_box.side) {
+    throw std::invalid_argument(fmt::format("close pairs: box sides {} b and {} b differ",
+                                            first_box.side, last_box.side));
+  }
+  const double r2 = radius * radius;
+  ClosePairsKept out;
+  std::int64_t kept = 0;
+  for (std::size_t i = 0; i + 1 < first.size(); ++i)
+    for (std::size_t j = i + 1; j < first.size(); ++j) {
+      if (first_box.minimum_image(first[j] - first[i]).squaredNorm() >= r2) continue;
+      ++out.pairs;
+      if (last_box.minimum_image(last[j] - last[i]).squaredNorm() < r2) ++kept;
+    }
+  if (out.pairs > 0) out.kept = static_cast<double>(kept) / static_cast<double>(out.pairs);
+  return out;
+}
+
 double g_first_bin(const PairDistribution& g) {
   if (g.g.empty()) throw std::invalid_argument("pair distribution: no bins");
   return g.g.front();

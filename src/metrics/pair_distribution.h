@@ -70,6 +70,21 @@ class PairDistributionAccumulator {
   std::vector<std::int64_t> frame_counts_;  // scratch: n_k of the frame being added
 };
 
+// How much of the close structure a window keeps: of the centre pairs closer than `radius` [b]
+// in the first frame, the share still closer than it in the last (each frame with its own box,
+// fibers by index). A structure that keeps nearly all of them (a floc frozen in the box) gives
+// g(r) at small r from one arrangement, however many frames are averaged; a suspension that
+// rearranges keeps few. kept is 0 when there are no close pairs. Throws std::invalid_argument
+// when the frames hold different numbers of centres or their boxes differ in side.
+inline constexpr double kClosePairRadiusOverL = 0.1;
+struct ClosePairsKept {
+  std::int64_t pairs = 0;  // pairs closer than radius in the first frame
+  double kept = 0.0;       // share of them closer than radius in the last frame
+};
+ClosePairsKept close_pairs_kept(std::span<const Vec3> first, const LeesEdwardsBox& first_box,
+                                std::span<const Vec3> last, const LeesEdwardsBox& last_box,
+                                double radius);
+
 // g(r = Delta r / 2): g(0.01 L) with the default bins. Throws std::invalid_argument when empty.
 double g_first_bin(const PairDistribution& g);
 

@@ -88,6 +88,15 @@ TEST(TrajectoryAnalysis, PlantedFlocIsFlocculatedAndAlignedFibersGiveXX) {
   EXPECT_NEAR(a.g_001L, 380.0 / a.g.ideal_pairs.front(), 1e-9 * a.g_001L);
   EXPECT_NE(to_json(a).find("\"g_001L_pairs\": 380,"), std::string::npos);
   EXPECT_NE(summary_text(a).find("from 380 centre pairs in the first bin"), std::string::npos);
+  // The two frames are the same arrangement: the packed 20's 190 pairs are the only ones within
+  // 0.1 L (the lattice is 0.4 L apart), all kept, and the summary says g(r) is one arrangement.
+  EXPECT_EQ(a.close_pairs, 190);
+  EXPECT_EQ(a.close_pairs_kept, 1.0);
+  EXPECT_NE(to_json(a).find("\"close_pairs\": 190, \"close_pairs_kept\": 1,"), std::string::npos);
+  const std::string summary = summary_text(a);
+  EXPECT_NE(summary.find("100% of the 190 centre pairs within 0.1 L"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("most close pairs last the window"), std::string::npos) << summary;
+  EXPECT_EQ(summary.find("held by its images"), std::string::npos) << "no floc data: no spanning";
   EXPECT_NEAR(a.pp(0, 0), 1.0, 1e-12);
   EXPECT_NEAR(a.pp.trace(), 1.0, 1e-12);
   EXPECT_NEAR(a.n_c, 2.0, 1e-12);

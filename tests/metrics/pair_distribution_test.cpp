@@ -211,6 +211,39 @@ TEST(PairDistribution, PairCloseOnlyThroughTheShiftedZImageIsInTheFirstBin) {
   EXPECT_EQ(g_first_bin(plain.result()), 0.0);
 }
 
+TEST(ClosePairsKept, CountsThePairsThatStayCloseThroughTheShiftedImage) {
+  const double radius = 0.1 * kL;
+  // Pair (0, 1) is close only through the z image shifted by the offset (as above); pair (2, 3)
+  // directly; 4 is far from everyone. In the last frame the offset has moved on by 0.2 side and
+  // centre 1 with it (the same image), while 3 has left 2.
+  const double offset = 0.3 * kSide;
+  const std::vector<Vec3> first{{10.0, 40.0, 0.5},
+                                {10.0 + offset + 0.5, 40.0, kSide - 0.5},
+                                {100.0, 100.0, 100.0},
+                                {100.0 + 0.5 * radius, 100.0, 100.0},
+                                {160.0, 160.0, 40.0}};
+  std::vector<Vec3> last = first;
+  last[1].x() += 0.2 * kSide;
+  last[3].x() += 2.0 * radius;
+  const ClosePairsKept c = close_pairs_kept(first, LeesEdwardsBox{kSide, offset}, last,
+                                            LeesEdwardsBox{kSide, offset + 0.2 * kSide}, radius);
+  EXPECT_EQ(c.pairs, 2);
+  EXPECT_DOUBLE_EQ(c.kept, 0.5);
+  // Read with the first frame's offset, the moved image of 1 is far from 0: (0, 1) is lost too.
+  EXPECT_DOUBLE_EQ(close_pairs_kept(first, LeesEdwardsBox{kSide, offset}, last,
+                                    LeesEdwardsBox{kSide, offset}, radius).kept, 0.0);
+  // No close pairs: nothing kept, not NaN.
+  const std::vector<Vec3> apart{first[0], first[4]};
+  const ClosePairsKept none =
+      close_pairs_kept(apart, LeesEdwardsBox{kSide, 0.0}, apart, LeesEdwardsBox{kSide, 0.0}, radius);
+  EXPECT_EQ(none.pairs, 0);
+  EXPECT_EQ(none.kept, 0.0);
+  EXPECT_THROW(close_pairs_kept(first, LeesEdwardsBox{kSide, 0.0}, apart,
+                                LeesEdwardsBox{kSide, 0.0}, radius), std::invalid_argument);
+  EXPECT_THROW(close_pairs_kept(first, LeesEdwardsBox{kSide, 0.0}, first,
+                                LeesEdwardsBox{2.0 * kSide, 0.0}, radius), std::invalid_argument);
+}
+
 TEST(PairDistribution, FiberCentersAreTheMeansOfTheirSegments) {
   State s;
   s.segments_per_fiber = 3;
