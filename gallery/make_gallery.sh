@@ -54,7 +54,8 @@ for c in "abcd":
     a = json.load(open(f"{out}/fig3{c}.json"))
     entry = {k: a[k] for k in ("g_001L", "g_001L_pairs", "g_001L_ideal_pairs", "n_c", "eta_sp",
                                "flocculated", "steady", "strain_reached", "from_strain", "flocs",
-                               "largest_floc_share", "largest_floc_spans_share")}
+                               "largest_floc_share", "largest_floc_spans_share", "close_pairs",
+                               "close_pairs_kept")}
     # Wall time: every part of the run (first start and resumes) as the log reports it. A part
     # that was killed has no summary line; it counts to its last progress line (the rate there
     # is the part's mean), so the total is then a lower bound.
