@@ -9,6 +9,7 @@
 #include <cmath>
 #include <csignal>
 #include <filesystem>
+#include <optional>
 #include <string_view>
 
 #include <fmt/format.h>
@@ -172,8 +173,10 @@ int run_command(const RunOptions& o) {
   auto t_print = t_start;
   const std::int64_t first_step = sim.state().step;
   double seconds_writing = 0.0;
-  int last_logged_percent = -1;
-  double n_c = 0.0;
+  // A resumed run logs from the next 5 % on: a line at the resume point would show the rate of
+  // its first step and no <n_c> yet.
+  int last_logged_percent = static_cast<int>(100 * first_step / total_steps);
+  std::optional<double> n_c;  // of the last frame written by this process
   while (sim.state().step < total_steps) {
     sim.step();
     const std::int64_t step = sim.state().step;
@@ -195,7 +198,7 @@ int run_command(const RunOptions& o) {
       if (frame) {
         sim.evaluate();
         const FrameObservables obs = observe(sim);
-        n_c = *obs.contacts_per_fiber;
+        n_c = obs.contacts_per_fiber;
         writer->append_frame(sim.state(), sim.box(), obs);
       }
       if (checkpoint) {
@@ -229,14 +232,15 @@ int run_command(const RunOptions& o) {
       const double rate = static_cast<double>(step - first_step) / std::max(elapsed, 1e-9);
       const double remaining = static_cast<double>(total_steps - step) / rate;
       const int percent = static_cast<int>(100 * step / total_steps);
+      auto n_c_text = [&] { return n_c ? fmt::format("{:.2f}", *n_c) : std::string("-"); };
       if (tty && std::chrono::duration<double>(now - t_print).count() > 0.5) {
         t_print = now;
-        fmt::print(stderr, "\r  strain {:8.3f} / {}  {:5.1f}%  {:7.0f} steps/s  ETA {:>7}  <n_c> {:.2f}   ",
-                   sim.state().strain, P.spec.strain, 100.0 * static_cast<double>(step) / static_cast<double>(total_steps), rate, eta(remaining), n_c);
+        fmt::print(stderr, "\r  strain {:8.3f} / {}  {:5.1f}%  {:7.0f} steps/s  ETA {:>7}  <n_c> {}   ",
+                   sim.state().strain, P.spec.strain, 100.0 * static_cast<double>(step) / static_cast<double>(total_steps), rate, eta(remaining), n_c_text());
       } else if (!tty && percent / 5 != last_logged_percent / 5) {
         last_logged_percent = percent;
-        fmt::print(stderr, "  strain {:.4g} / {} ({}%), {:.0f} steps/s, ETA {}, <n_c> {:.2f}\n",
-                   sim.state().strain, P.spec.strain, percent, rate, eta(remaining), n_c);
+        fmt::print(stderr, "  strain {:.4g} / {} ({}%), {:.0f} steps/s, ETA {}, <n_c> {}\n",
+                   sim.state().strain, P.spec.strain, percent, rate, eta(remaining), n_c_text());
       }
     }
   }

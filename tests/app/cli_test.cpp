@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -184,9 +185,18 @@ TEST_F(Cli, InterruptHintRepeatsTheOverridesAndResumesWithThem) {
             std::string::npos)
       << stopped.err;
   EXPECT_EQ(run({"run", "small.toml", "-o", "cut.h5", "-q", "--resume"}).status, 2);
+  // Not quiet: the resumed part logs from the next 5 % on, with no line at the resume point.
   const Result resumed = run({"run", "small.toml", "--set", "run.seed=3", "--set", "name=a b",
-                              "-o", "cut.h5", "-q", "--resume"});
+                              "-o", "cut.h5", "--resume"});
   EXPECT_EQ(resumed.status, 0) << resumed.err;
+  const std::regex line(R"(  strain \S+ / \S+ \((\d+)%\))");
+  std::vector<int> logged;
+  for (auto it = std::sregex_iterator(resumed.err.begin(), resumed.err.end(), line);
+       it != std::sregex_iterator(); ++it)
+    logged.push_back(std::stoi((*it)[1]));
+  ASSERT_FALSE(logged.empty()) << resumed.err;
+  EXPECT_GE(logged.front(), 35) << "a line at the resume point (30 %+): " << resumed.err;
+  EXPECT_EQ(logged.back(), 100) << resumed.err;
 }
 
 TEST_F(Cli, BadSceneIsExitTwoWithFileLineKeyValue) {
