@@ -40,6 +40,13 @@ const State& sheared_state(const Params& P, double strain) {
   return it->second;
 }
 
+// The parameters and the last frame of a trajectory under the source tree.
+std::pair<Params, State> saved_state(const std::string& relative_path) {
+  const auto reader = TrajectoryReader::open(std::string(FLOCSIM_SOURCE_DIR) + "/" + relative_path);
+  const Scene scene = parse_scene(reader.scene_text(), relative_path);
+  return {make_params(scene.model), reader.read_state(reader.frames() - 1)};
+}
+
 void run_steps(benchmark::State& bm, const Params& P, const State& start, int threads,
                bool iterative = true) {
   Simulation sim(P, start, threads);
@@ -98,12 +105,7 @@ BENCHMARK(BM_Fig3aLate)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrose
 // stuck floc of 93 of the 160 fibers, ~3100 rows whose factor fills. Arg(1) as the engine runs
 // (conjugate gradients on a factor kept through the epoch), Arg(0) refactorising every solve.
 void BM_Fig3aFloc(benchmark::State& bm) {
-  static const auto floc = [] {
-    const auto reader = TrajectoryReader::open(std::string(FLOCSIM_SOURCE_DIR) +
-                                               "/tests/data/fig3a_floc_state.h5");
-    const Scene scene = parse_scene(reader.scene_text(), "fig3a_floc_state.h5");
-    return std::make_pair(make_params(scene.model), reader.read_state(reader.frames() - 1));
-  }();
+  static const auto floc = saved_state("tests/data/fig3a_floc_state.h5");
   run_steps(bm, floc.first, floc.second, 1, bm.range(0) != 0);
 }
 BENCHMARK(BM_Fig3aFloc)->Arg(0)->Arg(1)->UseRealTime()->Unit(benchmark::kMicrosecond);
@@ -113,12 +115,7 @@ BENCHMARK(BM_Fig3aFloc)->Arg(0)->Arg(1)->UseRealTime()->Unit(benchmark::kMicrose
 // the contact network still forming, one cluster of ~440 fibers (~14 800 rows) whose rows change
 // every step, so most solves build a new pattern and refactorise.
 void BM_Fig3aBox3Forming(benchmark::State& bm) {
-  static const auto forming = [] {
-    const auto reader = TrajectoryReader::open(std::string(FLOCSIM_SOURCE_DIR) +
-                                               "/bench/data/fig3a_box3_state.h5");
-    const Scene scene = parse_scene(reader.scene_text(), "fig3a_box3_state.h5");
-    return std::make_pair(make_params(scene.model), reader.read_state(reader.frames() - 1));
-  }();
+  static const auto forming = saved_state("bench/data/fig3a_box3_state.h5");
   run_steps(bm, forming.first, forming.second, 1);
 }
 BENCHMARK(BM_Fig3aBox3Forming)->UseRealTime()->Unit(benchmark::kMillisecond);
