@@ -4,7 +4,9 @@
   /usr/bin/python3 gallery/first_bins.py RUN.h5 [--windows 100:200,500:760,...]
 
 For each window: the frames in it, g in the first three bins (width 0.02 L), how many frames hold
-a pair of fiber centres within 0.02 L, and the median over frames of the closest centre pair.
+a pair of fiber centres within 0.02 L, the median over frames of the closest centre pair, and
+the share of the centre pairs within 0.1 L in the window's first frame that are within it in its
+last (the "close pairs" line of `flocsim analyze`).
 It is an independent count (numpy, not the engine's code) of what `flocsim analyze --from S`
 reports, and it shows what g(0.01L) rests on: in a small box an ideal gas puts ~0.05 pairs per
 frame in the first bin, so a floc that freezes gives 0 or a fixed count there.
@@ -48,7 +50,7 @@ def main():
         N = int(fiber.max()) + 1
         width = 0.02 * L
         upper = np.triu_indices(N, 1)
-        counts, closest = [], []
+        counts, closest, close = [], [], []
         for k in range(len(strain)):
             offset = float(np.interp(strain[k], le_strain, le_offset))
             p = positions[k]
@@ -60,13 +62,14 @@ def main():
             r = np.linalg.norm(minimum_image(centres[:, None] - centres[None], side, offset), axis=2)[upper]
             counts.append([np.count_nonzero((r >= j * width) & (r < (j + 1) * width)) for j in range(3)])
             closest.append(r.min() / L)
+            close.append(r < 0.1 * L)
     counts, closest = np.array(counts), np.array(closest)
     pairs = N * (N - 1) / 2
     ideal = [pairs * 4 / 3 * np.pi * ((j + 1) ** 3 - j ** 3) * width ** 3 / side ** 3 for j in range(3)]
     print(f"{a.run}: {N} fibers, box {side / L:g} L; an ideal gas puts {ideal[0]:.4f} pairs per frame "
           f"in the first bin")
     print("window         frames  g(0.01L)  g(0.03L)  g(0.05L)  frames with a pair < 0.02 L  "
-          "median closest pair")
+          "median closest pair  close pairs kept")
     for lo, hi in windows:
         m = (strain >= lo - 1e-9) & (strain <= hi + 1e-9)
         n = int(m.sum())
@@ -74,8 +77,12 @@ def main():
             print(f"{lo:6g}-{hi:<6g}  no frames")
             continue
         g = [counts[m, j].sum() / n / ideal[j] for j in range(3)]
+        first, last = np.flatnonzero(m)[[0, -1]]
+        start = close[first]
+        kept = f"{np.count_nonzero(start & close[last]) / start.sum():.0%} of {start.sum()}" \
+            if start.any() else "no close pairs"
         print(f"{lo:6g}-{hi:<6g}  {n:6d}  {g[0]:8.2f}  {g[1]:8.2f}  {g[2]:8.2f}  "
-              f"{np.count_nonzero(counts[m, 0]):27d}  {np.median(closest[m]):.4f} L")
+              f"{np.count_nonzero(counts[m, 0]):27d}  {np.median(closest[m]):.4f} L  {kept:>16}")
 
 
 if __name__ == "__main__":
