@@ -219,7 +219,9 @@ int run_command(const RunOptions& o) {
         const bool plain = std::all_of(set.begin(), set.end(), [](unsigned char ch) {
           return std::isalnum(ch) || std::string_view("._=+-/,:").find(ch) != std::string_view::npos;
         });
-        sets += plain ? fmt::format(" --set {}", set) : fmt::format(" --set '{}'", set);
+        std::string quoted;  // in single quotes, a ' as '\''
+        for (char ch : set) quoted += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+        sets += plain ? fmt::format(" --set {}", set) : fmt::format(" --set '{}'", quoted);
       }
       fmt::print(stderr, "flocsim: interrupted at strain {:.6g}; checkpoint written to {}. "
                          "Continue with: flocsim run {}{} -o {} --resume\n",

@@ -237,10 +237,11 @@ RowSystemSolver::Pattern& RowSystemSolver::pattern_for(ClusterFactorization& cac
     sym.value_of_term[t] = static_cast<int>(inner_.size()) - 1;
   }
   for (int k = 0; k < n; ++k) outer_[k + 1] += outer_[k];
-  values_.assign(inner_.size(), 0.0);
-  sym.A = Eigen::Map<const Eigen::SparseMatrix<double>>(n, n, static_cast<int>(inner_.size()),
-                                                        outer_.data(), inner_.data(),
-                                                        values_.data());
+  sym.A.resize(n, n);  // compressed and empty
+  sym.A.resizeNonZeros(static_cast<Eigen::Index>(inner_.size()));
+  std::copy(outer_.begin(), outer_.end(), sym.A.outerIndexPtr());
+  std::copy(inner_.begin(), inner_.end(), sym.A.innerIndexPtr());
+  std::fill(sym.A.valuePtr(), sym.A.valuePtr() + inner_.size(), 0.0);
   // Every row meets itself in the sweep, and its diagonal ends its column.
   sym.value_of_diagonal.resize(n);
   for (int k = 0; k < n; ++k) sym.value_of_diagonal[k] = outer_[sym.new_of_row[k] + 1] - 1;

@@ -149,7 +149,6 @@ class RowSystemSolver {
   // Building a pattern: the sweep's (row, column) per product, their order by column, and the
   // compressed columns of the permuted upper triangle.
   std::vector<int> term_row_, term_col_, term_order_, term_scratch_, bucket_, outer_, inner_;
-  std::vector<double> values_;
   // Ordering of the sparse LDL^T, by cluster size. Natural order (rows fiber by fiber, contact
   // rows last) fills only the contact block and needs no ordering pass: best for the small
   // clusters of a homogeneous suspension. In a floc the contact block fills badly under it and

@@ -73,10 +73,13 @@ TrajectoryAnalysis analyze_trajectory(const TrajectoryReader& reader,
   NeighborSearch search(P, 1);  // one cell list for every window frame
   std::vector<Contact> contacts;
   int spanning_frames = 0;
+  std::vector<Vec3> first_centres, last_centres;  // of the window's first and last frames
   for (std::size_t k = window.begin; k < window.end; ++k) {
     s.r = frames[k].r;
     s.q = frames[k].q;
     const std::vector<Vec3> centres = fiber_centers(s);
+    if (k == window.begin) first_centres = centres;
+    if (k + 1 == window.end) last_centres = centres;
     acc.add_frame(centres, frames[k].box);
     pp_sum += orientation_tensor(std::span<const Quat>(frames[k].q));
     search.find(s, frames[k].box, contacts);
@@ -85,17 +88,11 @@ TrajectoryAnalysis analyze_trajectory(const TrajectoryReader& reader,
     if (k + 1 == window.end && !spans.spans.empty()) a.largest_floc_spans = spans.spans[0];
   }
   a.largest_floc_spans_share = static_cast<double>(spanning_frames) / static_cast<double>(window.size());
-  {
-    s.r = frames[window.begin].r;
-    const std::vector<Vec3> first = fiber_centers(s);
-    s.r = frames[window.end - 1].r;
-    const std::vector<Vec3> last = fiber_centers(s);
-    const ClosePairsKept close = close_pairs_kept(first, frames[window.begin].box, last,
-                                                  frames[window.end - 1].box,
-                                                  kClosePairRadiusOverL * L);
-    a.close_pairs = close.pairs;
-    a.close_pairs_kept = close.kept;
-  }
+  const ClosePairsKept close =
+      close_pairs_kept(first_centres, frames[window.begin].box, last_centres,
+                       frames[window.end - 1].box, kClosePairRadiusOverL * L);
+  a.close_pairs = close.pairs;
+  a.close_pairs_kept = close.kept;
   a.g = acc.result();
   a.g_001L = g_first_bin(a.g);
   a.flocculated = is_flocculated(a.g, options.g_threshold);

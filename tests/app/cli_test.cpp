@@ -177,17 +177,19 @@ TEST_F(Cli, InterruptWritesACheckpointAndResumeFinishes) {
 
 // --resume refuses a scene whose overrides differ from the stored ones, so the hint repeats them.
 TEST_F(Cli, InterruptHintRepeatsTheOverridesAndResumesWithThem) {
-  const Result stopped = run(
-      {"run", "small.toml", "--set", "run.seed=3", "--set", "name=a b", "-o", "cut.h5"}, "(30%)",
-      SIGINT);
+  const Result stopped = run({"run", "small.toml", "--set", "run.seed=3", "--set", "name=a b",
+                              "--set", "description=it's", "-o", "cut.h5"},
+                             "(30%)", SIGINT);
   ASSERT_EQ(stopped.status, 128 + SIGINT) << stopped.err;
-  EXPECT_NE(stopped.err.find("small.toml --set run.seed=3 --set 'name=a b' -o cut.h5 --resume"),
+  // Shell-quoted where needed: a space in single quotes, a single quote as '\''.
+  EXPECT_NE(stopped.err.find("small.toml --set run.seed=3 --set 'name=a b' "
+                             "--set 'description=it'\\''s' -o cut.h5 --resume"),
             std::string::npos)
       << stopped.err;
   EXPECT_EQ(run({"run", "small.toml", "-o", "cut.h5", "-q", "--resume"}).status, 2);
   // Not quiet: the resumed part logs from the next 5 % on, with no line at the resume point.
   const Result resumed = run({"run", "small.toml", "--set", "run.seed=3", "--set", "name=a b",
-                              "-o", "cut.h5", "--resume"});
+                              "--set", "description=it's", "-o", "cut.h5", "--resume"});
   EXPECT_EQ(resumed.status, 0) << resumed.err;
   const std::regex line(R"(  strain \S+ / \S+ \((\d+)%\))");
   std::vector<int> logged;
