@@ -23,7 +23,7 @@ struct RunOptions {
 int run_command(const RunOptions& options);
 
 struct AnalyzeOptions {
-  std::string file;
+  std::vector<std::string> files;  // several: realisations of one suspension, g(r) pooled
   std::optional<double> from_strain;
   bool json = false;
 };

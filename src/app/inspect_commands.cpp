@@ -9,24 +9,47 @@
 namespace flocsim::app {
 
 int analyze_command(const AnalyzeOptions& o) {
-  TrajectoryAnalysis a;
-  {
-    const TrajectoryReader reader = TrajectoryReader::open(o.file);
-    const Scene scene = parse_scene(reader.scene_text(), o.file + ":/parameters/scene");
-    AnalysisOptions ao{o.from_strain ? o.from_strain : scene.analysis.from_strain,
-                       scene.analysis.bin_width, scene.analysis.g_threshold};
-    try {
-      a = analyze_trajectory(reader, ao);
-    } catch (const TrajectoryError& e) {
-      fmt::print(stderr, "flocsim analyze: {}: {}\n", o.file, e.what());
-      return kExitBadInput;
+  std::vector<TrajectoryAnalysis> runs;
+  std::vector<std::map<std::string, AttributeValue>> parameters;
+  for (const std::string& file : o.files) {
+    TrajectoryAnalysis a;
+    {
+      const TrajectoryReader reader = TrajectoryReader::open(file);
+      const Scene scene = parse_scene(reader.scene_text(), file + ":/parameters/scene");
+      AnalysisOptions ao{o.from_strain ? o.from_strain : scene.analysis.from_strain,
+                         scene.analysis.bin_width, scene.analysis.g_threshold};
+      try {
+        a = analyze_trajectory(reader, ao);
+      } catch (const TrajectoryError& e) {
+        fmt::print(stderr, "flocsim analyze: {}: {}\n", file, e.what());
+        return kExitBadInput;
+      }
+      parameters.push_back(reader.parameters());
     }
+    write_analysis(file, to_record(a));
+    runs.push_back(std::move(a));
   }
-  write_analysis(o.file, to_record(a));
-  if (o.json)
-    fmt::print("{}\n", to_json(a));
-  else
-    fmt::print("flocsim analyze {}\n{}", o.file, summary_text(a));
+  if (runs.size() == 1) {
+    if (o.json)
+      fmt::print("{}\n", to_json(runs[0]));
+    else
+      fmt::print("flocsim analyze {}\n{}", o.files[0], summary_text(runs[0]));
+    return kExitOk;
+  }
+  PooledAnalysis pooled;
+  try {
+    pooled = pool_analyses(o.files, parameters, runs);
+  } catch (const TrajectoryError& e) {
+    fmt::print(stderr, "flocsim analyze: {}\n", e.what());
+    return kExitBadInput;
+  }
+  if (o.json) {
+    fmt::print("{}\n", to_json(pooled));
+    return kExitOk;
+  }
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    fmt::print("flocsim analyze {}\n{}", o.files[i], summary_text(runs[i]));
+  fmt::print("pooled\n{}", summary_text(pooled));
   return kExitOk;
 }
 

@@ -36,13 +36,18 @@ int main(int argc, char** argv) {
   AnalyzeOptions analyze;
   auto* analyze_cmd = cli.add_subcommand(
       "analyze", "Recompute g(r), g(0.01L), the floc verdict, <n_c>, <pp>, eta_sp and flocs of a "
-                 "trajectory; write them to its /analysis group.");
-  analyze_cmd->add_option("file", analyze.file, "Trajectory (.h5)")->required()
-      ->check(CLI::ExistingFile);
+                 "trajectory; write them to its /analysis group. Given several runs of one scene "
+                 "that differ only in run.seed, also pool their g(r) and judge the pooled "
+                 "g(0.01L).");
+  analyze_cmd->add_option("files", analyze.files,
+                          "Trajectories (.h5); several = independent realisations to pool")
+      ->required()->check(CLI::ExistingFile);
   analyze_cmd->add_option("--from", analyze.from_strain,
                           "Start of the steady-state window [strain] (default: scene's "
                           "analysis.from_strain, else the last third)");
-  analyze_cmd->add_flag("--json", analyze.json, "Print one JSON object instead of the summary");
+  analyze_cmd->add_flag("--json", analyze.json,
+                        "Print one JSON object instead of the summary (several files: the pooled "
+                        "metrics, with each run's object under \"runs\")");
 
   std::string info_file;
   auto* info_cmd = cli.add_subcommand("info", "Parameters, frames, strain reached, last metrics.");

@@ -121,6 +121,8 @@ int run_command(const RunOptions& o) {
     started.path = scene.path;  // where a scene was read from is not part of the run
     started.text = scene.text;
     started.overrides = scene.overrides;
+    // The [render] section only says what to draw when the run ends; it may change on resume.
+    started.render = scene.render;
     if (format_scene(started) != format_scene(scene)) {
       fmt::print(stderr,
                  "flocsim: --resume: {} (with --set) differs from the scene {} was started with; "

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <variant>
 
 #include <fmt/format.h>
 
@@ -35,6 +37,23 @@ std::string axes_text(const std::array<bool, 3>& spans) {
 // 83 % (gallery/README.md).
 constexpr double kFrozenShare = 0.5;
 constexpr std::int64_t kFewestClosePairs = 10;
+
+std::string value_text(const AttributeValue& v) {
+  return std::visit([](const auto& x) { return fmt::format("{}", x); }, v);
+}
+
+std::string json_number(double v) {
+  return std::isfinite(v) ? fmt::format("{:.17g}", v) : std::string("null");
+}
+
+// [[r/L, g, g_error], ...]
+std::string json_g_r(const PairDistribution& g) {
+  std::string out = "[";
+  for (std::size_t k = 0; k < g.g.size(); ++k)
+    out += fmt::format("{}[{}, {}, {}]", k ? ", " : "", json_number(g.r_over_L[k]),
+                       json_number(g.g[k]), json_number(g.g_error[k]));
+  return out + "]";
+}
 
 }  // namespace
 
@@ -168,7 +187,7 @@ AnalysisRecord to_record(const TrajectoryAnalysis& a) {
 }
 
 std::string to_json(const TrajectoryAnalysis& a) {
-  auto num = [](double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) : std::string("null"); };
+  const auto num = json_number;
   std::string pp = "[";
   for (int i = 0; i < 3; ++i) {
     pp += i ? ", [" : "[";
@@ -180,10 +199,6 @@ std::string to_json(const TrajectoryAnalysis& a) {
   for (std::size_t k = 0; k < a.floc_sizes.size(); ++k)
     flocs += fmt::format("{}{}", k ? ", " : "", a.floc_sizes[k]);
   flocs += "]";
-  std::string g = "[";
-  for (std::size_t k = 0; k < a.g.g.size(); ++k)
-    g += fmt::format("{}[{}, {}]", k ? ", " : "", num(a.g.r_over_L[k]), num(a.g.g[k]));
-  g += "]";
   return fmt::format(
       "{{\"g_001L\": {}, \"flocculated\": {}, \"g_threshold\": {}, \"g_001L_pairs\": {}, "
       "\"g_001L_ideal_pairs\": {}, \"n_c\": {}, \"steady\": {}, "
@@ -198,7 +213,7 @@ std::string to_json(const TrajectoryAnalysis& a) {
       a.eta_sp ? num(*a.eta_sp) : "null", pp, num(a.from_strain), num(a.to_strain),
       num(a.strain_reached), a.frames, flocs, num(a.largest_floc_share),
       num(a.largest_floc_spans_share), a.largest_floc_spans[0], a.largest_floc_spans[1],
-      a.largest_floc_spans[2], a.close_pairs, num(a.close_pairs_kept), g);
+      a.largest_floc_spans[2], a.close_pairs, num(a.close_pairs_kept), json_g_r(a.g));
 }
 
 std::string summary_text(const TrajectoryAnalysis& a) {
@@ -243,6 +258,127 @@ std::string summary_text(const TrajectoryAnalysis& a) {
                  "try a larger box, suspension.box)\n"
                : ")\n";
   }
+  return s;
+}
+
+PooledAnalysis pool_analyses(std::vector<std::string> files,
+                             const std::vector<std::map<std::string, AttributeValue>>& parameters,
+                             std::vector<TrajectoryAnalysis> runs) {
+  if (runs.empty() || files.size() != runs.size() || parameters.size() != runs.size())
+    throw std::invalid_argument("pool_analyses: one file, parameter set and analysis per run");
+  PooledAnalysis p;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const auto seed = parameters[i].find("seed");
+    if (seed == parameters[i].end() || !std::holds_alternative<std::int64_t>(seed->second))
+      throw TrajectoryError(files[i] + ": /parameters has no integer seed");
+    p.seeds.push_back(std::get<std::int64_t>(seed->second));
+  }
+  for (std::size_t i = 1; i < runs.size(); ++i) {
+    // Every key of either run, except the seed, must agree.
+    std::map<std::string, AttributeValue> keys = parameters[0];
+    keys.insert(parameters[i].begin(), parameters[i].end());
+    for (const auto& [key, unused] : keys) {
+      if (key == "seed") continue;
+      const auto a = parameters[0].find(key), b = parameters[i].find(key);
+      const std::string va = a == parameters[0].end() ? "absent" : value_text(a->second);
+      const std::string vb = b == parameters[i].end() ? "absent" : value_text(b->second);
+      if (va != vb)
+        throw TrajectoryError(fmt::format(
+            "{} is not a realisation of the suspension of {}: {} is {} there and {} here "
+            "(realisations differ only in run.seed)", files[i], files[0], key, va, vb));
+    }
+    for (std::size_t j = 0; j < i; ++j)
+      if (p.seeds[i] == p.seeds[j])
+        throw TrajectoryError(fmt::format(
+            "{} and {} both have seed {}: the same realisation counted twice (pool runs of "
+            "different run.seed)", files[j], files[i], p.seeds[i]));
+    if (runs[i].g_threshold != runs[0].g_threshold)
+      throw TrajectoryError(fmt::format("{} and {} judge g(0.01L) against {} and {}", files[0],
+                                        files[i], runs[0].g_threshold, runs[i].g_threshold));
+  }
+
+  std::vector<PairDistribution> parts;
+  double n_c_sum = 0.0, eta_sum = 0.0, kept_pairs = 0.0;
+  bool every_eta = true;
+  p.steady = true;
+  for (const TrajectoryAnalysis& r : runs) {
+    parts.push_back(r.g);
+    n_c_sum += r.n_c;
+    p.steady = p.steady && r.n_c_plateau.steady;
+    every_eta = every_eta && r.eta_sp.has_value();
+    if (r.eta_sp) eta_sum += *r.eta_sp;
+    p.close_pairs += r.close_pairs;
+    kept_pairs += r.close_pairs_kept * static_cast<double>(r.close_pairs);
+  }
+  try {
+    p.g = pool_realisations(parts);
+  } catch (const std::invalid_argument& e) {
+    throw TrajectoryError(fmt::format("{} ... {}: {}", files.front(), files.back(), e.what()));
+  }
+  const auto R = static_cast<double>(runs.size());
+  p.g_001L = g_first_bin(p.g);
+  p.g_001L_error = p.g.g_error.front();
+  p.g_threshold = runs[0].g_threshold;
+  p.flocculated = is_flocculated(p.g, p.g_threshold);
+  p.n_c = n_c_sum / R;
+  if (every_eta) p.eta_sp = eta_sum / R;
+  if (p.close_pairs > 0) p.close_pairs_kept = kept_pairs / static_cast<double>(p.close_pairs);
+  p.files = std::move(files);
+  p.runs = std::move(runs);
+  return p;
+}
+
+std::string to_json(const PooledAnalysis& a) {
+  const auto num = json_number;
+  std::string files, seeds, runs;
+  for (std::size_t i = 0; i < a.runs.size(); ++i) {
+    std::string quoted;
+    for (char c : a.files[i]) {
+      if (c == '"' || c == '\\') quoted += '\\';
+      quoted += c;
+    }
+    files += fmt::format("{}\"{}\"", i ? ", " : "", quoted);
+    seeds += fmt::format("{}{}", i ? ", " : "", a.seeds[i]);
+    runs += fmt::format("{}{}", i ? ", " : "", to_json(a.runs[i]));
+  }
+  return fmt::format(
+      "{{\"realisations\": {}, \"files\": [{}], \"seeds\": [{}], \"g_001L\": {}, "
+      "\"g_001L_error\": {}, \"flocculated\": {}, \"g_threshold\": {}, \"g_001L_pairs\": {}, "
+      "\"g_001L_ideal_pairs\": {}, \"n_c\": {}, \"steady\": {}, \"eta_sp\": {}, "
+      "\"close_pairs\": {}, \"close_pairs_kept\": {}, \"g_r\": {}, \"runs\": [{}]}}",
+      a.runs.size(), files, seeds, num(a.g_001L), num(a.g_001L_error),
+      a.flocculated ? "true" : "false", num(a.g_threshold), a.g.pairs.front(),
+      num(a.g.ideal_pairs.front()), num(a.n_c), a.steady ? "true" : "false",
+      a.eta_sp ? num(*a.eta_sp) : "null", a.close_pairs, num(a.close_pairs_kept), json_g_r(a.g),
+      runs);
+}
+
+std::string summary_text(const PooledAnalysis& a) {
+  std::string seeds, per_run;
+  for (std::size_t i = 0; i < a.runs.size(); ++i) {
+    seeds += fmt::format("{}{}", i ? ", " : "", a.seeds[i]);
+    per_run += fmt::format("{}{:.2f}", i ? ", " : "", a.runs[i].g_001L);
+  }
+  std::string s;
+  s += fmt::format("  realisations  {} (seeds {}), g(r) pooled over their {} window frames\n",
+                   a.runs.size(), seeds, a.g.frames);
+  s += fmt::format("  g(0.01L)      {:.3f} +- {:.3f}  ->  {} (threshold {}; {} centre pairs in the "
+                   "first bin, an ideal gas gives {:.1f}; per run {})\n",
+                   a.g_001L, a.g_001L_error, a.flocculated ? "FLOCCULATED" : "homogeneous",
+                   a.g_threshold, a.g.pairs.front(), a.g.ideal_pairs.front(), per_run);
+  s += fmt::format("  <n_c>         {:.3f}  (mean of the runs; {})\n", a.n_c,
+                   a.steady ? "steady in every run" : "NOT steady in every run");
+  if (a.eta_sp) s += fmt::format("  eta_sp        {:.4g}  (mean of the runs)\n", *a.eta_sp);
+  if (a.close_pairs > 0)
+    s += fmt::format("  close pairs   {:.0f}% of the {} centre pairs within 0.1 L at the windows' "
+                     "starts are within it at their ends\n",
+                     100.0 * a.close_pairs_kept, a.close_pairs);
+  // +- is the spread between the runs: with few realisations of a frozen floc it is as large as
+  // the value, and only more realisations (or a larger box) narrow it.
+  if (a.runs.size() >= 2 && a.g_001L_error > 0.0 &&
+      (a.g_001L - a.g_001L_error < a.g_threshold) != (a.g_001L + a.g_001L_error < a.g_threshold))
+    s += "  note          the threshold lies within one standard error of the pooled g(0.01L):\n"
+         "                the verdict needs more realisations (run.seed) or a larger box\n";
   return s;
 }
 

@@ -51,4 +51,34 @@ AnalysisRecord to_record(const TrajectoryAnalysis& a);
 std::string to_json(const TrajectoryAnalysis& a);
 std::string summary_text(const TrajectoryAnalysis& a);
 
+// Independent realisations of one suspension: runs whose /parameters differ only in the seed,
+// each analysed over its own window. g(r) is pooled over all their frames (pool_realisations in
+// metrics/pair_distribution.h) and the verdict rests on the pooled g(0.01L); <n_c> and eta_sp are
+// the means of the runs', the close pairs are summed.
+struct PooledAnalysis {
+  std::vector<std::string> files;
+  std::vector<std::int64_t> seeds;
+  std::vector<TrajectoryAnalysis> runs;
+  PairDistribution g;             // pooled; g_error is the spread between the runs
+  double g_001L = 0.0;
+  double g_001L_error = 0.0;      // standard error from the spread between the runs
+  bool flocculated = false;
+  double g_threshold = 3.0;
+  double n_c = 0.0;
+  bool steady = false;            // every run's <n_c> is steady over its window
+  std::optional<double> eta_sp;   // set when every run recorded the stress
+  std::int64_t close_pairs = 0;
+  double close_pairs_kept = 0.0;  // kept pairs of all runs over their close pairs
+};
+
+// Pools runs[i], the analysis of files[i] whose /parameters are parameters[i]. Throws
+// TrajectoryError naming the files when two differ in a parameter other than "seed", when two
+// share a seed (one realisation counted twice), or when the runs' bins or thresholds differ.
+PooledAnalysis pool_analyses(std::vector<std::string> files,
+                             const std::vector<std::map<std::string, AttributeValue>>& parameters,
+                             std::vector<TrajectoryAnalysis> runs);
+
+std::string to_json(const PooledAnalysis& a);
+std::string summary_text(const PooledAnalysis& a);
+
 }  // namespace flocsim

@@ -112,6 +112,52 @@ PairDistribution PairDistributionAccumulator::result() const {
   return out;
 }
 
+PairDistribution pool_realisations(std::span<const PairDistribution> parts) {
+  if (parts.empty()) throw std::invalid_argument("pair distribution: no realisations to pool");
+  const PairDistribution& first = parts.front();
+  for (const PairDistribution& p : parts) {
+    if (p.r_over_L.size() != first.r_over_L.size() || p.pairs.size() != first.r_over_L.size() ||
+        p.ideal_pairs.size() != first.r_over_L.size() ||
+        std::abs(p.bin_width - first.bin_width) > 1e-12 * first.bin_width ||
+        std::abs(p.fiber_length - first.fiber_length) > 1e-12 * first.fiber_length) {
+      throw std::invalid_argument(fmt::format(
+          "pair distribution: cannot pool {} bins of {} b with {} bins of {} b", p.r_over_L.size(),
+          p.bin_width, first.r_over_L.size(), first.bin_width));
+    }
+  }
+  if (parts.size() == 1) return first;
+
+  PairDistribution out;
+  out.fiber_length = first.fiber_length;
+  out.bin_width = first.bin_width;
+  out.r_over_L = first.r_over_L;
+  const std::size_t n = first.r_over_L.size();
+  out.g.assign(n, 0.0);
+  out.g_error.assign(n, 0.0);
+  out.pairs.assign(n, 0);
+  out.ideal_pairs.assign(n, 0.0);
+  for (const PairDistribution& p : parts) {
+    out.frames += p.frames;
+    for (std::size_t k = 0; k < n; ++k) {
+      out.pairs[k] += p.pairs[k];
+      out.ideal_pairs[k] += p.ideal_pairs[k];
+    }
+  }
+  const auto R = static_cast<double>(parts.size());
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!(out.ideal_pairs[k] > 0.0)) continue;
+    out.g[k] = static_cast<double>(out.pairs[k]) / out.ideal_pairs[k];
+    double spread = 0.0;
+    for (const PairDistribution& p : parts) {
+      const double w = p.ideal_pairs[k] / out.ideal_pairs[k];
+      const double g_i = p.ideal_pairs[k] > 0.0 ? static_cast<double>(p.pairs[k]) / p.ideal_pairs[k] : 0.0;
+      spread += w * w * (g_i - out.g[k]) * (g_i - out.g[k]);
+    }
+    out.g_error[k] = std::sqrt(spread * R / (R - 1.0));
+  }
+  return out;
+}
+
 ClosePairsKept close_pairs_kept(std::span<const Vec3> first, const LeesEdwardsBox& first_box,
                                 std::span<const Vec3> last, const LeesEdwardsBox& last_box,
                                 double radius) {

@@ -70,6 +70,16 @@ class PairDistributionAccumulator {
   std::vector<std::int64_t> frame_counts_;  // scratch: n_k of the frame being added
 };
 
+// g(r) of independent realisations of one suspension (runs that differ only in their seed),
+// pooled: g_k = sum of the runs' pairs_k / sum of their ideal_pairs_k, so every frame of every
+// run weighs the same. A floc frozen in a small box holds the same few pairs in every frame, so
+// one run's first bin is one sample however long the run; realisations are what average it.
+// g_error is then the spread between the realisations, sqrt(sum_i w_i^2 (g_i - g)^2 R/(R-1))
+// with w_i = ideal_i / sum ideal (s/sqrt(R) for equal weights): a frozen run's frames all give
+// the same g, and the frame-to-frame error would call it exact. With one part, the part itself.
+// Throws std::invalid_argument for no parts or parts with different bins.
+PairDistribution pool_realisations(std::span<const PairDistribution> parts);
+
 // How much of the close structure a window keeps: of the centre pairs closer than `radius` [b]
 // in the first frame, the share still closer than it in the last (each frame with its own box,
 // fibers by index). A structure that keeps nearly all of them (a floc frozen in the box) gives

@@ -170,9 +170,16 @@ TEST_F(Cli, InterruptWritesACheckpointAndResumeFinishes) {
   const Result stopped = run({"run", "small.toml", "-o", "cut.h5"}, "(30%)", SIGINT);
   EXPECT_EQ(stopped.status, 128 + SIGINT) << stopped.err;
   EXPECT_NE(stopped.err.find("--resume"), std::string::npos) << stopped.err;
-  const Result resumed = run({"run", "small.toml", "-o", "cut.h5", "-q", "--resume"});
+  // What is drawn at the end is not part of the run: the resumed part may ask for snapshots.
+  const Result resumed = run({"run", "small.toml", "-o", "cut.h5", "-q", "--resume", "--set",
+                              "render.snapshots=last", "--set", "render.width=32", "--set",
+                              "render.height=32"});
   ASSERT_EQ(resumed.status, 0) << resumed.err;
   EXPECT_EQ(last_frame_bits(path("cut.h5")), last_frame_bits(path("whole.h5")));
+  int pngs = 0;
+  for (const auto& e : fs::directory_iterator(path("cut_snapshots")))
+    pngs += e.path().extension() == ".png" ? 1 : 0;
+  EXPECT_EQ(pngs, 1);
 }
 
 // --resume refuses a scene whose overrides differ from the stored ones, so the hint repeats them.
@@ -246,6 +253,39 @@ TEST_F(Cli, InfoAndAnalyzeJson) {
   for (const char* key : {"\"g_001L\"", "\"flocculated\"", "\"n_c\"", "\"steady\"", "\"eta_sp\"",
                           "\"pp\"", "\"from_strain\": 0.1", "\"frames\"", "\"flocs\""})
     EXPECT_NE(json.out.find(key), std::string::npos) << key << " in " << json.out;
+}
+
+TEST_F(Cli, AnalyzePoolsRealisationsAndRefusesOtherSuspensions) {
+  ASSERT_EQ(run({"run", "small.toml", "-o", "s1.h5", "-q"}).status, 0);
+  ASSERT_EQ(run({"run", "small.toml", "-o", "s2.h5", "-q", "--set", "run.seed=2"}).status, 0);
+  // The first-bin pairs of each run, as its own analysis counts them.
+  auto first_bin_pairs = [](const std::string& json) {
+    std::smatch m;
+    EXPECT_TRUE(std::regex_search(json, m, std::regex("\"g_001L_pairs\": ([0-9]+)"))) << json;
+    return m.empty() ? -1L : std::stol(m[1]);
+  };
+  const long p1 = first_bin_pairs(run({"analyze", "s1.h5", "--json", "--from", "0"}).out);
+  const long p2 = first_bin_pairs(run({"analyze", "s2.h5", "--json", "--from", "0"}).out);
+  const Result pooled = run({"analyze", "s1.h5", "s2.h5", "--json", "--from", "0"});
+  ASSERT_EQ(pooled.status, 0) << pooled.err;
+  EXPECT_EQ(pooled.out.rfind("{\"realisations\": 2, \"files\": [\"s1.h5\", \"s2.h5\"], "
+                             "\"seeds\": [1, 2]", 0), 0u) << pooled.out;
+  EXPECT_EQ(first_bin_pairs(pooled.out), p1 + p2) << pooled.out;
+  const Result text = run({"analyze", "s1.h5", "s2.h5", "--from", "0"});
+  ASSERT_EQ(text.status, 0) << text.err;
+  for (const char* line : {"flocsim analyze s1.h5", "flocsim analyze s2.h5", "pooled",
+                           "realisations  2 (seeds 1, 2)"})
+    EXPECT_NE(text.out.find(line), std::string::npos) << line << " in " << text.out;
+
+  ASSERT_EQ(run({"run", "small.toml", "-o", "f.h5", "-q", "--set", "run.seed=3",
+                 "--set", "contact.mu_stat=0"}).status, 0);
+  const Result other = run({"analyze", "s1.h5", "f.h5"});
+  EXPECT_EQ(other.status, 2);
+  EXPECT_NE(other.err.find("f.h5 is not a realisation of the suspension of s1.h5: mu_stat"),
+            std::string::npos) << other.err;
+  const Result twice = run({"analyze", "s1.h5", "s1.h5"});
+  EXPECT_EQ(twice.status, 2);
+  EXPECT_NE(twice.err.find("both have seed 1"), std::string::npos) << twice.err;
 }
 
 TEST_F(Cli, RenderAndSheetWritePngs) {

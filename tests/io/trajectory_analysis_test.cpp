@@ -103,5 +103,91 @@ TEST(TrajectoryAnalysis, PlantedFlocIsFlocculatedAndAlignedFibersGiveXX) {
   EXPECT_EQ(a.frames, 2);
 }
 
+// A run's analysis with one first bin (pairs, ideal over `frames` frames) and its means.
+TrajectoryAnalysis run_with(std::int64_t pairs, double ideal, int frames, double n_c, double eta,
+                            std::int64_t close, double kept) {
+  TrajectoryAnalysis a;
+  a.g.fiber_length = 150.0;
+  a.g.bin_width = 3.0;
+  a.g.frames = frames;
+  a.g.r_over_L = {0.01};
+  a.g.pairs = {pairs};
+  a.g.ideal_pairs = {ideal};
+  a.g.g = {static_cast<double>(pairs) / ideal};
+  a.g.g_error = {0.0};
+  a.g_001L = a.g.g[0];
+  a.frames = frames;
+  a.n_c = n_c;
+  a.n_c_plateau.steady = true;
+  a.eta_sp = eta;
+  a.close_pairs = close;
+  a.close_pairs_kept = kept;
+  return a;
+}
+
+TEST(PooledAnalysis, TwoFrozenRealisationsPoolTheirCountsAndSayTheVerdictIsUncertain) {
+  // The Fig. 3(a) situation: a frozen floc with no first-bin pair (g = 0) and one with a pair in
+  // each of its 100 frames against an ideal 0.053 a frame (g = 18.9). Pooled: 100 / 10.6 = 9.4,
+  // flocculated, with a standard error of |g_1 - g_2| / 2 = 9.4 that reaches below 3.
+  using Params = std::map<std::string, AttributeValue>;
+  const Params one{{"seed", std::int64_t{1}}, {"mu_stat", 20.0}, {"joint", std::string("ball")}};
+  Params two = one;
+  two["seed"] = std::int64_t{2};
+  const PooledAnalysis p = pool_analyses(
+      {"s1.h5", "s2.h5"}, {one, two},
+      {run_with(0, 5.3, 100, 6.0, 1.0, 40, 0.5), run_with(100, 5.3, 100, 8.0, 3.0, 10, 1.0)});
+  EXPECT_EQ(p.g.pairs[0], 100);
+  EXPECT_NEAR(p.g_001L, 100.0 / 10.6, 1e-12);
+  EXPECT_NEAR(p.g_001L_error, 0.5 * 100.0 / 5.3, 1e-12);
+  EXPECT_TRUE(p.flocculated);
+  EXPECT_NEAR(p.n_c, 7.0, 1e-12);
+  EXPECT_NEAR(p.eta_sp.value(), 2.0, 1e-12);
+  EXPECT_EQ(p.close_pairs, 50);
+  EXPECT_NEAR(p.close_pairs_kept, (20.0 + 10.0) / 50.0, 1e-12);
+  EXPECT_EQ(p.seeds, (std::vector<std::int64_t>{1, 2}));
+  const std::string text = summary_text(p);
+  EXPECT_NE(text.find("FLOCCULATED"), std::string::npos) << text;
+  EXPECT_NE(text.find("per run 0.00, 18.87"), std::string::npos) << text;
+  EXPECT_NE(text.find("within one standard error"), std::string::npos) << text;
+  const std::string json = to_json(p);
+  EXPECT_NE(json.find("\"realisations\": 2, \"files\": [\"s1.h5\", \"s2.h5\"], \"seeds\": [1, 2]"),
+            std::string::npos) << json;
+  EXPECT_NE(json.find("\"g_001L_pairs\": 100,"), std::string::npos) << json;
+
+  // Two runs with the same first bin: no spread, no uncertainty note.
+  const PooledAnalysis same = pool_analyses(
+      {"s1.h5", "s2.h5"}, {one, two},
+      {run_with(50, 5.0, 100, 6.0, 1.0, 0, 0.0), run_with(50, 5.0, 100, 6.0, 1.0, 0, 0.0)});
+  EXPECT_NEAR(same.g_001L, 10.0, 1e-12);
+  EXPECT_EQ(same.g_001L_error, 0.0);
+  EXPECT_EQ(summary_text(same).find("within one standard error"), std::string::npos);
+}
+
+TEST(PooledAnalysis, RefusesRunsOfDifferentSuspensionsAndOneSeedTwice) {
+  using Params = std::map<std::string, AttributeValue>;
+  const Params one{{"seed", std::int64_t{1}}, {"mu_stat", 20.0}};
+  Params no_friction = one;
+  no_friction["seed"] = std::int64_t{2};
+  no_friction["mu_stat"] = 0.0;
+  const auto run = run_with(1, 1.0, 10, 1.0, 1.0, 0, 0.0);
+  try {
+    pool_analyses({"a.h5", "c.h5"}, {one, no_friction}, {run, run});
+    ADD_FAILURE() << "pooled runs of different mu_stat";
+  } catch (const TrajectoryError& e) {
+    EXPECT_NE(std::string(e.what()).find("mu_stat is 20 there and 0 here"), std::string::npos)
+        << e.what();
+  }
+  try {
+    pool_analyses({"a.h5", "copy.h5"}, {one, one}, {run, run});
+    ADD_FAILURE() << "pooled one seed twice";
+  } catch (const TrajectoryError& e) {
+    EXPECT_NE(std::string(e.what()).find("both have seed 1"), std::string::npos) << e.what();
+  }
+  Params extra = one;
+  extra["seed"] = std::int64_t{3};
+  extra["attraction"] = 9.0;
+  EXPECT_THROW(pool_analyses({"a.h5", "b.h5"}, {one, extra}, {run, run}), TrajectoryError);
+}
+
 }  // namespace
 }  // namespace flocsim

@@ -183,6 +183,66 @@ TEST(PairDistribution, PlantedClustersAreFlocculatedAndUniformIsNot) {
   EXPECT_FALSE(is_flocculated(uniform.result()));
 }
 
+TEST(PoolRealisations, EqualsOneAccumulatorOverEveryFrameOfEveryRun) {
+  // Two "runs" of 60 centres, 3 and 5 frames: pooling their results must give what one
+  // accumulator fed all 8 frames gives (each frame of each run weighs the same). Same
+  // arithmetic up to summation order: 1e-12 relative.
+  std::mt19937_64 rng(11);
+  const LeesEdwardsBox box{kSide, 0.4 * kSide};
+  PairDistributionAccumulator run1(kSide, kL), run2(kSide, kL), all(kSide, kL);
+  for (int f = 0; f < 8; ++f) {
+    const std::vector<Vec3> c = uniform_centers(rng, 60, kSide);
+    (f < 3 ? run1 : run2).add_frame(c, box);
+    all.add_frame(c, box);
+  }
+  const std::vector<PairDistribution> parts = {run1.result(), run2.result()};
+  const PairDistribution pooled = pool_realisations(parts);
+  const PairDistribution expected = all.result();
+  ASSERT_EQ(pooled.g.size(), expected.g.size());
+  EXPECT_EQ(pooled.frames, 8);
+  for (std::size_t k = 0; k < expected.g.size(); ++k) {
+    EXPECT_EQ(pooled.pairs[k], expected.pairs[k]) << k;
+    EXPECT_NEAR(pooled.ideal_pairs[k], expected.ideal_pairs[k], 1e-12 * expected.ideal_pairs[k]);
+    EXPECT_NEAR(pooled.g[k], expected.g[k], 1e-12 * (1.0 + expected.g[k])) << k;
+  }
+  // One part pools to itself.
+  const PairDistribution one = pool_realisations(std::span(parts).first(1));
+  EXPECT_EQ(one.g, parts[0].g);
+  EXPECT_EQ(one.g_error, parts[0].g_error);
+}
+
+TEST(PoolRealisations, ErrorIsTheSpreadBetweenTwoFrozenRuns) {
+  // Two frozen runs of equal length: one holds no first-bin pair, the other one pair in each of
+  // its 10 frames (ideal 0.5 per frame). Each run alone has zero frame-to-frame spread; pooled,
+  // g = 10 / 10 = 1 and the standard error of the mean of g_1 = 0 and g_2 = 2 is |g_1 - g_2| / 2.
+  PairDistribution a, b;
+  for (PairDistribution* p : {&a, &b}) {
+    p->fiber_length = kL;
+    p->bin_width = 0.02 * kL;
+    p->frames = 10;
+    p->r_over_L = {0.01, 0.03};
+    p->ideal_pairs = {5.0, 35.0};
+    p->g_error = {0.0, 0.0};
+  }
+  a.pairs = {0, 35};
+  a.g = {0.0, 1.0};
+  b.pairs = {10, 35};
+  b.g = {2.0, 1.0};
+  const std::vector<PairDistribution> parts = {a, b};
+  const PairDistribution pooled = pool_realisations(parts);
+  EXPECT_DOUBLE_EQ(pooled.g[0], 1.0);
+  EXPECT_DOUBLE_EQ(pooled.g_error[0], 1.0);
+  EXPECT_DOUBLE_EQ(pooled.g[1], 1.0);
+  EXPECT_DOUBLE_EQ(pooled.g_error[1], 0.0);
+  EXPECT_EQ(pooled.frames, 20);
+
+  PairDistribution other_bins = b;
+  other_bins.bin_width = 0.04 * kL;
+  EXPECT_THROW(pool_realisations(std::vector<PairDistribution>{a, other_bins}),
+               std::invalid_argument);
+  EXPECT_THROW(pool_realisations(std::vector<PairDistribution>{}), std::invalid_argument);
+}
+
 TEST(PairDistribution, PairCloseOnlyThroughTheShiftedZImageIsInTheFirstBin) {
   // Centre b sits below the top face, shifted by the offset in x: its z- image
   // b - (offset, 0, side) lies 0.5 b across and 1 b below a, which sits just above the bottom face.
