@@ -1,25 +1,52 @@
 #!/usr/bin/python3
 """Plots like the paper's Fig. 4 from flocsim trajectories (H5MD files).
 
-  /usr/bin/python3 gallery/plot_metrics.py RUN.h5 [RUN.h5 ...] [--labels a,b,...] [--out DIR]
+  /usr/bin/python3 gallery/plot_metrics.py RUN [RUN ...] [--labels a,b,...] [--out DIR]
 
 writes DIR/g_r.png (g(r) against r/L, Fig. 4a) and DIR/n_c.png (<n_c> against strain, Fig. 4b),
-one curve per run with a legend. g(r) is read from /analysis/g_r, written by `flocsim run` and
-`flocsim analyze`; <n_c> from /observables/contacts_per_fiber.
+one curve per RUN with a legend. A RUN is a trajectory (.h5), whose g(r) is read from
+/analysis/g_r (written by `flocsim run` and `flocsim analyze`), or the JSON that
+`flocsim analyze A.h5 B.h5 --json` prints for realisations of one scene: its pooled g(r), and
+the <n_c> curves of each of its trajectories (the first solid, the others dashed).
+<n_c> is read from /observables/contacts_per_fiber.
 Needs Debian's python3-matplotlib and python3-h5py (scripts/install-deps.sh installs them).
 """
 import argparse
+import json
 import os
 import sys
 
 import h5py
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
+def read_n_c(path):
+    with h5py.File(path, "r") as f:
+        n_c = f["observables/contacts_per_fiber"]
+        return n_c["time"][()], n_c["value"][()]
+
+
+def read_pooled(path):
+    with open(path) as f:
+        a = json.load(f)
+    if "runs" not in a or "g_r" not in a:
+        sys.exit(f"{path}: not the JSON of `flocsim analyze A.h5 B.h5 --json`")
+    g_r = np.array(a["g_r"], dtype=float)
+    return {
+        "r": g_r[:, 0], "g": g_r[:, 1], "g_err": g_r[:, 2], "g_001L": float(a["g_001L"]),
+        "n_c_curves": [read_n_c(p) for p in a["files"]],
+        "name": os.path.splitext(os.path.basename(path))[0],
+        "note": f" ({len(a['files'])} runs pooled)",
+    }
+
+
 def read_run(path):
+    if path.endswith(".json"):
+        return read_pooled(path)
     with h5py.File(path, "r") as f:
         if "analysis" not in f or "g_r" not in f["analysis"]:
             sys.exit(f"{path}: no /analysis/g_r; run `flocsim analyze {path}` first")
@@ -29,8 +56,8 @@ def read_run(path):
         g001 = f["analysis"].attrs["g_001L"]
         return {
             "r": g_r[:, 0], "g": g_r[:, 1], "g_err": g_r[:, 2],
-            "strain": n_c["time"][()], "n_c": n_c["value"][()], "g_001L": float(g001),
-            "name": os.path.splitext(os.path.basename(path))[0], "scene": name,
+            "n_c_curves": [(n_c["time"][()], n_c["value"][()])], "g_001L": float(g001),
+            "name": os.path.splitext(os.path.basename(path))[0], "scene": name, "note": "",
         }
 
 
@@ -49,7 +76,7 @@ def main():
     fig, ax = plt.subplots(figsize=(5, 4))
     for r, label in zip(runs, labels):
         ax.errorbar(r["r"], r["g"], yerr=r["g_err"], marker="o", ms=3, lw=1, capsize=0,
-                    label=f"{label}  g(0.01L) = {r['g_001L']:.2f}")
+                    label=f"{label}  g(0.01L) = {r['g_001L']:.2f}{r['note']}")
     ax.axhline(3.0, color="grey", ls=":", lw=1)
     ax.set_xlabel("r / L")
     ax.set_ylabel("g(r)")
@@ -60,7 +87,11 @@ def main():
 
     fig, ax = plt.subplots(figsize=(5, 4))
     for r, label in zip(runs, labels):
-        ax.plot(r["strain"], r["n_c"], lw=1, label=label)
+        color = None
+        for k, (strain, n_c) in enumerate(r["n_c_curves"]):
+            line, = ax.plot(strain, n_c, lw=1, color=color, ls="-" if k == 0 else "--",
+                            label=label if k == 0 else None)
+            color = line.get_color()
     ax.set_xlabel("strain")
     ax.set_ylabel("<n_c>")
     ax.set_title("Contacts per fiber (cf. Fig. 4b)")
