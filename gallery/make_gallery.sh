@@ -54,7 +54,7 @@ files=("$RUNS"/fig3a.h5 "$RUNS"/fig3b.h5 "$RUNS"/fig3c.h5 "$RUNS"/fig3d.h5)
   --labels "fig3a in a 1.5 L box (68 fibers)" "fig3a in the 2 L box (160 fibers)" \
   -o "$OUT/box_size_flocs.png"
 "$FLOCSIM" sheet "$RUNS/fig3a.h5" "$RUNS/fig3a_seed2.h5" --color floc --size 700x700 \
-  --labels "fig3a, run.seed = 1" "fig3a, run.seed = 2" -o "$OUT/fig3a_realisations_flocs.png"
+  --labels "fig3a with run.seed = 1" "fig3a with run.seed = 2" -o "$OUT/fig3a_realisations_flocs.png"
 /usr/bin/python3 gallery/plot_metrics.py "$OUT"/fig3{a,b,c,d}.json --labels fig3a,fig3b,fig3c,fig3d \
   --out "$OUT"
 /usr/bin/python3 - "$OUT" <<'PY'
