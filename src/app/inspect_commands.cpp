@@ -1,4 +1,6 @@
 // `flocsim analyze` and `flocsim info`: read a trajectory, recompute or show its metrics.
+#include <optional>
+
 #include <fmt/format.h>
 
 #include "app/commands.h"
@@ -12,44 +14,37 @@ int analyze_command(const AnalyzeOptions& o) {
   std::vector<TrajectoryAnalysis> runs;
   std::vector<std::map<std::string, AttributeValue>> parameters;
   for (const std::string& file : o.files) {
-    TrajectoryAnalysis a;
-    {
-      const TrajectoryReader reader = TrajectoryReader::open(file);
-      const Scene scene = parse_scene(reader.scene_text(), file + ":/parameters/scene");
-      AnalysisOptions ao{o.from_strain ? o.from_strain : scene.analysis.from_strain,
-                         scene.analysis.bin_width, scene.analysis.g_threshold};
-      try {
-        a = analyze_trajectory(reader, ao);
-      } catch (const TrajectoryError& e) {
-        fmt::print(stderr, "flocsim analyze: {}: {}\n", file, e.what());
-        return kExitBadInput;
-      }
-      parameters.push_back(reader.parameters());
+    const TrajectoryReader reader = TrajectoryReader::open(file);
+    const Scene scene = parse_scene(reader.scene_text(), file + ":/parameters/scene");
+    AnalysisOptions ao{o.from_strain ? o.from_strain : scene.analysis.from_strain,
+                       scene.analysis.bin_width, scene.analysis.g_threshold};
+    try {
+      runs.push_back(analyze_trajectory(reader, ao));
+    } catch (const TrajectoryError& e) {
+      fmt::print(stderr, "flocsim analyze: {}: {}\n", file, e.what());
+      return kExitBadInput;
     }
-    write_analysis(file, to_record(a));
-    runs.push_back(std::move(a));
+    parameters.push_back(reader.parameters());
   }
-  if (runs.size() == 1) {
-    if (o.json)
-      fmt::print("{}\n", to_json(runs[0]));
-    else
-      fmt::print("flocsim analyze {}\n{}", o.files[0], summary_text(runs[0]));
-    return kExitOk;
+  // Runs that cannot be pooled are refused before any file is written.
+  std::optional<PooledAnalysis> pooled;
+  if (runs.size() > 1) {
+    try {
+      pooled = pool_analyses(o.files, parameters, std::move(runs));
+    } catch (const TrajectoryError& e) {
+      fmt::print(stderr, "flocsim analyze: {}\n", e.what());
+      return kExitBadInput;
+    }
   }
-  PooledAnalysis pooled;
-  try {
-    pooled = pool_analyses(o.files, parameters, runs);
-  } catch (const TrajectoryError& e) {
-    fmt::print(stderr, "flocsim analyze: {}\n", e.what());
-    return kExitBadInput;
-  }
+  const std::vector<TrajectoryAnalysis>& analysed = pooled ? pooled->runs : runs;
+  for (std::size_t i = 0; i < analysed.size(); ++i) write_analysis(o.files[i], to_record(analysed[i]));
   if (o.json) {
-    fmt::print("{}\n", to_json(pooled));
+    fmt::print("{}\n", pooled ? to_json(*pooled) : to_json(analysed[0]));
     return kExitOk;
   }
-  for (std::size_t i = 0; i < runs.size(); ++i)
-    fmt::print("flocsim analyze {}\n{}", o.files[i], summary_text(runs[i]));
-  fmt::print("pooled\n{}", summary_text(pooled));
+  for (std::size_t i = 0; i < analysed.size(); ++i)
+    fmt::print("flocsim analyze {}\n{}", o.files[i], summary_text(analysed[i]));
+  if (pooled) fmt::print("pooled\n{}", summary_text(*pooled));
   return kExitOk;
 }
 

@@ -46,6 +46,20 @@ std::string json_number(double v) {
   return std::isfinite(v) ? fmt::format("{:.17g}", v) : std::string("null");
 }
 
+// A JSON string literal: quotes, backslashes and control characters escaped.
+std::string json_string(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\')
+      out += {'\\', c};
+    else if (static_cast<unsigned char>(c) < 0x20)
+      out += fmt::format("\\u{:04x}", static_cast<unsigned char>(c));
+    else
+      out += c;
+  }
+  return out + "\"";
+}
+
 // [[r/L, g, g_error], ...]
 std::string json_g_r(const PairDistribution& g) {
   std::string out = "[";
@@ -332,12 +346,7 @@ std::string to_json(const PooledAnalysis& a) {
   const auto num = json_number;
   std::string files, seeds, runs;
   for (std::size_t i = 0; i < a.runs.size(); ++i) {
-    std::string quoted;
-    for (char c : a.files[i]) {
-      if (c == '"' || c == '\\') quoted += '\\';
-      quoted += c;
-    }
-    files += fmt::format("{}\"{}\"", i ? ", " : "", quoted);
+    files += fmt::format("{}{}", i ? ", " : "", json_string(a.files[i]));
     seeds += fmt::format("{}{}", i ? ", " : "", a.seeds[i]);
     runs += fmt::format("{}{}", i ? ", " : "", to_json(a.runs[i]));
   }

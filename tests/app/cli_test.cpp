@@ -279,10 +279,14 @@ TEST_F(Cli, AnalyzePoolsRealisationsAndRefusesOtherSuspensions) {
 
   ASSERT_EQ(run({"run", "small.toml", "-o", "f.h5", "-q", "--set", "run.seed=3",
                  "--set", "contact.mu_stat=0"}).status, 0);
-  const Result other = run({"analyze", "s1.h5", "f.h5"});
+  const Result other = run({"analyze", "s1.h5", "f.h5", "--from", "0.3"});
   EXPECT_EQ(other.status, 2);
   EXPECT_NE(other.err.find("f.h5 is not a realisation of the suspension of s1.h5: mu_stat"),
             std::string::npos) << other.err;
+  // Refused before anything is written: s1.h5 keeps the analysis from strain 0.
+  const auto kept = TrajectoryReader::open(path("s1.h5")).read_analysis();
+  ASSERT_TRUE(kept.has_value());
+  EXPECT_EQ(std::get<double>(kept->attributes.at("from_strain")), 0.0);
   const Result twice = run({"analyze", "s1.h5", "s1.h5"});
   EXPECT_EQ(twice.status, 2);
   EXPECT_NE(twice.err.find("both have seed 1"), std::string::npos) << twice.err;
