@@ -23,3 +23,11 @@ foreach(src ${tool_sources})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE flocsim_core flocsim_warnings)
 endforeach()
+
+# run_case reads scenes and trajectories.
+if(TARGET flocsim_io)
+  find_package(CLI11 CONFIG REQUIRED)
+  target_link_libraries(run_case PRIVATE flocsim_io CLI11::CLI11)
+else()
+  set_target_properties(run_case PROPERTIES EXCLUDE_FROM_ALL ON)
+endif()

@@ -6,10 +6,10 @@ file(GLOB flocsim_core_sources CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/metrics/*.cpp)
 add_library(flocsim_core STATIC ${flocsim_core_sources})
 target_include_directories(flocsim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(flocsim_core PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads OpenMP::OpenMP_CXX flocsim_options
+target_link_libraries(flocsim_core PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads flocsim_options
                                    PRIVATE flocsim_warnings)
-# The engine parallelises over clusters itself (one thread each); Eigen's own OpenMP loops (the
-# sparse matrix-vector products of the cluster solve) would spin a second team inside each.
+# The engine parallelises over clusters itself (dynamics/worker_pool.h, one thread each); Eigen
+# must not start threads of its own inside them.
 target_compile_definitions(flocsim_core PUBLIC EIGEN_DONT_PARALLELIZE)
 
 find_package(HDF5 REQUIRED COMPONENTS C)

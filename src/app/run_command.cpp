@@ -79,6 +79,7 @@ FrameObservables observe(const Simulation& sim) {
   obs.more["stuck_contacts"] = Array{{}, {static_cast<double>(d.stuck)}};
   obs.more["sliding_contacts"] = Array{{}, {static_cast<double>(d.sliding)}};
   obs.more["coulomb_iterations"] = Array{{}, {static_cast<double>(d.coulomb_iterations)}};
+  obs.more["normal_floor_binds"] = Array{{}, {static_cast<double>(d.normal_floor_binds)}};
   obs.more["largest_cluster"] = Array{{}, {static_cast<double>(d.largest_cluster)}};
   obs.more["max_joint_gap"] = Array{{}, {max_joint_gap(sim.params(), s)}};
   return obs;
@@ -164,6 +165,9 @@ int run_command(const RunOptions& o) {
   g_signal.store(0);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  // A step still running 5 s after a signal is abandoned (a normal run reaches the next epoch
+  // boundary within a second or two; schedulers send SIGKILL some 30 s after SIGTERM).
+  sim.set_interrupt_flag(&g_signal, 5.0);
   const bool tty = isatty(STDERR_FILENO) && !o.quiet;
   if (!o.quiet)
     fmt::print(stderr, "flocsim run {}: {} fibers x {} segments, box {:.4g} b, dt {}, to strain {}{}\n",
@@ -179,6 +183,21 @@ int run_command(const RunOptions& o) {
   // its first step and no <n_c> yet.
   int last_logged_percent = static_cast<int>(100 * first_step / total_steps);
   std::optional<double> n_c;  // of the last frame written by this process
+  // How to continue the run: the overrides are repeated, since --resume refuses a scene that
+  // differs from the stored one.
+  auto resume_hint = [&] {
+    std::string sets;
+    for (const std::string& set : o.overrides) {
+      const bool plain = std::all_of(set.begin(), set.end(), [](unsigned char ch) {
+        return std::isalnum(ch) || std::string_view("._=+-/,:").find(ch) != std::string_view::npos;
+      });
+      std::string quoted;  // in single quotes, a ' as '\''
+      for (char ch : set) quoted += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+      sets += plain ? fmt::format(" --set {}", set) : fmt::format(" --set '{}'", quoted);
+    }
+    return fmt::format("flocsim run {}{} -o {} --resume", o.scene, sets, out);
+  };
+  try {
   while (sim.state().step < total_steps) {
     sim.step();
     const std::int64_t step = sim.state().step;
@@ -215,19 +234,9 @@ int run_command(const RunOptions& o) {
     if (sig && step % ClusterFactorization::kEpochSteps == 0) {
       writer->write_checkpoint(sim.state());
       if (tty) fmt::print(stderr, "\n");
-      // The hint repeats the overrides: --resume refuses a scene that differs from the stored one.
-      std::string sets;
-      for (const std::string& set : o.overrides) {
-        const bool plain = std::all_of(set.begin(), set.end(), [](unsigned char ch) {
-          return std::isalnum(ch) || std::string_view("._=+-/,:").find(ch) != std::string_view::npos;
-        });
-        std::string quoted;  // in single quotes, a ' as '\''
-        for (char ch : set) quoted += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-        sets += plain ? fmt::format(" --set {}", set) : fmt::format(" --set '{}'", quoted);
-      }
       fmt::print(stderr, "flocsim: interrupted at strain {:.6g}; checkpoint written to {}. "
-                         "Continue with: flocsim run {}{} -o {} --resume\n",
-                 sim.state().strain, out, o.scene, sets, out);
+                         "Continue with: {}\n",
+                 sim.state().strain, out, resume_hint());
       return 128 + sig;
     }
     if (!o.quiet) {
@@ -247,6 +256,18 @@ int run_command(const RunOptions& o) {
                    sim.state().strain, P.spec.strain, percent, rate, eta(remaining), n_c_text());
       }
     }
+  }
+  } catch (const StepInterrupted&) {
+    // A signal during a long step: the step is abandoned, the state it started from was not
+    // checkpointed (a resumed run must restart at an epoch boundary to repeat this one), so the
+    // file keeps its last checkpoint.
+    if (tty) fmt::print(stderr, "\n");
+    const auto cp = writer->checkpoint();
+    fmt::print(stderr, "flocsim: interrupted during step {} (strain {:.6g}); {} keeps its "
+                       "checkpoint at strain {:.6g}. Continue with: {}\n",
+               sim.state().step + 1, sim.state().strain, out, cp ? cp->state.strain : 0.0,
+               resume_hint());
+    return 128 + g_signal.load();
   }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);

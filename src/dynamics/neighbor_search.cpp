@@ -7,7 +7,15 @@
 namespace flocsim {
 
 NeighborSearch::NeighborSearch(const Params& P, int threads)
-    : P_(P), threads_(std::max(1, threads)), cutoff_(2.0 * P.l + 2.0 + P.h_c) {}
+    : P_(P),
+      own_pool_(std::make_unique<WorkerPool>(threads)),
+      pool_(own_pool_.get()),
+      cutoff_(2.0 * P.l + 2.0 + P.h_c) {}
+
+NeighborSearch::NeighborSearch(const Params& P, WorkerPool& pool)
+    : P_(P), pool_(&pool), cutoff_(2.0 * P.l + 2.0 + P.h_c) {}
+
+NeighborSearch::~NeighborSearch() = default;
 
 void NeighborSearch::find(const State& s, const LeesEdwardsBox& box,
                           std::vector<Contact>& contacts) {
@@ -21,16 +29,15 @@ void NeighborSearch::find(const State& s, const LeesEdwardsBox& box,
   // contact list does not depend on the thread count.
   const int np = static_cast<int>(pairs_.size());
   candidate_.resize(np);
-#pragma omp parallel for num_threads(threads_) schedule(static)
-  for (int k = 0; k < np; ++k) {
+  pool_->for_each(np, 256, [&](int k, int) {
     const NeighbourPair& pair = pairs_[k];
     Contact& c = candidate_[k];
     c.seg_a = -1;
     const int a = pair.i, b = pair.j;
-    if (s.fiber_of(a) == s.fiber_of(b) && b - a < 2) continue;  // joined neighbours
-    const Vec3 rb = s.r[a] + pair.separation;                   // image of b next to a
+    if (s.fiber_of(a) == s.fiber_of(b) && b - a < 2) return;  // joined neighbours
+    const Vec3 rb = s.r[a] + pair.separation;                 // image of b next to a
     const auto geom = spherocylinder_contact(s.r[a], axes_[a], P_.l, rb, axes_[b], P_.l);
-    if (!(geom.gap < P_.h_c)) continue;
+    if (!(geom.gap < P_.h_c)) return;
     c.seg_a = a;
     c.seg_b = b;
     c.nz = pair.nz;
@@ -38,7 +45,7 @@ void NeighborSearch::find(const State& s, const LeesEdwardsBox& box,
     c.n = geom.normal;
     c.G_a = geom.contact_point - s.r[a];
     c.G_b = geom.contact_point - rb;
-  }
+  });
   for (const Contact& c : candidate_)
     if (c.seg_a >= 0) contacts.push_back(c);
 }

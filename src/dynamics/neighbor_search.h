@@ -2,11 +2,13 @@
 // spherocylinder gap (DESIGN §4.5, §4.8).
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "dynamics/box.h"
 #include "dynamics/cell_list.h"
 #include "dynamics/contacts.h"
+#include "dynamics/worker_pool.h"
 #include "model/params.h"
 #include "model/state.h"
 
@@ -15,6 +17,8 @@ namespace flocsim {
 class NeighborSearch {
  public:
   explicit NeighborSearch(const Params& P, int threads = 1);
+  NeighborSearch(const Params& P, WorkerPool& pool);  // shares the caller's threads
+  ~NeighborSearch();
 
   // All contacts (h < h_c) between segments of different fibers and non-adjacent segments of
   // one fiber, in deterministic order (by segment pair). Fills geometry only (h, n, G, nz).
@@ -25,7 +29,8 @@ class NeighborSearch {
 
  private:
   const Params& P_;
-  int threads_;
+  std::unique_ptr<WorkerPool> own_pool_;
+  WorkerPool* pool_;
   double cutoff_;
   std::vector<Contact> candidate_;  // per candidate pair; seg_a < 0 when not in contact
   CellList cells_;

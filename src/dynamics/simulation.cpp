@@ -9,7 +9,6 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
-#include <omp.h>
 
 #include "dynamics/elastic.h"
 #include "dynamics/friction.h"
@@ -28,9 +27,16 @@ Simulation::Simulation(const Params& P, State initial, int threads)
   if (s_.segments_per_fiber != P_.N_seg)
     throw std::invalid_argument(fmt::format("state has {} segments per fiber, parameters {}",
                                             s_.segments_per_fiber, P_.N_seg));
+  pool_ = std::make_unique<WorkerPool>(threads_);
   for (int t = 0; t < threads_; ++t) solvers_.push_back(std::make_unique<RowSystemSolver>());
-  finder_ = std::make_unique<NeighborSearch>(P_, threads_);
+  resolve_seconds_.assign(threads_, 0.0);
+  finder_ = std::make_unique<NeighborSearch>(P_, *pool_);
   contacts_of_fiber_.resize(s_.fibers());
+  // The law's least value over the contact range, on a grid fine enough that the floor is within
+  // ~1e-7 of the depth of the attraction well (its width is ~1/sqrt(a_A) = 0.17 b).
+  constexpr int kFloorSamples = 4096;
+  for (int k = 0; k <= kFloorSamples; ++k)
+    normal_floor_ = std::min(normal_floor_, normal_force(P_, P_.h_c * k / kFloorSamples));
 }
 
 Simulation::~Simulation() = default;
@@ -41,6 +47,33 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 }  // namespace
+
+bool Simulation::interrupt_requested() const {
+  if (!interrupt_ || interrupt_->load(std::memory_order_relaxed) == 0) return false;
+  const std::int64_t now =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
+  std::int64_t seen = -1;
+  if (interrupt_seen_ns_.compare_exchange_strong(seen, now)) seen = now;  // first sighting
+  return static_cast<double>(now - seen) >= 1e9 * interrupt_grace_;
+}
+
+StageTimes Simulation::stage_times() const {
+  StageTimes t = times_;
+  for (const auto& solver : solvers_) {
+    t.sparse.pattern += solver->times().pattern;
+    t.sparse.assembly += solver->times().assembly;
+    t.sparse.factorization += solver->times().factorization;
+    t.sparse.iteration += solver->times().iteration;
+  }
+  for (double seconds : resolve_seconds_) t.coulomb_resolves += seconds;
+  return t;
+}
+
+void Simulation::reset_stage_times() {
+  times_ = {};
+  for (auto& solver : solvers_) solver->reset_times();
+  resolve_seconds_.assign(threads_, 0.0);
+}
 
 void Simulation::step() {
   if (s_.step % ClusterFactorization::kEpochSteps == 0)
@@ -91,14 +124,19 @@ void Simulation::find_contacts() {
   diag_.contacts = static_cast<int>(contacts_.size());
 }
 
+namespace {
+// A normal force F_N of contact c (> 0 repulsive: -F_N n on a at G_a, +F_N n on b at G_b).
+void add_normal_load(const Contact& c, double F_N, std::vector<Vec6>& loads) {
+  const Vec3 F_a = -F_N * c.n;
+  loads[c.seg_a].head<3>() += F_a;
+  loads[c.seg_a].tail<3>() += c.G_a.cross(F_a);
+  loads[c.seg_b].head<3>() -= F_a;
+  loads[c.seg_b].tail<3>() -= c.G_b.cross(F_a);
+}
+}  // namespace
+
 void Simulation::add_contact_forces() {
-  for (const Contact& c : contacts_) {
-    const Vec3 F_a = -c.F_N * c.n;
-    loads_.contact[c.seg_a].head<3>() += F_a;
-    loads_.contact[c.seg_a].tail<3>() += c.G_a.cross(F_a);
-    loads_.contact[c.seg_b].head<3>() -= F_a;
-    loads_.contact[c.seg_b].tail<3>() -= c.G_b.cross(F_a);
-  }
+  for (const Contact& c : contacts_) add_normal_load(c, c.F_N, loads_.contact);
 }
 
 void Simulation::add_bending() {
@@ -129,13 +167,12 @@ bool Simulation::couples(int c) const {
 void Simulation::solve_constraints() {
   const int n = s_.segments();
   const double dt = P_.spec.dt;
-#pragma omp parallel for num_threads(threads_) schedule(static)
-  for (int i = 0; i < n; ++i) {
+  pool_->for_each(n, 64, [&](int i, int) {
     const Vec3 p = axis(s_.q[i]);
     M_[i] = segment_mobility(P_, p);
     V_inf_[i] = free_segment_velocity(P_, s_.r[i], p);
     set_free_velocity(i);
-  }
+  });
 
   // Joint rows of every fiber, contiguous per fiber, then two rows per stuck contact.
   rows_.clear();
@@ -146,6 +183,7 @@ void Simulation::solve_constraints() {
   contact_row_.assign(ncontacts, -1);
   normal_row_.assign(ncontacts, -1);
   explicit_F_N_.resize(ncontacts);
+  normal_released_.assign(ncontacts, 0);
   stick_force_.assign(ncontacts, 0.0);
   for (int c = 0; c < ncontacts; ++c) {
     const Contact& k = contacts_[c];
@@ -206,14 +244,15 @@ void Simulation::solve_constraints() {
   std::erase_if(factorization_of_cluster_,
                 [&](const auto& entry) { return entry.second.last_evaluation != evaluations_; });
   std::vector<int> iterations(nc, 0), failures(nc, 0);
-#pragma omp parallel for num_threads(threads_) schedule(guided)
-  for (int k = 0; k < nc; ++k) {
+  pool_->for_each(nc, 1, [&](int k, int thread) {
     const int cluster = order[k];
-    if (!solve_cluster(clusters[cluster], *solvers_[omp_get_thread_num()], cache[cluster],
-                       iterations[cluster]))
+    if (interrupt_requested()) return;
+    if (!solve_cluster(clusters[cluster], thread, cache[cluster], iterations[cluster]))
       failures[cluster] = 1;
-  }
+  });
 
+  if (interrupt_requested())
+    throw StepInterrupted(fmt::format("interrupted during step {}", s_.step + 1));
   for (int k = 0; k < nc; ++k) {
     diag_.coulomb_iterations += iterations[k];
     diag_.solver_failures += failures[k];
@@ -239,10 +278,12 @@ void Simulation::solve_constraints() {
     term[rows_[r].seg_b] += lambda_[r] * rows_[r].J_b;
   }
   for (const Contact& c : contacts_) (c.stuck ? diag_.stuck : diag_.sliding)++;
+  for (char held : normal_released_) diag_.normal_floor_binds += held;
 }
 
-bool Simulation::solve_cluster(const std::vector<int>& fibers, RowSystemSolver& solver,
+bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
                                ClusterFactorization* cache, int& iterations) {
+  RowSystemSolver& solver = *solvers_[thread];
   const int rpj = rows_per_joint(P_);
   const int rows_per_fiber = rpj * (P_.N_seg - 1);
   std::vector<int> cluster_contacts;  // contacts whose friction this cluster decides
@@ -258,7 +299,9 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, RowSystemSolver& 
 
   const double mu_stat = P_.spec.mu_stat, mu_kin = P_.spec.mu_kin;
   std::vector<int> row_ids;
+  Clock::time_point first_pass_end;  // re-solves are timed from here (StageTimes)
   for (int direction_passes = 0;;) {
+    if (interrupt_requested()) return true;  // solve_constraints throws once all have stopped
     row_ids.clear();
     for (int f : fibers)
       for (int k = 0; k < rows_per_fiber; ++k) row_ids.push_back(f * rows_per_fiber + k);
@@ -273,12 +316,30 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, RowSystemSolver& 
     if (!solver.solve(rows_, row_ids, M_, V_, lambda_, chain ? 2 * rpj - 1 : -1, cache))
       return false;
 
+    // Normal floor: a contact whose implicit normal force ends the step below normal_floor_
+    // (tensile, without attraction) drops its row for the step and carries the floor as a known
+    // force instead, as the Coulomb law releases a stuck contact; without the floor a pair pulled
+    // apart would stick by a tensile force and carry friction through |F_N|, an adhesion that
+    // the model does not have.
     // Coulomb law (Eq. 7): a stuck contact over mu_stat |F_N| slides, first along the static
     // force (the direction of impending slip), then along its slip velocity.
     bool released = false, redirected = false;
     for (int c : cluster_contacts) {
       Contact& k = contacts_[c];
-      k.F_N = explicit_F_N_[c] + (normal_row_[c] >= 0 ? lambda_[normal_row_[c]] : 0.0);
+      const int normal = normal_row_[c];
+      if (normal_released_[c]) {
+        k.F_N = normal_floor_;
+      } else {
+        k.F_N = explicit_F_N_[c] + (normal >= 0 ? lambda_[normal] : 0.0);
+        if (normal >= 0 && k.F_N < normal_floor_) {
+          normal_released_[c] = 1;
+          rows_[normal] = dead_row(rows_[normal].seg_a, rows_[normal].seg_b);
+          lambda_[normal] = 0.0;
+          add_normal_load(k, normal_floor_ - explicit_F_N_[c], loads_.contact);
+          k.F_N = normal_floor_;
+          released = true;
+        }
+      }
       if (k.stuck) {
         const int r = contact_row_[c];
         k.friction = static_friction_force(rows_[r], rows_[r + 1], lambda_[r], lambda_[r + 1]);
@@ -299,9 +360,12 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, RowSystemSolver& 
         k.friction = F;
       }
     }
-    if (!released && !redirected) return true;
+    if (!released && !redirected) {
+      if (iterations > 0) resolve_seconds_[thread] += seconds_since(first_pass_end);
+      return true;
+    }
     if (!released) ++direction_passes;
-    ++iterations;
+    if (iterations++ == 0) first_pass_end = Clock::now();
 
     // Solve again from the free velocities with the new kinetic loads.
     for (int f : fibers)
@@ -367,7 +431,12 @@ void Simulation::integrate_heun(double dt) {
   stage_start_ = s_;
   V_stage_ = V_;
   integrate_euler(dt);
-  evaluate();
+  try {
+    evaluate();
+  } catch (const StepInterrupted&) {
+    s_ = stage_start_;
+    throw;
+  }
   s_ = stage_start_;
   for (int i = 0; i < s_.segments(); ++i) V_[i] = 0.5 * (V_stage_[i] + V_[i]);
   integrate_euler(dt);

@@ -4,9 +4,11 @@
 // Loads are kept by term so that tests and the trajectory can look at each.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include "dynamics/box.h"
@@ -14,6 +16,7 @@
 #include "dynamics/contacts.h"
 #include "dynamics/hydrodynamics.h"
 #include "dynamics/solver.h"
+#include "dynamics/worker_pool.h"
 #include "model/params.h"
 #include "model/state.h"
 
@@ -33,6 +36,7 @@ struct StepDiagnostics {
   int contacts = 0;             // segment pairs with h < h_c
   int stuck = 0;                // contacts held by static friction at the end of the step
   int sliding = 0;              // contacts over the static limit
+  int normal_floor_binds = 0;   // contacts whose implicit normal force the floor held (below)
   int coulomb_iterations = 0;   // re-solves of the active set, summed over clusters
   int clusters = 0;             // clusters with stuck contacts (>= 2 fibers or self-contact)
   int largest_cluster = 0;      // fibers in the largest such cluster
@@ -51,9 +55,18 @@ struct StageTimes {
   double loads = 0.0;          // contact forces, bending and twisting
   double solve = 0.0;          // mobilities, rows, clusters, Coulomb active set
   double integrate = 0.0;      // positions, orientations, joint closing, wrapping
+  // Parts of `solve`, summed over threads [thread-s]:
+  SparseSolveTimes sparse;        // the sparse cluster solves, by part
+  double coulomb_resolves = 0.0;  // every solve of a cluster after its first pass of the step
 };
 
 class NeighborSearch;
+
+// Thrown by Simulation::step() or evaluate() when the interrupt flag is raised during a step;
+// the state is left as it was before the step.
+struct StepInterrupted : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 class Simulation {
  public:
@@ -77,8 +90,17 @@ class Simulation {
   const std::vector<Contact>& contacts() const { return contacts_; }
   const SegmentLoads& loads() const { return loads_; }
   const StepDiagnostics& diagnostics() const { return diag_; }
-  const StageTimes& stage_times() const { return times_; }
-  void reset_stage_times() { times_ = {}; }
+  StageTimes stage_times() const;
+  void reset_stage_times();
+
+  // A step in progress stops at its next cluster solve, or Coulomb pass of one, once *flag has
+  // been nonzero for `grace` seconds (a signal handler sets it; the run loop meanwhile stops at
+  // its next epoch boundary as usual), and throws StepInterrupted: a step that takes minutes
+  // (a pathological cluster) does not hold up a SIGTERM. nullptr: never interrupted.
+  void set_interrupt_flag(const std::atomic<int>* flag, double grace) {
+    interrupt_ = flag;
+    interrupt_grace_ = grace;
+  }
 
   // Velocities of every segment for the current state, without advancing (fills the
   // accessors above). step() calls it.
@@ -105,8 +127,8 @@ class Simulation {
   void close_joints(int fiber);
   void wrap();
 
-  bool solve_cluster(const std::vector<int>& fibers, RowSystemSolver& solver,
-                     ClusterFactorization* cache, int& iterations);
+  bool solve_cluster(const std::vector<int>& fibers, int thread, ClusterFactorization* cache,
+                     int& iterations);
   bool couples(int contact) const;
   void set_free_velocity(int seg);
   Vec3 contact_slip_velocity(const Contact& c) const;
@@ -129,11 +151,24 @@ class Simulation {
   std::vector<double> stick_force_;  // |F_fric| that held a released contact stuck
   std::vector<int> normal_row_;      // implicit normal-force row of each contact, or -1
   std::vector<double> explicit_F_N_; // F_N(h) at the start of the step
+  std::vector<char> normal_released_; // the floor replaced the contact's implicit normal row
+  // Least end-of-step normal force [eta0 gammadot b^2]: min(0, least F_N(h) over 0 <= h <= h_c).
+  // The linearised F_N(h) - k dt dh/dt goes below it when a load pulls a pair apart faster than
+  // 1/(a dt); the law itself never does. 0 without attraction: a purely repulsive contact can
+  // push, never pull (nor carry friction while it pulls).
+  double normal_floor_ = 0.0;
   SegmentLoads loads_;
   StepDiagnostics diag_;
   StageTimes times_;
+  std::unique_ptr<WorkerPool> pool_;
   std::vector<std::unique_ptr<RowSystemSolver>> solvers_;  // one per thread
+  std::vector<double> resolve_seconds_;                    // per thread: StageTimes
+
   std::map<int, ClusterFactorization> factorization_of_cluster_;  // by the cluster's first fiber
+  bool interrupt_requested() const;
+  const std::atomic<int>* interrupt_ = nullptr;
+  double interrupt_grace_ = 0.0;                           // [s]
+  mutable std::atomic<std::int64_t> interrupt_seen_ns_{-1};  // when the flag was first seen
   long evaluations_ = 0;
   std::unique_ptr<NeighborSearch> finder_;
 };

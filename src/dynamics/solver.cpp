@@ -1,10 +1,21 @@
 #include "dynamics/solver.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 
 namespace flocsim {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+// Adds the time since t to `total` and restarts t.
+void lap(Clock::time_point& t, double& total) {
+  const auto now = Clock::now();
+  total += std::chrono::duration<double>(now - t).count();
+  t = now;
+}
+}  // namespace
 
 void RowSystemSolver::build_incidence(const std::vector<ConstraintRow>& rows,
                                       const std::vector<int>& row_ids, int segment_count) {
@@ -256,7 +267,9 @@ RowSystemSolver::Pattern& RowSystemSolver::pattern_for(ClusterFactorization& cac
 bool RowSystemSolver::solve_sparse(const std::vector<ConstraintRow>& rows,
                                    const std::vector<int>& row_ids, ClusterFactorization& cache) {
   const int n = static_cast<int>(row_ids.size());
+  auto clock = Clock::now();
   Pattern& sym = pattern_for(cache, rows, row_ids);
+  lap(clock, times_.pattern);
   double* value = sym.A.valuePtr();
   std::fill(value, value + sym.A.nonZeros(), 0.0);
   auto J_of = [&](int entry) -> const Vec6& {
@@ -275,6 +288,7 @@ bool RowSystemSolver::solve_sparse(const std::vector<ConstraintRow>& rows,
   }
   permuted_rhs_.resize(n);
   for (int k = 0; k < n; ++k) permuted_rhs_[sym.new_of_row[k]] = rhs_[k];
+  lap(clock, times_.assembly);
 
   bool solved = false;
   if (iterate_ && sym.factored && sym.iteration_budget >= kMinIterationBudget) {
@@ -283,14 +297,17 @@ bool RowSystemSolver::solve_sparse(const std::vector<ConstraintRow>& rows,
     else
       solution_ = sym.ldlt.solve(permuted_rhs_);
     solved = refine(sym, cache);
+    lap(clock, times_.iteration);
   }
   if (!solved) {
     sym.ldlt.factorize(sym.A);
     ++cache.factorizations;
+    lap(clock, times_.factorization);
     sym.factored = sym.ldlt.info() == Eigen::Success;
     if (!sym.factored) return false;
     if (sym.iteration_budget < 0) sym.iteration_budget = iteration_budget(sym, n);
     solution_ = sym.ldlt.solve(permuted_rhs_);
+    lap(clock, times_.iteration);
   }
   sym.last_solution = solution_;
   for (int k = 0; k < n; ++k) rhs_[k] = solution_[sym.new_of_row[k]];

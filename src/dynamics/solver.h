@@ -83,6 +83,14 @@ struct ClusterFactorization {
   void start_epoch();
 };
 
+// Time a solver spent in each part of its sparse solves since it was built or reset [s].
+struct SparseSolveTimes {
+  double pattern = 0.0;        // fill-reducing order, assembly map, symbolic analysis
+  double assembly = 0.0;       // J M J^T into the kept pattern, right-hand side
+  double factorization = 0.0;  // numeric LDL^T
+  double iteration = 0.0;      // triangular solves and conjugate gradients on the factor
+};
+
 // Per-thread scratch space; reused across solves to avoid allocation in the time step.
 class RowSystemSolver {
  public:
@@ -97,6 +105,9 @@ class RowSystemSolver {
 
   // Off: every sparse solve refactorises (for measuring the iterative path against it).
   void set_iterative(bool on) { iterate_ = on; }
+
+  const SparseSolveTimes& times() const { return times_; }
+  void reset_times() { times_ = {}; }
 
   // Conjugate gradients on a kept factor needs ~9 iterations on a floc (bench/README.md): it is
   // tried on clusters whose iteration budget allows at least kMinIterationBudget, for at most
@@ -158,6 +169,7 @@ class RowSystemSolver {
   // natural 0.70 against AMD 0.88.
   static constexpr int kAmdFromRows = 400;
   bool iterate_ = true;
+  SparseSolveTimes times_;
   std::vector<std::pair<int, int>> key_;
   Eigen::VectorXd permuted_rhs_, solution_, residual_, preconditioned_, direction_, A_direction_;
 };

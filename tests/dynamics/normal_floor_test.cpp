@@ -1,0 +1,106 @@
+// The floor on the implicit normal force (contacts.h, Simulation::solve_cluster): the
+// linearised end-of-step force F_N(h) - k dt dh/dt of a pair pulled apart by more than
+// 1/(a dt) per unit time would be tensile; the floor holds it at min(0, least F_N on [0, h_c]).
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "dynamics/contacts.h"
+#include "dynamics/hydrodynamics.h"
+#include "dynamics/simulation.h"
+#include "model/fiber_geometry.h"
+#include "test_util.h"
+
+namespace flocsim {
+namespace {
+
+ModelSpec rod_pair_spec(double dt) {
+  ModelSpec spec;
+  spec.segments = 1;
+  spec.aspect_ratio = 30.0;  // l = 30, r_e = 21
+  spec.fibers = 2;
+  spec.box = 3.0;
+  spec.mu_stat = 20.0;
+  spec.dt = dt;
+  return spec;
+}
+
+// Two parallel rods along the vorticity axis y, b beside a along the extensional axis
+// (1, 0, 1)/sqrt(2) with surface gap h0: the shear pulls them apart at n.du = (2 + h0)/2 b
+// gammadot (u = (z, 0, 0), so du = (dz, 0, 0), n.du = dz/sqrt(2)). Spinning about y moves the
+// contact points only tangentially.
+State separating_rods(const Params& P, double h0) {
+  State s;
+  s.segments_per_fiber = 1;
+  const Vec3 c(0.5 * P.box_side, 0.5 * P.box_side, 0.5 * P.box_side);
+  const Quat along_y = Quat::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitY());
+  append_equilibrium_fiber(P, c, along_y, s);
+  append_equilibrium_fiber(P, c + (2.0 + h0) * Vec3(1.0, 0.0, 1.0).normalized(), along_y, s);
+  return s;
+}
+
+TEST(NormalFloor, PairPulledApartEndsTheStepForceFreeInsteadOfTensile) {
+  // k = a F_N = 20 F_N, so at gammadot dt = 0.1 the linearised force is
+  // F_N (1 - 20 dt n.du_free) / (1 + ...) with 20 dt n.du_free = 2.05: tensile without the floor.
+  const double h0 = 0.05;
+  const Params P = make_params(rod_pair_spec(0.1));
+  Simulation sim(P, separating_rods(P, h0));
+  sim.evaluate();
+  ASSERT_EQ(sim.contacts().size(), 1u);
+  const Contact& c = sim.contacts()[0];
+  EXPECT_EQ(sim.diagnostics().normal_floor_binds, 1);
+  EXPECT_EQ(c.F_N, 0.0);  // the floor of a purely repulsive law
+  // A contact pressed by no force holds no static friction (mu_stat |F_N| = 0).
+  EXPECT_FALSE(c.stuck);
+  EXPECT_EQ(c.friction.norm(), 0.0);
+  // With no net contact force the rods move as free rods in shear: each velocity equals the free
+  // segment velocity. The floor's load cancels the explicit force exactly and the dead rows carry
+  // lambda = 0, so they agree exactly here; 1e-14 relative leaves room for round-off only.
+  for (int i = 0; i < 2; ++i) {
+    const Vec6 free = free_segment_velocity(P, sim.state().r[i], axis(sim.state().q[i]));
+    EXPECT_LE((sim.velocities()[i] - free).norm(), 1e-14 * free.norm()) << "segment " << i;
+  }
+}
+
+TEST(NormalFloor, DoesNotBindAtTheProductionStep) {
+  // At gammadot dt = 1e-3 the same pair ends the step pushed apart, F_N > 0, and the floor is
+  // not used: the implicit force is the linearised law (contacts_test checks its value).
+  const Params P = make_params(rod_pair_spec(1e-3));
+  Simulation sim(P, separating_rods(P, 0.05));
+  sim.evaluate();
+  ASSERT_EQ(sim.contacts().size(), 1u);
+  EXPECT_EQ(sim.diagnostics().normal_floor_binds, 0);
+  EXPECT_GT(sim.contacts()[0].F_N, 0.0);
+  EXPECT_LT(sim.contacts()[0].F_N, normal_force(P, 0.05));  // pulled apart: below F(h)
+}
+
+TEST(NormalFloor, WithAttractionIsTheLeastForceOfTheLaw) {
+  // A_N = 9 (Sec. 3.5): 6 pi l [150 exp(-20 h) - 9 exp(-35 h^2)] has its least value inside the
+  // contact range. Independent minimum: golden-section search on the attractive root interval.
+  ModelSpec spec = rod_pair_spec(0.1);
+  spec.attraction = 9.0;
+  const Params P = make_params(spec);
+  double lo = 0.2, hi = P.h_c;
+  const double golden = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (int it = 0; it < 200; ++it) {
+    const double x1 = hi - golden * (hi - lo), x2 = lo + golden * (hi - lo);
+    if (normal_force(P, x1) < normal_force(P, x2))
+      hi = x2;
+    else
+      lo = x1;
+  }
+  const double least = normal_force(P, 0.5 * (lo + hi));
+  ASSERT_LT(least, 0.0);
+  // The pair pulled apart ends the step at the floor: the well's depth, never more tensile.
+  // The floor is the least of 4097 samples of [0, h_c], within a grid step (8e-5 b) of the
+  // minimum, so ~1e-7 |F| above it (measured 1.1e-7); 1e-5 is 100 times that.
+  Simulation sim(P, separating_rods(P, 0.05));
+  sim.evaluate();
+  ASSERT_EQ(sim.contacts().size(), 1u);
+  EXPECT_EQ(sim.diagnostics().normal_floor_binds, 1);
+  EXPECT_GE(sim.contacts()[0].F_N, least);
+  EXPECT_REL_NEAR(sim.contacts()[0].F_N, least, 1e-5);
+}
+
+}  // namespace
+}  // namespace flocsim
