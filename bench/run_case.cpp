@@ -37,6 +37,7 @@ double peak_rss_mib() {
 
 struct Totals {
   double contacts = 0, stuck = 0, coulomb = 0, factorizations = 0, cg = 0, floor_binds = 0;
+  double max_approach = 0;  // [b]
   int largest_cluster = 0;
   void add(const flocsim::StepDiagnostics& d) {
     contacts += d.contacts;
@@ -46,6 +47,7 @@ struct Totals {
     cg += d.cg_iterations;
     floor_binds += d.normal_floor_binds;
     largest_cluster = std::max(largest_cluster, d.largest_cluster);
+    max_approach = std::max(max_approach, d.max_approach_per_step);
   }
 };
 
@@ -131,6 +133,8 @@ int main(int argc, char** argv) {
              "largest cluster {} fibers\n",
              totals.contacts / n, totals.stuck / n, totals.coulomb / n, totals.factorizations / n,
              totals.cg / n, totals.floor_binds / n, totals.largest_cluster);
+  fmt::print("  contacts      worst approach in one step {:.3g} b = {:.3g} h_c\n", totals.max_approach,
+             totals.max_approach / P.h_c);
   fmt::print("  peak memory   {:.1f} MiB (resident)\n", peak_rss_mib());
   return 0;
 }

@@ -277,7 +277,13 @@ void Simulation::solve_constraints() {
     term[rows_[r].seg_a] += lambda_[r] * rows_[r].J_a;
     term[rows_[r].seg_b] += lambda_[r] * rows_[r].J_b;
   }
-  for (const Contact& c : contacts_) (c.stuck ? diag_.stuck : diag_.sliding)++;
+  for (const Contact& c : contacts_) {
+    (c.stuck ? diag_.stuck : diag_.sliding)++;
+    const Vec3 u_a = V_[c.seg_a].head<3>() + V_[c.seg_a].tail<3>().cross(c.G_a);
+    const Vec3 u_b = V_[c.seg_b].head<3>() + V_[c.seg_b].tail<3>().cross(c.G_b) +
+                     b.image_velocity(c.nz);
+    diag_.max_approach_per_step = std::max(diag_.max_approach_per_step, -dt * c.n.dot(u_b - u_a));
+  }
   for (char held : normal_released_) diag_.normal_floor_binds += held;
 }
 

@@ -45,6 +45,9 @@ struct StepDiagnostics {
   int cg_iterations = 0;        // conjugate-gradient iterations between them
   double max_rotation_per_step = 0.0;  // largest |w| dt of the step [rad]
   int max_rotation_segment = -1;       // ... on this segment
+  // Largest closing of a contact's gap over the step, -dt n.du [b] (0 if none closes): the step
+  // is detection-safe while it stays well below the contact range h_c.
+  double max_approach_per_step = 0.0;
   double max_joint_correction = 0.0;   // largest move that closed the joints after the step [b]
   int max_correction_segment = -1;     // ... of this segment
 };
