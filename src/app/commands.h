@@ -18,6 +18,7 @@ struct RunOptions {
   std::vector<std::string> overrides;
   std::optional<int> threads;
   bool resume = false;
+  bool force = false;  // replace an existing output file
   bool quiet = false;
 };
 int run_command(const RunOptions& options);

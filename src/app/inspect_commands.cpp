@@ -16,6 +16,13 @@ int analyze_command(const AnalyzeOptions& o) {
   for (const std::string& file : o.files) {
     const TrajectoryReader reader = TrajectoryReader::open(file);
     const Scene scene = parse_scene(reader.scene_text(), file + ":/parameters/scene");
+    if (o.from_strain && *o.from_strain > scene.model.strain) {  // >= 0 is checked by main.cpp
+      fmt::print(stderr,
+                 "flocsim analyze: {}: --from = {}: out of range; allowed: a strain in "
+                 "[0, run.strain = {}]\n",
+                 file, *o.from_strain, scene.model.strain);
+      return kExitBadInput;
+    }
     AnalysisOptions ao{o.from_strain ? o.from_strain : scene.analysis.from_strain,
                        scene.analysis.bin_width, scene.analysis.g_threshold};
     try {

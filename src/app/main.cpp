@@ -1,6 +1,8 @@
 // flocsim: simulate, analyse and draw flocculation in sheared fiber suspensions.
+#include <cmath>
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -30,6 +32,8 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--resume", run.resume,
                     "Continue the trajectory from its last checkpoint (same final state, bit for "
                     "bit, as an uninterrupted run with the same thread count)");
+  run_cmd->add_flag("--force", run.force,
+                    "Replace the output file if it exists (without it, run refuses to overwrite)");
   run_cmd->add_flag("-q,--quiet", run.quiet, "No progress line, only errors and the summary");
   run_cmd->footer("Scene keys and their defaults:\n\n" + flocsim::default_scene_text());
 
@@ -44,7 +48,23 @@ int main(int argc, char** argv) {
       ->required()->check(CLI::ExistingFile);
   analyze_cmd->add_option("--from", analyze.from_strain,
                           "Start of the steady-state window [strain] (default: scene's "
-                          "analysis.from_strain, else the last third)");
+                          "analysis.from_strain, else the last third)")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            // A strain: finite and >= 0 (nan and negative values are not a window's start).
+            double x = 0.0;
+            try {
+              std::size_t used = 0;
+              x = std::stod(text, &used);
+              if (used != text.size()) return "expected a number, got " + text;
+            } catch (const std::exception&) {
+              return "expected a number, got " + text;
+            }
+            if (!(std::isfinite(x) && x >= 0.0))
+              return text + ": out of range; allowed: a strain in [0, run.strain]";
+            return {};
+          },
+          "STRAIN >= 0"));
   analyze_cmd->add_flag("--json", analyze.json,
                         "Print one JSON object instead of the summary (several files: the pooled "
                         "metrics, with each run's object under \"runs\")");

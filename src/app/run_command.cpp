@@ -108,6 +108,15 @@ int run_command(const RunOptions& o) {
   const std::string out = o.output.empty() ? scene.name + ".h5" : o.output;
   const int threads = o.threads.value_or(scene.run.threads);
 
+  // A trajectory is the result of hours of work: replacing one takes --force.
+  if (!o.resume && !o.force && std::filesystem::exists(out)) {
+    fmt::print(stderr,
+               "flocsim: {} exists; refusing to overwrite it. Continue it with --resume, replace "
+               "it with --force, or write elsewhere with -o\n",
+               out);
+    return kExitBadInput;
+  }
+
   std::optional<TrajectoryWriter> writer;
   State initial;
   if (o.resume) {

@@ -286,9 +286,25 @@ bool positive(double x) {
 const std::vector<KeyDef>& schema() {
   static const std::vector<KeyDef> keys = [] {
     std::vector<KeyDef> k;
-    k.push_back(string_key(
-        "", "name", "Name of the case (default: the file's stem).",
-        [](auto& s) -> auto& { return s.name; }));
+    {
+      // The name is the default trajectory path, <name>.h5 in the working directory: a plain
+      // file name, so that a scene cannot send its output elsewhere (../x, /etc/x) or to ".h5".
+      KeyDef name{"", "name", "Name of the case (default: the file's stem).", {}, {}};
+      name.read = [](Scene& s, const toml::node& v, const KeyContext& at) {
+        const std::string allowed =
+            "a file name: not empty, not \".\" or \"..\", without / \\ or control characters";
+        const auto* str = v.as_string();
+        if (!str) wrong_type(at, v, allowed);
+        const std::string& n = str->get();
+        const bool plain = std::none_of(n.begin(), n.end(), [](char c) {
+          return c == '/' || c == '\\' || static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
+        });
+        if (n.empty() || n == "." || n == ".." || !plain) out_of_range(at, node_text(v), allowed);
+        s.name = n;
+      };
+      name.show = [](const Scene& s) -> std::optional<std::string> { return quote(s.name); };
+      k.push_back(std::move(name));
+    }
     k.push_back(string_key(
         "", "description", "One line on what the case shows.",
         [](auto& s) -> auto& { return s.description; }));
@@ -466,13 +482,15 @@ const std::vector<KeyDef>& schema() {
         [](auto& s) -> auto& { return s.render.color; },
         Choices<ColorBy>{
             {"fiber", ColorBy::fiber}, {"floc", ColorBy::floc}, {"single", ColorBy::single}}));
-    const auto pixels = [](long long n) { return n >= 16 && n <= 16384; };
+    // The sizes `flocsim render --size` draws (render_command.cpp): a 4x multisampled frame of
+    // 8192^2 pixels already holds 2 GiB of colour and depth samples.
+    const auto pixels = [](long long n) { return n >= 16 && n <= 8192; };
     k.push_back(integer_key(
         "render", "width", "Image width [pixels].", [](auto& s) -> auto& { return s.render.width; },
-        pixels, "an integer in [16, 16384]"));
+        pixels, "an integer in [16, 8192]"));
     k.push_back(integer_key(
         "render", "height", "Image height [pixels].",
-        [](auto& s) -> auto& { return s.render.height; }, pixels, "an integer in [16, 16384]"));
+        [](auto& s) -> auto& { return s.render.height; }, pixels, "an integer in [16, 8192]"));
     k.push_back(string_key(
         "render", "out_dir",
         "Directory for the PNGs; empty = beside the trajectory, named after it.",
@@ -710,6 +728,17 @@ void check_consistency(const Scene& s, const std::map<std::string, std::string>&
     throw SceneError(where("analysis.from_strain"), "analysis.from_strain",
                      float_text(*s.analysis.from_strain), "out of range",
                      fmt::format("a strain in [0, run.strain = {}]", float_text(s.model.strain)));
+  }
+  // Frames and checkpoints are counted in whole steps (run_command.cpp): an interval shorter
+  // than one step cannot be kept, and one of more than kMaxRunSteps steps cannot be counted.
+  for (const auto& [key, every] : {std::pair{"run.frame_every", s.run.frame_every},
+                                   std::pair{"run.checkpoint_every", s.run.checkpoint_every}}) {
+    if (!(every >= s.model.dt && every / s.model.dt <= kMaxRunSteps)) {
+      throw SceneError(where(key), key, float_text(every), "out of range",
+                       fmt::format("a strain in [run.dt = {}, {:g} run.dt = {:g}]",
+                                   float_text(s.model.dt), kMaxRunSteps,
+                                   kMaxRunSteps * s.model.dt));
+    }
   }
   const double half_box = 0.5 * s.model.box;  // [L]
   if (s.analysis.bin_width > half_box) {

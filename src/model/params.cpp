@@ -11,9 +11,17 @@ ResistanceFunctions spheroid_resistance(double r_e) {
   if (!(r_e > 1.0)) throw ParamError("r_e", fmt::format("{}", r_e), "must be > 1 (prolate)");
   const double e = std::sqrt(1.0 - 1.0 / (r_e * r_e));
   const double e2 = e * e, e3 = e2 * e, e5 = e3 * e2;
-  if (e < 1e-3) {
-    // Near-sphere: the closed forms lose all digits to cancellation; use the series to O(e^2).
-    return {1.0 - 0.4 * e2, 1.0 - 0.3 * e2, 1.0 - 0.6 * e2, 1.0 - 0.9 * e2, 0.4 * e2};
+  if (e < 1e-2) {
+    // Near-sphere: the closed forms lose digits to cancellation (their denominators are
+    // O(e^3) differences of O(e) terms: 1e-9 relative at e = 5e-3, 4e-5 at e = 1e-4). Their
+    // series to O(e^4), expanded from the closed forms above, is good to 1e-9 at e = 1e-2
+    // (the O(e^6) terms), as the closed forms are there. YH -> 0 like e^2, the others -> 1.
+    // e^2 = (r_e - 1)(r_e + 1)/r_e^2 keeps every digit (r_e - 1 is exact), where
+    // 1 - 1/r_e^2 keeps only those above 1e-16 / e^2.
+    const double s2 = (r_e - 1.0) * (r_e + 1.0) / (r_e * r_e), s4 = s2 * s2;
+    return {1.0 - 0.4 * s2 - (17.0 / 175.0) * s4, 1.0 - 0.3 * s2 - (57.0 / 700.0) * s4,
+            1.0 - 1.2 * s2 + (27.0 / 175.0) * s4, 1.0 - 0.9 * s2 + (18.0 / 175.0) * s4,
+            0.5 * s2 - 0.2 * s4};
   }
   const double Lg = std::log((1.0 + e) / (1.0 - e));
   ResistanceFunctions r{};
@@ -70,9 +78,14 @@ Params make_params(const ModelSpec& s) {
           s.attraction, "a number >= 0");
   require(std::isfinite(s.attraction_decay) && s.attraction_decay > 0.0,
           "contact.attraction_decay", s.attraction_decay, "a number > 0");
-  require(std::isfinite(s.dt) && s.dt > 0.0 && s.dt <= 0.1, "run.dt", s.dt,
-          "a number in (0, 0.1] (strain units)");
+  // Above 0.1 a first-order step cannot follow the flow; below kMinTimeStep, see params.h.
+  require(std::isfinite(s.dt) && s.dt >= kMinTimeStep && s.dt <= 0.1, "run.dt", s.dt,
+          "a number in [1e-8, 0.1] (strain units)");
   require(std::isfinite(s.strain) && s.strain >= 0.0, "run.strain", s.strain, "a number >= 0");
+  if (!(s.strain / s.dt <= kMaxRunSteps))
+    throw ParamError("run.strain", str(s.strain),
+                     fmt::format("at most {:g} steps of run.dt = {}: a strain <= {:g}",
+                                 kMaxRunSteps, s.dt, kMaxRunSteps * s.dt));
   require(std::isfinite(s.drift_beta) && s.drift_beta >= 0.0 && s.drift_beta <= 1.0,
           "run.drift_beta", s.drift_beta, "a number in [0, 1]");
 
@@ -95,9 +108,30 @@ Params make_params(const ModelSpec& s) {
           "large enough that r_e = 0.7 r_p / N_seg > 1");
   p.box_side = s.box * p.L;
   const double zeta3 = s.box * s.box * s.box;
-  p.N_fib = s.fibers > 0 ? s.fibers : static_cast<int>(std::lround(s.concentration * zeta3));
-  require(p.N_fib >= 1, "suspension.concentration", s.concentration,
+  // Counted in double before the cast: a huge concentration must not wrap around an int.
+  const double fibers = s.fibers > 0 ? s.fibers : std::round(s.concentration * zeta3);
+  require(fibers >= 1.0, "suspension.concentration", s.concentration,
           "large enough that round(nL^3 zeta^3) >= 1 fiber");
+  {
+    // Fibers (cylinders of volume pi b^2 L) fill at most the whole box, nL^3 <= L^2/(pi b^2);
+    // random placement gives up long before (DESIGN §4.9). And at most kMaxSegments segments.
+    const double by_volume = std::floor(std::pow(p.box_side, 3) / (M_PI * p.L));
+    const double by_segments = std::floor(kMaxSegments / p.N_seg);
+    const double most = std::min(by_volume, by_segments);
+    if (fibers > most) {
+      const std::string why =
+          by_volume <= by_segments
+              ? std::string("fibers fill at most the box volume, pi b^2 L each")
+              : fmt::format("at most {:g} segments in a box", kMaxSegments);
+      if (s.fibers > 0)
+        throw ParamError("suspension.fibers", std::to_string(s.fibers),
+                         fmt::format("at most {:g} fibers in this box ({})", most, why));
+      throw ParamError("suspension.concentration", str(s.concentration),
+                       fmt::format("nL^3 at most {:.6g} in this box, {:g} fibers ({})",
+                                   most / zeta3, most, why));
+    }
+  }
+  p.N_fib = static_cast<int>(fibers);
   p.number_density = p.N_fib / std::pow(p.box_side, 3);
   p.F_rep = 6.0 * M_PI * p.l * s.repulsion;
   p.h_c = s.range;

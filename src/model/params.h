@@ -53,6 +53,23 @@ struct ModelSpec {
   std::uint64_t seed = 1;
 };
 
+// Most steps one run may take. The step counter is an int64 and strain = step * dt is formed in
+// double, exact to 2^53 = 9e15; the bound is set far lower by what a run can finish: at the
+// engine's fastest (one rigid fiber, ~1e5 steps/s) 1e12 steps take four months, so a larger
+// count is a run.strain or run.dt off by orders of magnitude. Frame and checkpoint intervals
+// are counted in the same steps.
+inline constexpr double kMaxRunSteps = 1e12;
+
+// Smallest time step [strain]. The smallest any force law of the model needs is ~7e-6
+// (explicit bending at S_eff = 4, bench/README.md); 1e-8 leaves a factor 700 below it and keeps
+// the terms that scale as 1/dt (drift correction beta g/dt, implicit compliance 1/(k dt))
+// finite: at 1e-300 they overflow and the first step is NaN.
+inline constexpr double kMinTimeStep = 1e-8;
+
+// Most segments in one box. The random placement compares every pair of fibers, and a frame of
+// 1e7 segments is 0.6 GB of positions and orientations: beyond it a run cannot finish.
+inline constexpr double kMaxSegments = 1e7;
+
 // Validation error: names the key, the offending value and what is allowed.
 class ParamError : public std::runtime_error {
  public:

@@ -223,6 +223,80 @@ TEST_F(Cli, BadSceneIsExitTwoWithFileLineKeyValue) {
   EXPECT_EQ(run({"frobnicate"}).status, 2);
 }
 
+// Values that a plain range check would let through, each refused before any work: exit 2, a
+// message naming the key, the value and what is allowed, and no trajectory written.
+TEST_F(Cli, BadValuesAreRefusedBeforeAnyWork) {
+  struct Case {
+    std::vector<std::string> sets;
+    std::string key, value, allowed;
+  };
+  const std::vector<Case> cases = {
+      {{"run.strain=1e18"}, "run.strain", "1e+18", "at most 1e+12 steps of run.dt"},
+      {{"run.frame_every=1e308"}, "run.frame_every", "1e+308", "a strain in [run.dt = 0.0002"},
+      {{"run.checkpoint_every=1e308"}, "run.checkpoint_every", "1e+308",
+       "a strain in [run.dt = 0.0002"},
+      {{"run.dt=1e-300"}, "run.dt", "1e-300", "a number in [1e-8, 0.1]"},
+      {{"suspension.fibers=0", "suspension.concentration=1e12"}, "suspension.concentration",
+       "1000000000000", "nL^3 at most"},
+      {{"render.snapshots=last", "render.width=10000"}, "render.width", "10000",
+       "an integer in [16, 8192]"},
+      {{"name=../x"}, "name", "\"../x\"", "a file name"},
+      {{"name=/tmp/flocsim-cli-test-x"}, "name", "\"/tmp/flocsim-cli-test-x\"", "a file name"},
+      {{"name=\"\""}, "name", "\"\"", "a file name"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> args{"run", "small.toml"};
+    for (const std::string& set : c.sets) args.insert(args.end(), {"--set", set});
+    const Result r = run(args);
+    const std::string what = "--set " + c.sets.back() + ": " + r.err;
+    EXPECT_EQ(r.status, 2) << what;
+    EXPECT_NE(r.err.find(c.key + " = " + c.value), std::string::npos) << what;
+    EXPECT_NE(r.err.find("allowed: " + c.allowed), std::string::npos) << what;
+    EXPECT_EQ(r.err.find("bad_alloc"), std::string::npos) << what;
+  }
+  // Nothing was written: not the scene's default output, not the paths the names pointed to.
+  EXPECT_FALSE(fs::exists(path("small.h5")));
+  EXPECT_FALSE(fs::exists(dir_.parent_path() / "x.h5"));
+  EXPECT_FALSE(fs::exists("/tmp/flocsim-cli-test-x.h5"));
+}
+
+TEST_F(Cli, AnalyzeRefusesAWindowThatIsNoStrain) {
+  ASSERT_EQ(run({"run", "small.toml", "-o", "a.h5", "-q"}).status, 0);
+  for (const char* from : {"-1", "nan", "inf", "-0.5", "x"}) {
+    const Result r = run({"analyze", "a.h5", "--from", from});
+    EXPECT_EQ(r.status, 2) << "--from " << from << ": " << r.err;
+    EXPECT_NE(r.err.find("--from"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(from), std::string::npos) << r.err;
+  }
+  const Result past = run({"analyze", "a.h5", "--from", "0.5"});  // the run ends at strain 0.4
+  EXPECT_EQ(past.status, 2) << past.err;
+  EXPECT_NE(past.err.find("--from = 0.5"), std::string::npos) << past.err;
+  EXPECT_NE(past.err.find("a strain in [0, run.strain = 0.4]"), std::string::npos) << past.err;
+  EXPECT_EQ(run({"analyze", "a.h5", "--from", "0"}).status, 0);
+}
+
+TEST_F(Cli, RunRefusesToOverwriteATrajectoryUnlessForced) {
+  ASSERT_EQ(run({"run", "small.toml", "-o", "a.h5", "-q"}).status, 0);
+  const auto before = last_frame_bits(path("a.h5"));
+  const auto written = fs::last_write_time(path("a.h5"));
+  const Result again = run({"run", "small.toml", "-o", "a.h5", "-q", "--set", "run.seed=2"});
+  EXPECT_EQ(again.status, 2) << again.err;
+  EXPECT_NE(again.err.find("a.h5 exists"), std::string::npos) << again.err;
+  EXPECT_NE(again.err.find("--force"), std::string::npos) << again.err;
+  EXPECT_NE(again.err.find("--resume"), std::string::npos) << again.err;
+  EXPECT_EQ(fs::last_write_time(path("a.h5")), written);  // not touched
+  EXPECT_EQ(last_frame_bits(path("a.h5")), before);
+  // The default output, <name>.h5, is protected the same way.
+  ASSERT_EQ(run({"run", "small.toml", "-q"}).status, 0);
+  EXPECT_EQ(run({"run", "small.toml", "-q"}).status, 2);
+  // --resume of a finished run is allowed (it has nothing left to do), and --force replaces.
+  EXPECT_EQ(run({"run", "small.toml", "-o", "a.h5", "-q", "--resume"}).status, 0);
+  const Result forced =
+      run({"run", "small.toml", "-o", "a.h5", "-q", "--force", "--set", "run.seed=2"});
+  ASSERT_EQ(forced.status, 0) << forced.err;
+  EXPECT_NE(last_frame_bits(path("a.h5")), before);
+}
+
 TEST_F(Cli, OverfullBoxFailsFastSayingWhatToChange) {
   const Result r = run({"run", "small.toml", "--set", "suspension.fibers=3000"});
   EXPECT_EQ(r.status, 2);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "dynamics/contacts.h"
+#include "dynamics/hydrodynamics.h"
 #include "dynamics/initial_configuration.h"
 #include "dynamics/simulation.h"
 #include "model/fiber_geometry.h"
@@ -196,6 +197,109 @@ TEST(Friction, KineticFrictionNeverReversesTheSlip) {
   EXPECT_LT(s.du.norm(), 1e-2 * free_slip.norm());
 }
 
+TEST(Friction, CoulombThresholdSticksJustBelowTheLimitAndSlidesJustAbove) {
+  // Eq. 7 at its threshold. Held stuck, the pressed pair needs a friction force |F_s| = r |F_N|.
+  // A stuck contact's solve does not depend on mu_stat, so with mu_stat = r (1 + 1e-6) the same
+  // solve (the same bits) must keep it stuck, and with mu_stat = r (1 - 1e-6) release it: the
+  // threshold is mu_stat |F_N| itself, not a fraction or a multiple of it.
+  ModelSpec spec = pair_spec();
+  spec.mu_stat = 1e9;
+  Simulation held(make_params(spec), pressed_pair(make_params(spec), 0.25));
+  held.evaluate();
+  ASSERT_EQ(held.contacts().size(), 1u);
+  ASSERT_TRUE(held.contacts()[0].stuck);
+  const double r = held.contacts()[0].friction.norm() / std::abs(held.contacts()[0].F_N);
+  ASSERT_GT(r, 1e-3);  // the shear does load the contact tangentially
+  for (const double margin : {1e-6, -1e-6}) {
+    ModelSpec at = pair_spec();
+    at.mu_stat = r * (1.0 + margin);
+    const Params P = make_params(at);
+    Simulation sim(P, pressed_pair(P, 0.25));
+    sim.evaluate();
+    ASSERT_EQ(sim.contacts().size(), 1u);
+    const Contact& c = sim.contacts()[0];
+    EXPECT_EQ(c.stuck, margin > 0.0) << "mu_stat = r (1 + " << margin << "), r = " << r;
+    if (c.stuck) {
+      EXPECT_LE(c.friction.norm(), at.mu_stat * std::abs(c.F_N));
+      EXPECT_LT(slip(sim).du.norm(), 1e-9 * P.l);  // held: the slip of the stuck rows' round-off
+    } else {
+      EXPECT_EQ(c.friction.norm(), 0.0);  // mu_kin = 0: released, it carries no friction
+      EXPECT_GT(slip(sim).du.norm(), 1e-3);
+    }
+  }
+}
+
+// The pressed pair of `pressed_pair` at strain `strain` with a's centre at height z_a, so that
+// b (centre 8.7 b above a's) lies across the top z face when z_a is near the box side: b is then
+// stored as the image that the Lees–Edwards lattice puts inside the box, shifted by
+// -(delta, 0, side) (DESIGN §4.8).
+State pressed_pair_at(const Params& P, double h0, double strain, double z_a) {
+  State s = pressed_pair(P, h0);
+  const Vec3 move(0.0, 0.0, z_a - s.r[0].z());
+  for (Vec3& r : s.r) r += move;
+  s.strain = strain;
+  const LeesEdwardsBox box = LeesEdwardsBox::at_strain(P.box_side, strain);
+  if (s.r[1].z() >= P.box_side) s.r[1] -= Vec3(box.offset, 0.0, P.box_side);
+  return s;
+}
+
+// A pair through the sheared z face and the same pair inside the box are the same physics seen
+// from frames that move relative to each other with the flow: every contact quantity is equal,
+// and every segment's velocity relative to the ambient flow at its own stored centre is equal.
+void expect_same_pair_through_the_face(const ModelSpec& spec, bool stuck) {
+  const Params P = make_params(spec);
+  const double strain = 0.37;  // delta = 0.37 side: the image lattice is sheared
+  Simulation inside(P, pressed_pair_at(P, 0.25, strain, 0.5 * P.box_side));
+  Simulation across(P, pressed_pair_at(P, 0.25, strain, P.box_side - 3.0));
+  inside.evaluate();
+  across.evaluate();
+  ASSERT_EQ(inside.contacts().size(), 1u);
+  ASSERT_EQ(across.contacts().size(), 1u);
+  const Contact &a = inside.contacts()[0], &b = across.contacts()[0];
+  ASSERT_EQ(a.nz, 0);
+  ASSERT_NE(b.nz, 0);  // found through the z image
+  EXPECT_EQ(a.stuck, stuck);
+  EXPECT_EQ(b.stuck, stuck);
+  // Positions differ by lattice vectors of 180 b and the flow by 180 b gammadot across the face,
+  // so the two solves see the same numbers up to round-off of that size (velocities ~1e-16 x
+  // 180 b gammadot x the solve's amplification). Seen: <= 5.3e-13 (velocities relative to the
+  // flow), 2.4e-13 (friction, relative), 1.7e-13 (F_N); 5e-11 is allowed. A wrong image
+  // velocity changes the sliding friction's direction by O(1).
+  const double tol = 5e-11;
+  EXPECT_NEAR(b.h, a.h, tol);
+  EXPECT_LE((b.n - a.n).norm(), tol);
+  EXPECT_REL_NEAR(b.F_N, a.F_N, tol);
+  EXPECT_LE((b.friction - a.friction).norm(), tol * a.friction.norm()) << "friction inside "
+      << a.friction.transpose() << ", through the face " << b.friction.transpose();
+  const Vec3 slip_a = slip(inside).du, slip_b = slip(across).du;
+  EXPECT_LE((slip_b - slip_a).norm(), tol * std::max(1.0, slip_a.norm()))
+      << "slip inside " << slip_a.transpose() << ", through the face " << slip_b.transpose();
+  for (int i = 0; i < 2; ++i) {
+    const Vec3 u_in = inside.velocities()[i].head<3>() - shear_velocity(inside.state().r[i]);
+    const Vec3 u_across = across.velocities()[i].head<3>() - shear_velocity(across.state().r[i]);
+    EXPECT_LE((u_across - u_in).norm(), tol * std::max(1.0, u_in.norm())) << "segment " << i;
+    EXPECT_LE((across.velocities()[i].tail<3>() - inside.velocities()[i].tail<3>()).norm(),
+              tol * std::max(1.0, inside.velocities()[i].tail<3>().norm()))
+        << "segment " << i;
+  }
+}
+
+TEST(ContactAcrossTheShearedFace, StuckContactEqualsThePairInsideTheBox) {
+  ModelSpec spec = pair_spec();
+  spec.mu_stat = 1e9;
+  expect_same_pair_through_the_face(spec, true);
+}
+
+TEST(ContactAcrossTheShearedFace, SlidingContactEqualsThePairInsideTheBox) {
+  // Sliding with kinetic friction: the friction force follows the slip velocity, which across
+  // the face includes the image's velocity, -nz side gammadot in x (a wrong sign there would
+  // turn the force along a slip of ~360 b gammadot).
+  ModelSpec spec = pair_spec();
+  spec.mu_stat = 0.0;
+  spec.mu_kin = 0.05;
+  expect_same_pair_through_the_face(spec, false);
+}
+
 TEST(Friction, DenseSuspensionRespectsTheCoulombBoundEveryStep) {
   // Paper's Fig. 3(a) fibers at nL^3 = 20 in a 1.5 L box, mu_stat = 1 so that many contacts
   // reach the static limit and slide. |F_fric| <= mu_stat |F_N| is exact for stuck contacts:
@@ -221,26 +325,39 @@ TEST(Friction, DenseSuspensionRespectsTheCoulombBoundEveryStep) {
   EXPECT_GT(sim.diagnostics().contacts, 0);
 }
 
-TEST(Suspension, DenseRunToStrain20StaysPhysical) {
+TEST(Suspension, DenseRunStaysPhysical) {
   // nL^3 = 20, N_seg = 5, r_p = 75, zeta = 1.5, mu_stat = 20: no NaN, no fiber passing through
   // another (the repulsion keeps every gap far above -2b, where axes would cross), joints closed.
+  // At the Fig. 3 scenes' step, gammadot dt = 1e-3, to strain 4 (4000 steps, formerly 1e5 at
+  // 2e-4 to strain 20): from one contact at strain 0 the suspension gathers 28 contacts and a
+  // stuck cluster of 11 fibers by strain 1 and one of ~46 of the 68 fibers by strain 3, with a
+  // few contacts sliding: the contact, friction and large-cluster paths of the long run.
   ModelSpec spec;
   spec.mu_stat = 20.0;
+  spec.dt = 1e-3;
   const Params P = make_params(spec);
   Simulation sim(P, random_suspension(P, 11), 2);
   double min_gap = std::numeric_limits<double>::infinity(), worst_joint = 0.0;
-  const int steps = static_cast<int>(std::lround(20.0 / spec.dt));
+  int stuck_seen = 0, sliding_seen = 0, largest_cluster = 0, solver_failures = 0;
+  const int steps = static_cast<int>(std::lround(4.0 / spec.dt));
   for (int k = 0; k < steps; ++k) {
     sim.step();
     for (const Contact& c : sim.contacts()) min_gap = std::min(min_gap, c.h);
+    stuck_seen += sim.diagnostics().stuck;
+    sliding_seen += sim.diagnostics().sliding;
+    solver_failures += sim.diagnostics().solver_failures;  // of this step
+    largest_cluster = std::max(largest_cluster, sim.diagnostics().largest_cluster);
     if (k % 50 == 0) {
       worst_joint = std::max(worst_joint, max_joint_gap(P, sim.state()));
       for (const Vec3& r : sim.state().r) ASSERT_TRUE(r.allFinite()) << "step " << k;
     }
   }
-  EXPECT_EQ(sim.diagnostics().solver_failures, 0);
+  EXPECT_EQ(solver_failures, 0);
   EXPECT_GT(min_gap, -0.5);
   EXPECT_LT(worst_joint, 1e-6 * P.l);
+  EXPECT_GT(stuck_seen, 10000);  // the friction paths were exercised (seen: 1.7e5 and 6e3)...
+  EXPECT_GT(sliding_seen, 100);
+  EXPECT_GE(largest_cluster, 20);  // ...in a large cluster (seen: 49 fibers)
 }
 
 }  // namespace

@@ -128,6 +128,136 @@ TEST(Relax, ImplicitTorquesRelaxAStiffFiberAtFifteenTimesTheExplicitStep) {
   EXPECT_REL_NEAR(t_stiff / (t_ref * 0.05 / 4.0), 1.0, 0.06);
 }
 
+// Closed form of the bending rate of a two-segment fiber in still fluid (isotropic joint,
+// straight at rest, bent in a plane by theta). Each segment has half-length l, axis p_k, centre
+// r_k, drag F = -6 pi l [XA pp + YA (I - pp)] v and T = -8 pi l^3 [XC pp + YC (I - pp)] w
+// (DESIGN §4.2). Put the joint at the origin, the bend axis along y, p_1 = (c, 0, s),
+// p_2 = (c, 0, -s) with c = cos(theta/2), s = sin(theta/2), r_1 = -l p_1, r_2 = l p_2. The
+// elastic torque is kappa_b theta y on 1 and -kappa_b theta y on 2 (the deviation is a pure
+// rotation theta about y, so K psi = kappa_b theta y exactly, for any theta).
+// The shape is symmetric under the mirror x -> -x, so the motion is too: w_2 = -w_1 = -w y, and
+// the joint force X (+X on 1 at r_1 + l p_1, -X on 2) is mirror-symmetric: X = (X, 0, 0).
+//  - force balance of 1:  v_1 = X [c^2/XA + s^2/YA] x / (6 pi l) in x (plus a z part);
+//  - the joint moves along the mirror plane: x . (v_1 + l w_1 x p_1) = 0, with
+//    (y x p_1) . x = s, so X [c^2/XA + s^2/YA] / (6 pi l) + l w s = 0;
+//  - torque balance of 1 about r_1: -8 pi l^3 YC w + kappa_b theta + l s X = 0.
+// Eliminating X: w = kappa_b theta / (l^3 [8 pi YC + 6 pi s^2 / (c^2/XA + s^2/YA)]), and since
+// d theta/dt = y . (w_2 - w_1) = -2 w,
+//   d theta/dt = -2 kappa_b theta / (l^3 [8 pi YC + 6 pi s^2 / (c^2/XA + s^2/YA)]),
+// i.e. the rate kappa_b / (4 pi l^3 YC) as theta -> 0, slowed at finite theta by the drag of the
+// segments' centres, which must move for the ends to swing.
+// kappa_b is built here from the scene's S_eff (EI = S_eff L^4, kappa_b = EI/(2l), L = 4l) and
+// XA, YA, YC from Perrin's friction coefficients of a prolate spheroid (semi-axes l, l/r_e), not
+// from Params, so that neither a wrong stiffness nor a wrong resistance function can cancel.
+struct TwoSegmentFiber {
+  double l, kappa_b, XA, YA, YC;
+  double rate(double theta) const {  // -(d theta/dt) / theta
+    const double c = std::cos(0.5 * theta), s = std::sin(0.5 * theta);
+    return 2.0 * kappa_b /
+           (l * l * l * (8.0 * M_PI * YC + 6.0 * M_PI * s * s / (c * c / XA + s * s / YA)));
+  }
+};
+
+TwoSegmentFiber two_segment_fiber(const ModelSpec& spec) {
+  TwoSegmentFiber f{};
+  f.l = spec.aspect_ratio / 2.0;                     // b = 1, N_seg = 2
+  const double L = 4.0 * f.l;
+  f.kappa_b = spec.stiffness * std::pow(L, 4) / (2.0 * f.l);
+  const double r_e = 0.7 * spec.aspect_ratio / 2.0;  // the paper's equivalent spheroid
+  const double a = 1.0, b = 1.0 / r_e, root = std::sqrt(a * a - b * b);
+  const double S = 2.0 / root * std::log((a + root) / b);
+  f.XA = 16.0 * M_PI * (a * a - b * b) / ((2.0 * a * a - b * b) * S - 2.0 * a) / (6.0 * M_PI);
+  f.YA = 32.0 * M_PI * (a * a - b * b) / ((2.0 * a * a - 3.0 * b * b) * S + 2.0 * a) / (6.0 * M_PI);
+  f.YC = (32.0 * M_PI / 3.0) * (std::pow(a, 4) - std::pow(b, 4)) /
+         ((2.0 * a * a - b * b) * S - 2.0 * a) / (8.0 * M_PI);
+  return f;
+}
+
+ModelSpec two_segment_spec(Bending bending) {
+  ModelSpec spec = test::single_fiber_spec();
+  spec.segments = 2;
+  spec.aspect_ratio = 30.0;  // l = 15, r_e = 10.5: the paper's segments
+  spec.stiffness = 0.05;
+  spec.theta_eq = 0.0;
+  spec.phi_eq = 0.0;
+  spec.shear_rate = 0.0;
+  spec.bending = bending;
+  spec.dt = 1e-4;
+  return spec;
+}
+
+// The fiber bent by theta_0 about body e2 of its first segment, in a general orientation.
+State bent_two_segment_fiber(const ModelSpec& spec, double theta_0) {
+  ModelSpec bent = spec;
+  bent.theta_eq = theta_0;
+  const Params P = make_params(bent);
+  State s;
+  s.segments_per_fiber = 2;
+  append_equilibrium_fiber(P, Vec3::Constant(P.box_side / 2),
+                           Quat(Eigen::AngleAxisd(0.4, Vec3(1, 2, 3).normalized())), s);
+  return s;
+}
+
+double bend_angle(const State& s) {
+  return joint_deviation(s.q[0], s.q[1], Quat::Identity()).norm();
+}
+
+TEST(RelaxationRate, BentTwoSegmentFiberBendsBackAtTheClosedFormRate) {
+  // Explicit torques: the velocities of one evaluation are the closed form's instantaneous
+  // rate, with no time-step error. Implicit torques: the joint torque is taken at the end of
+  // the step (linearly implicit Euler, constraints.h), which for this one-mode motion divides
+  // the rate by 1 + k dt exactly. Seen: <= 2.4e-13 relative in both (round-off of the solve, at
+  // the largest angle); 3e-11 is allowed. A stiffness or YC off by 1e-3 shows.
+  for (const Bending bending : {Bending::explicit_, Bending::implicit}) {
+    const ModelSpec spec = two_segment_spec(bending);
+    const TwoSegmentFiber f = two_segment_fiber(spec);
+    for (const double theta_0 : {0.05, 0.6, 1.5}) {
+      Simulation sim(make_params(spec), bent_two_segment_fiber(spec, theta_0));
+      sim.evaluate();
+      const Vec3 axis_e2 = sim.state().q[0] * Vec3::UnitY();  // the bend axis
+      const double dtheta_dt =
+          axis_e2.dot(sim.velocities()[1].tail<3>() - sim.velocities()[0].tail<3>());
+      const double theta = bend_angle(sim.state());
+      ASSERT_NEAR(theta, theta_0, 1e-12);
+      const double k = f.rate(theta);
+      const bool implicit = bending == Bending::implicit;
+      const double expected = implicit ? k / (1.0 + k * spec.dt) : k;
+      EXPECT_REL_NEAR(-dtheta_dt / theta, expected, 3e-11)
+          << "theta_0 " << theta_0 << (implicit ? ", implicit" : ", explicit");
+    }
+  }
+}
+
+TEST(RelaxationRate, BentTwoSegmentFiberFollowsTheClosedFormInTime) {
+  // theta(t) from d theta/dt = -rate(theta) theta (RK4 with 100 substeps per simulation step,
+  // error ~1e-16) against the simulation to t = 1 (about 3.5 decay times, rate 3.4–3.9 per
+  // strain). Each step of the simulation is first order in k dt = 4e-4: the integrated error
+  // is ~(k dt / 2) k t = 7e-4 relative at the end. Seen: 7.2e-4 (explicit torques, forward
+  // Euler: decays faster) and 7.7e-4 (implicit: slower); 5e-2 is allowed, while a stiffness
+  // 1.5x too large moves theta(1) by a factor 7, and a YC off by 10 % by 40 %.
+  for (const Bending bending : {Bending::explicit_, Bending::implicit}) {
+    const ModelSpec spec = two_segment_spec(bending);
+    const TwoSegmentFiber f = two_segment_fiber(spec);
+    const double theta_0 = 0.6, t_end = 1.0;
+    Simulation sim(make_params(spec), bent_two_segment_fiber(spec, theta_0));
+    double theta = theta_0;
+    const int substeps = 100;
+    const double h = spec.dt / substeps;
+    auto d = [&](double x) { return -f.rate(x) * x; };
+    while (sim.state().strain < t_end - 0.5 * spec.dt) {
+      sim.step();
+      for (int k = 0; k < substeps; ++k) {
+        const double k1 = d(theta), k2 = d(theta + 0.5 * h * k1), k3 = d(theta + 0.5 * h * k2),
+                     k4 = d(theta + h * k3);
+        theta += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+      }
+    }
+    EXPECT_LT(theta, 0.05 * theta_0);  // it has relaxed, so the rate was tested, not the start
+    EXPECT_REL_NEAR(bend_angle(sim.state()), theta, 5e-2)
+        << (bending == Bending::implicit ? "implicit" : "explicit");
+  }
+}
+
 TEST(Anisotropic, BendsMoreEasilyAboutE2) {
   // The same deviation angle about the body e1 and e2 axes of a joint stores energy in the
   // ratio kappa_hard / kappa_easy (exact: U = psi^T K psi / 2).

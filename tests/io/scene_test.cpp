@@ -248,7 +248,79 @@ TEST(SceneError, ParamErrorIsReportedAtTheLineOfItsKey) {
   expect_message(e, "cases/param.toml:4", "fiber.stiffness", "-1", "a number >= 0");
 
   const SceneError dt = error_of([] { parse_scene("[run]\ndt = 0.5\n", "cases/param.toml"); });
-  expect_message(dt, "cases/param.toml:2", "run.dt", "0.5", "a number in (0, 0.1]");
+  expect_message(dt, "cases/param.toml:2", "run.dt", "0.5", "a number in [1e-8, 0.1]");
+}
+
+// Values that pass a plain range check but would make the run wrong: each is refused, naming
+// where, the key, the value and what is allowed.
+TEST(SceneError, StepCountsBeyondWhatARunCanTakeAreRefused) {
+  // 1e18 / 2e-4 steps would overflow the step count (which the run loop then clamped to 1).
+  const SceneError strain = error_of([] { parse_scene("[run]\nstrain = 1e18\n", "bad.toml"); });
+  expect_message(strain, "bad.toml:2", "run.strain", "1e+18",
+                 "at most 1e+12 steps of run.dt = 0.0002: a strain <= 2e+08");
+  // Intervals are whole steps: from one step up to the same bound.
+  const SceneError frames =
+      error_of([] { parse_scene("[run]\nframe_every = 1e308\n", "bad.toml"); });
+  expect_message(frames, "bad.toml:2", "run.frame_every", "1e+308",
+                 "a strain in [run.dt = 0.0002, 1e+12 run.dt = 2e+08]");
+  const SceneError checkpoints =
+      error_of([] { parse_scene("[run]\ncheckpoint_every = 1e308\n", "bad.toml"); });
+  expect_message(checkpoints, "bad.toml:2", "run.checkpoint_every", "1e+308",
+                 "a strain in [run.dt = 0.0002, 1e+12 run.dt = 2e+08]");
+  const SceneError sub_step =
+      error_of([] { parse_scene("[run]\ndt = 1e-3\nframe_every = 1e-4\n", "bad.toml"); });
+  expect_message(sub_step, "bad.toml:3", "run.frame_every", "0.0001",
+                 "a strain in [run.dt = 0.001,");
+  // A 1e-8 step to strain 1e4 is 1e12 steps: the largest run accepted.
+  EXPECT_NO_THROW(parse_scene("[run]\ndt = 1e-8\nstrain = 1e4\nframe_every = 1e-8\n", "ok.toml"));
+}
+
+TEST(SceneError, TimeStepTooSmallToComputeIsRefused) {
+  // At 1e-300 the 1/dt terms of the step overflow and step 1 is NaN.
+  const SceneError dt = error_of([] { parse_scene("[run]\ndt = 1e-300\n", "bad.toml"); });
+  expect_message(dt, "bad.toml:2", "run.dt", "1e-300", "a number in [1e-8, 0.1]");
+}
+
+TEST(SceneError, ConcentrationBeyondAFullBoxIsRefusedAsTooLarge) {
+  // 1e12 * 1.5^3 fibers overflowed an int, and the message said "too small".
+  const SceneError huge =
+      error_of([] { parse_scene("[suspension]\nconcentration = 1e12\n", "bad.toml"); });
+  expect_message(huge, "bad.toml:2", "suspension.concentration", "1000000000000",
+                 "nL^3 at most");
+  EXPECT_EQ(std::string(huge.what()).find("large enough"), std::string::npos) << huge.what();
+  // Just above the box's volume (225^3 b^3 / (pi 150 b^3) = 24171.6 of the paper's fibers): by
+  // volume. A billion fibers: by the segment bound.
+  const SceneError full =
+      error_of([] { parse_scene("[suspension]\nfibers = 24172\n", "bad.toml"); });
+  expect_message(full, "bad.toml:2", "suspension.fibers", "24172",
+                 "at most 24171 fibers in this box (fibers fill at most the box volume");
+  const SceneError many = error_of(
+      [] { parse_scene("[suspension]\nbox = 20\nfibers = 1000000000\n", "bad.toml"); });
+  expect_message(many, "bad.toml:3", "suspension.fibers", "1000000000",
+                 "at most 2e+06 fibers in this box (at most 1e+07 segments");
+}
+
+TEST(SceneError, ImageSizeBeyondTheRenderersIsRefusedBeforeTheRun) {
+  const SceneError width = error_of([] { parse_scene("[render]\nwidth = 8193\n", "bad.toml"); });
+  expect_message(width, "bad.toml:2", "render.width", "8193", "an integer in [16, 8192]");
+  const SceneError height = error_of([] { parse_scene("[render]\nheight = 16384\n", "bad.toml"); });
+  expect_message(height, "bad.toml:2", "render.height", "16384", "an integer in [16, 8192]");
+  EXPECT_EQ(parse_scene("[render]\nwidth = 8192\n", "ok.toml").render.width, 8192);
+}
+
+TEST(SceneError, NameMustBeAPlainFileName) {
+  // The name is the default output path <name>.h5: no directories, nothing empty.
+  const std::string allowed = "a file name: not empty";
+  for (const char* name : {"../x", "/tmp/x", "a/b", "", "..", ".", "a\\\\b", "tab\\there"}) {
+    const std::string text = std::string("name = \"") + name + "\"\n";
+    const SceneError e = error_of([&] { parse_scene(text, "bad.toml"); });
+    EXPECT_EQ(e.where(), "bad.toml:1") << e.what();
+    EXPECT_EQ(e.key(), "name") << e.what();
+    EXPECT_NE(std::string(e.what()).find(allowed), std::string::npos) << e.what();
+  }
+  const SceneError set = error_of([] { parse_scene("", "o.toml", {"name=../up"}); });
+  expect_message(set, "--set name=../up", "name", "\"../up\"", allowed);
+  EXPECT_EQ(parse_scene("name = \"a b.c-d\"\n", "ok.toml").name, "a b.c-d");
 }
 
 TEST(SceneError, ParamErrorOnAKeyNotWrittenSaysDefault) {

@@ -1,6 +1,7 @@
 #include "model/params.h"
 
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -59,6 +60,100 @@ TEST(Params, RejectsOutOfRangeWithKeyValueAndRange) {
   s = ModelSpec{};
   s.aspect_ratio = 1.2;  // r_e = 0.7 * 1.2 / 5 < 1: not a prolate segment
   EXPECT_THROW(make_params(s), ParamError);
+}
+
+// The closed forms of DESIGN §4.2 (Kim & Karrila 1991, ch. 3) in long double (64-bit mantissa),
+// with e^2 = (r_e - 1)(r_e + 1)/r_e^2 so that no digit of r_e - 1 is lost.
+struct LongResistance {
+  long double XA, YA, XC, YC, YH;
+};
+LongResistance closed_forms_long(double r_e_double) {
+  const long double r_e = r_e_double;
+  const long double e2 = (r_e - 1.0L) * (r_e + 1.0L) / (r_e * r_e);
+  const long double e = std::sqrt(e2), e3 = e2 * e, e5 = e3 * e2;
+  // log1p: Lg ~ 2e is then exact to relative round-off, where log((1+e)/(1-e)) errs by the
+  // absolute round-off of its argument, 1e-19 / e^3 relative in the denominators.
+  const long double Lg = std::log1p(2.0L * e / (1.0L - e));
+  return {(8.0L / 3.0L) * e3 / (-2.0L * e + (1.0L + e2) * Lg),
+          (16.0L / 3.0L) * e3 / (2.0L * e + (3.0L * e2 - 1.0L) * Lg),
+          (4.0L / 3.0L) * e3 * (1.0L - e2) / (2.0L * e - (1.0L - e2) * Lg),
+          (4.0L / 3.0L) * e3 * (2.0L - e2) / (-2.0L * e + (1.0L + e2) * Lg),
+          (4.0L / 3.0L) * e5 / (-2.0L * e + (1.0L + e2) * Lg)};
+}
+
+double rel(double actual, long double expected) {
+  return static_cast<double>(std::abs((actual - expected) / expected));
+}
+
+TEST(Resistance, NearSphereSeriesEqualsTheClosedFormsInLongDouble) {
+  // Expanding the closed forms in e: XA = 1 - 2/5 e^2, YA = 1 - 3/10 e^2, XC = 1 - 6/5 e^2,
+  // YC = 1 - 9/10 e^2, YH = e^2/2, each + O(e^4). At r_e = 1 + 1e-7 (e = 4.5e-4) the double
+  // closed forms keep ~5 digits, the long double ones ~13 (round-off 1e-19 / e^2 in the
+  // denominators); the series' truncation there is O(e^4) relative to its last term, 1e-14.
+  // Seen: <= 2.0e-13 for all five; 2e-11 is allowed. A wrong O(e^2) coefficient is off by
+  // > 1e-8 (by 0.1 e^2 = 2e-8 per 0.1 of a coefficient; YH by 20 % per 0.1).
+  // At e = 9e-3, below the switch to the closed forms at 1e-2, the series' own truncation
+  // sets the error: seen <= 2.5e-14 for XA..YC and 6.4e-10 for YH (its O(e^4) term relative to
+  // e^2/2, 17/350 e^6 / (e^2/2) = 0.1 e^4); 3e-12 and 6e-8 are allowed.
+  struct Point {
+    double r_e, tolerance_1, tolerance_YH;
+  };
+  for (const Point& pt : {Point{1.0 + 1e-7, 2e-11, 2e-11}, Point{1.0000405, 3e-12, 6e-8}}) {
+    const ResistanceFunctions r = spheroid_resistance(pt.r_e);
+    const LongResistance x = closed_forms_long(pt.r_e);
+    EXPECT_LE(rel(r.XA, x.XA), pt.tolerance_1) << "XA at r_e " << pt.r_e;
+    EXPECT_LE(rel(r.YA, x.YA), pt.tolerance_1) << "YA at r_e " << pt.r_e;
+    EXPECT_LE(rel(r.XC, x.XC), pt.tolerance_1) << "XC at r_e " << pt.r_e;
+    EXPECT_LE(rel(r.YC, x.YC), pt.tolerance_1) << "YC at r_e " << pt.r_e;
+    EXPECT_LE(rel(r.YH, x.YH), pt.tolerance_YH) << "YH at r_e " << pt.r_e;
+  }
+  // The leading coefficients themselves, from the series' own definition (independent of the
+  // long double forms): (1 - XC)/e^2 -> 6/5 and YH/e^2 -> 1/2.
+  const double r_e = 1.0 + 1e-7;
+  const double e2 = (r_e - 1.0) * (r_e + 1.0) / (r_e * r_e);
+  const ResistanceFunctions r = spheroid_resistance(r_e);
+  EXPECT_NEAR((1.0 - r.XC) / e2, 1.2, 1e-6);
+  EXPECT_NEAR(r.YH / e2, 0.5, 1e-6);
+  EXPECT_NEAR((1.0 - r.XA) / e2, 0.4, 1e-6);
+  EXPECT_NEAR((1.0 - r.YA) / e2, 0.3, 1e-6);
+  EXPECT_NEAR((1.0 - r.YC) / e2, 0.9, 1e-6);
+}
+
+TEST(Resistance, ModerateAspectRatiosMatchPerrinsFrictionCoefficients) {
+  // An independent form of the same exact results: Perrin's (1934) friction coefficients of a
+  // prolate spheroid of semi-axes a > b, in a and b rather than e, with
+  // S = 2 (a^2 - b^2)^(-1/2) ln[(a + (a^2 - b^2)^(1/2)) / b]:
+  //   translation along / across the axis  16 pi (a^2 - b^2) / [(2a^2 - b^2) S - 2a],
+  //                                        32 pi (a^2 - b^2) / [(2a^2 - 3b^2) S + 2a],
+  //   rotation about / across the axis     (32 pi / 3) (a^2 - b^2) b^2 / (2a - b^2 S),
+  //                                        (32 pi / 3) (a^4 - b^4) / [(2a^2 - b^2) S - 2a],
+  // (eta0 = 1) which are 6 pi a XA, 6 pi a YA, 8 pi a^3 XC and 8 pi a^3 YC; and Jeffery's
+  // YH = YC (r_e^2 - 1)/(r_e^2 + 1). Evaluated in long double at a = 1, b = 1/r_e. The double
+  // closed forms agree to <= 2e-15 (seen: their round-off, largest in XC, whose value falls as
+  // 1/r_e^2); 100x that is allowed. Kim & Karrila's e and Perrin's S share no intermediate, so
+  // a changed term in any one closed form shows here.
+  for (double r_e : {1.5, 3.0, 10.5, 21.0, 50.0}) {
+    const ResistanceFunctions r = spheroid_resistance(r_e);
+    const long double a = 1.0L, b = 1.0L / static_cast<long double>(r_e);
+    const long double a2 = a * a, b2 = b * b, c = std::sqrt(a2 - b2);
+    const long double S = 2.0L / c * std::log((a + c) / b);
+    const long double pi = 3.141592653589793238462643383279502884L;
+    const long double XA = 16.0L * pi * (a2 - b2) / ((2.0L * a2 - b2) * S - 2.0L * a) / (6.0L * pi * a);
+    const long double YA =
+        32.0L * pi * (a2 - b2) / ((2.0L * a2 - 3.0L * b2) * S + 2.0L * a) / (6.0L * pi * a);
+    const long double XC =
+        (32.0L * pi / 3.0L) * (a2 - b2) * b2 / (2.0L * a - b2 * S) / (8.0L * pi * a * a2);
+    const long double YC = (32.0L * pi / 3.0L) * (a2 * a2 - b2 * b2) /
+                           ((2.0L * a2 - b2) * S - 2.0L * a) / (8.0L * pi * a * a2);
+    const long double re2 = static_cast<long double>(r_e) * r_e;
+    const long double YH = YC * (re2 - 1.0L) / (re2 + 1.0L);
+    const double tolerance = 2e-13;
+    EXPECT_LE(rel(r.XA, XA), tolerance) << "XA at r_e " << r_e;
+    EXPECT_LE(rel(r.YA, YA), tolerance) << "YA at r_e " << r_e;
+    EXPECT_LE(rel(r.XC, XC), tolerance) << "XC at r_e " << r_e;
+    EXPECT_LE(rel(r.YC, YC), tolerance) << "YC at r_e " << r_e;
+    EXPECT_LE(rel(r.YH, YH), tolerance) << "YH at r_e " << r_e;
+  }
 }
 
 TEST(Params, UFiberRadiusOfCurvature) {

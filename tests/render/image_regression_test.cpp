@@ -145,8 +145,8 @@ TEST_P(ImageRegression, MatchesReference) {
   const char* update = std::getenv("FLOCSIM_UPDATE_REFERENCES");
   if (update && std::string(update) == "1") {
     write_png(reference.string(), actual);
-    std::printf("updated %s\n", reference.c_str());
-    return;
+    // Nothing was compared: a skip, so that an update run cannot read as a passing suite.
+    GTEST_SKIP() << "updated " << reference << "; compared nothing";
   }
   ASSERT_TRUE(std::filesystem::exists(reference))
       << reference << " is missing; run with FLOCSIM_UPDATE_REFERENCES=1 to create it";
