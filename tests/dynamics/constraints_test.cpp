@@ -32,7 +32,9 @@ TEST(Joints, GapsStayBelowBoundOverLongShear) {
     sim.step();
     if (k % 100 == 0) worst = std::max(worst, max_joint_gap(P, sim.state()));
   }
-  EXPECT_LT(worst, 1e-6 * P.l);
+  // Seen: 1.8e-13 b (round-off of the rebuild along the joints); 2e-11 b is allowed, far
+  // inside the bound of 1e-6 l = 1.5e-5 b.
+  EXPECT_LT(worst, 2e-11);
 }
 
 class Balance : public ::testing::TestWithParam<JointType> {};
@@ -60,7 +62,8 @@ TEST_P(Balance, LoadsSumToZeroOnEverySegment) {
     const Vec6 hyd = hydrodynamic_load(P, s.r[i], axis(s.q[i]), sim.velocities()[i]);
     const Vec6 sum = hyd + L.joint[i] + L.elastic[i] + L.contact[i] + L.friction_kinetic[i] +
                      L.friction_static[i];
-    EXPECT_LE(sum.norm(), 1e-10 * scale) << "segment " << i;  // round-off of the solve
+    // Round-off of the solve: seen <= 3.9e-15 of the largest load; 4e-13 is allowed.
+    EXPECT_LE(sum.norm(), 4e-13 * scale) << "segment " << i;
   }
   // Newton's third law: joint forces cancel over the fiber and so do their moments about the
   // origin (with the hinge torques), since each row applies equal and opposite loads.
@@ -69,12 +72,14 @@ TEST_P(Balance, LoadsSumToZeroOnEverySegment) {
     F += L.joint[i].head<3>();
     T += L.joint[i].tail<3>() + s.r[i].cross(L.joint[i].head<3>());
   }
-  EXPECT_LE(F.norm(), 1e-10 * scale);
-  EXPECT_LE(T.norm(), 1e-10 * scale * P.L);
+  // Exact but for the summation's round-off: seen 1.6e-18 and 1.9e-17 of the largest load (and
+  // its moment over a fiber length); 2e-16 and 2e-15 are allowed.
+  EXPECT_LE(F.norm(), 2e-16 * scale);
+  EXPECT_LE(T.norm(), 2e-15 * scale * P.L);
   // And the elastic torques are pairwise opposite: they sum to zero.
   Vec3 Te = Vec3::Zero();
   for (int i = 0; i < s.segments(); ++i) Te += L.elastic[i].tail<3>();
-  EXPECT_LE(Te.norm(), 1e-10 * scale);
+  EXPECT_LE(Te.norm(), 3e-14 * scale);  // seen 2.3e-16 of the largest load
 }
 
 INSTANTIATE_TEST_SUITE_P(Joints, Balance, ::testing::Values(JointType::ball, JointType::pin),

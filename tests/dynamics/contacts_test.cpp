@@ -50,17 +50,18 @@ TEST(ContactForce, EqualOppositeAndThePapersLaw) {
     const Vec6 Fa = sim.loads().contact[c.seg_a], Fb = sim.loads().contact[c.seg_b];
     // F = 900 pi eta0 l b gammadot exp(-20 h), repulsive: a pushed down, b up.
     const double expected = 900.0 * M_PI * P.l * std::exp(-20.0 * h0);
-    EXPECT_REL_NEAR(normal_force(P, h0), expected, 1e-12);
+    EXPECT_REL_NEAR(normal_force(P, h0), expected, 1e-14);  // seen 1.4e-16: round-off of exp
     // Integrated linearly implicitly: the force is the law at the gap the step ends with,
-    // F(h) - k dt dh/dt, k = -dF/dh = 20 F(h); the solve meets it to round-off.
+    // F(h) - k dt dh/dt, k = -dF/dh = 20 F(h); the solve meets it to round-off (seen 1.1e-13,
+    // 1e-11 allowed), and the load on a is that force exactly (seen 0; round-off allowed).
     const auto& V = sim.velocities();
     const Vec3 du = V[c.seg_b].head<3>() + V[c.seg_b].tail<3>().cross(c.G_b) -
                     V[c.seg_a].head<3>() - V[c.seg_a].tail<3>().cross(c.G_a);
     const double implicit = expected - 20.0 * expected * spec.dt * c.n.dot(du);
-    EXPECT_REL_NEAR(c.F_N, implicit, 1e-9);
+    EXPECT_REL_NEAR(c.F_N, implicit, 1e-11);
     EXPECT_GT(c.n.dot(du), 0.0);  // pushed apart, so the force is below F(h)
-    EXPECT_REL_NEAR(-Fa(2), c.F_N, 1e-9);
-    EXPECT_LE((Fa.head<3>() + Fb.head<3>()).norm(), 1e-12 * expected);
+    EXPECT_REL_NEAR(-Fa(2), c.F_N, 1e-14);
+    EXPECT_LE((Fa.head<3>() + Fb.head<3>()).norm(), 1e-14 * expected);
   }
   // Beyond the range h_c = 0.33 b there is no contact.
   Simulation far(P, crossing_pair(P, 0.34));
@@ -76,7 +77,8 @@ TEST(ContactForce, AttractionChangesSignWhereTheTermsBalance) {
   const Params P = make_params(spec);
   const double disc = std::sqrt(400.0 - 4.0 * 35.0 * std::log(150.0 / 9.0));
   for (double root : {(20.0 - disc) / 70.0, (20.0 + disc) / 70.0}) {
-    EXPECT_NEAR(normal_force(P, root) / P.F_rep, 0.0, 1e-12);
+    // The roots in double: F_N / F_rep there is round-off (seen 3e-18); 3e-16 is allowed.
+    EXPECT_NEAR(normal_force(P, root) / P.F_rep, 0.0, 3e-16);
     const double eps = 1e-6;
     EXPECT_NE(normal_force(P, root - eps) > 0.0, normal_force(P, root + eps) > 0.0) << root;
   }
@@ -167,9 +169,10 @@ TEST(Friction, KineticFrictionOpposesTheSlip) {
     // On a the force points along the velocity of b relative to a: it drags a along with b,
     // i.e. opposes a's motion relative to b, with magnitude mu_kin |F_N|.
     EXPECT_GT(s.friction.dot(s.du), 0.0);
-    // The direction is refined from the slip of the latest solve: 1e-4 of alignment is left.
-    EXPECT_NEAR(s.friction.normalized().dot(s.du.normalized()), 1.0, 1e-4);
-    EXPECT_REL_NEAR(s.friction.norm(), spec.mu_kin * std::abs(c.F_N), 1e-12);
+    // The direction is refined from the slip of the latest solve until it no longer changes:
+    // seen aligned to 3.3e-16 and the magnitude exact to 3e-16; 3e-14 is allowed for both.
+    EXPECT_NEAR(s.friction.normalized().dot(s.du.normalized()), 1.0, 3e-14);
+    EXPECT_REL_NEAR(s.friction.norm(), spec.mu_kin * std::abs(c.F_N), 3e-14);
     ++sliding_steps;
     sim.step();
   }
@@ -188,13 +191,14 @@ TEST(Friction, KineticFrictionNeverReversesTheSlip) {
   const Slip s = slip(sim);
   EXPECT_FALSE(sim.contacts()[0].stuck);
   EXPECT_LT(s.friction.norm(), spec.mu_kin * std::abs(sim.contacts()[0].F_N));
-  // The slip is stopped (to 1% of the 5 b gammadot it would have freely), not reversed.
+  // The slip is stopped, not reversed: at the cap the contact rolls, its slip only the stuck
+  // rows' compliance (seen 1e-9 of the 5 b gammadot it would have freely; 1e-7 is allowed).
   ModelSpec frictionless = pair_spec();
   frictionless.mu_stat = 0.0;
   Simulation slide(make_params(frictionless), pressed_pair(P, 0.25));
   slide.evaluate();
   const Vec3 free_slip = slip(slide).du;
-  EXPECT_LT(s.du.norm(), 1e-2 * free_slip.norm());
+  EXPECT_LT(s.du.norm(), 1e-7 * free_slip.norm());
 }
 
 TEST(Friction, CoulombThresholdSticksJustBelowTheLimitAndSlidesJustAbove) {
@@ -355,7 +359,7 @@ TEST(Suspension, DenseRunStaysPhysical) {
   EXPECT_EQ(solver_failures, 0);
   EXPECT_GT(min_gap, -0.5);
   EXPECT_LT(worst_joint, 1e-6 * P.l);
-  EXPECT_GT(stuck_seen, 10000);  // the friction paths were exercised (seen: 1.7e5 and 6e3)...
+  EXPECT_GT(stuck_seen, 10000);  // the friction paths were exercised (seen: 1.7e5 stuck)...
   EXPECT_GT(sliding_seen, 100);
   EXPECT_GE(largest_cluster, 20);  // ...in a large cluster (seen: 49 fibers)
 }

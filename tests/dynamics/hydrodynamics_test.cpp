@@ -21,44 +21,47 @@ TEST(Resistance, TendsToOneForASphere) {
 }
 
 TEST(Resistance, StrainRatioIsJefferyLambda) {
-  // YH/YC = (r_e^2 - 1)/(r_e^2 + 1) exactly; tolerance is round-off of the closed forms.
+  // YH/YC = (r_e^2 - 1)/(r_e^2 + 1) exactly; round-off of the closed forms is left (seen
+  // 5.7e-16; 5e-14 is allowed).
   for (double r_e : {1.5, 2.0, 5.0, 10.5, 20.0, 100.0}) {
     const ResistanceFunctions r = spheroid_resistance(r_e);
-    EXPECT_REL_NEAR(r.YH / r.YC, (r_e * r_e - 1.0) / (r_e * r_e + 1.0), 1e-10) << "r_e " << r_e;
+    EXPECT_REL_NEAR(r.YH / r.YC, (r_e * r_e - 1.0) / (r_e * r_e + 1.0), 5e-14) << "r_e " << r_e;
   }
 }
 
 TEST(Resistance, SlenderBodyLimit) {
   // Slender-body drag (Batchelor 1970): axial 2 pi L/(ln 2r_e - 1/2), transverse
   // 4 pi L/(ln 2r_e + 1/2), L = 2a. Both are the e -> 1 limit of the closed forms, which differ
-  // from them by O(1/r_e^2) = 1e-8 at r_e = 1e4; 1e-6 leaves room for round-off in Lg.
+  // from them by O(1/r_e^2) at r_e = 1e4: seen 9.0e-9 (XA) and 4.1e-10 (YA); 100x that is
+  // allowed.
   const double r_e = 1e4;
   const ResistanceFunctions r = spheroid_resistance(r_e);
   const double lg = std::log(2.0 * r_e);
   EXPECT_REL_NEAR(r.XA, 2.0 / (3.0 * (lg - 0.5)), 1e-6);
-  EXPECT_REL_NEAR(r.YA, 4.0 / (3.0 * (lg + 0.5)), 1e-6);
+  EXPECT_REL_NEAR(r.YA, 4.0 / (3.0 * (lg + 0.5)), 4e-8);
 }
 
 TEST(Resistance, TensorsAreSymmetricPositiveDefinite) {
   const Params P = make_params(ModelSpec{});
   const Vec3 p = Vec3(0.3, -0.5, 0.8).normalized();
   for (const Mat3& T : {translational_resistance(P, p), rotational_resistance(P, p)}) {
-    EXPECT_LE((T - T.transpose()).norm(), 1e-12 * T.norm());
+    EXPECT_LE((T - T.transpose()).norm(), 3e-15 * T.norm());  // seen 2e-17: round-off
     const Eigen::SelfAdjointEigenSolver<Mat3> eig(T);
     EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0);
   }
-  // Mobility is the inverse of the resistance.
+  // Mobility is the inverse of the resistance, to round-off (seen 2.3e-16 and 1.5e-15).
   const SegmentMobility M = segment_mobility(P, p);
-  EXPECT_LE((M.A_inv * translational_resistance(P, p) - Mat3::Identity()).norm(), 1e-12);
-  EXPECT_LE((M.C_inv * rotational_resistance(P, p) - Mat3::Identity()).norm(), 1e-12);
+  EXPECT_LE((M.A_inv * translational_resistance(P, p) - Mat3::Identity()).norm(), 3e-14);
+  EXPECT_LE((M.C_inv * rotational_resistance(P, p) - Mat3::Identity()).norm(), 2e-13);
 }
 
 TEST(Resistance, FreeSegmentFeelsNoLoad) {
-  // The free velocity is the one at which force and torque vanish (round-off tolerance).
+  // The free velocity is the one at which force and torque vanish (round-off: seen 3.7e-17 of
+  // the rotational resistance; 4e-15 is allowed).
   const Params P = make_params(ModelSpec{});
   const Vec3 r(3.0, -2.0, 40.0), p = Vec3(0.6, 0.2, -0.7).normalized();
   const Vec6 load = hydrodynamic_load(P, r, p, free_segment_velocity(P, r, p));
-  EXPECT_LE(load.norm(), 1e-9 * rotational_resistance(P, p).norm());
+  EXPECT_LE(load.norm(), 4e-15 * rotational_resistance(P, p).norm());
 }
 
 }  // namespace

@@ -56,11 +56,12 @@ TEST_P(Jeffery, TumblingPeriodAndOrbitConstant) {
   }
   ASSERT_GE(crossings.size(), 5u);
   const double measured = 2.0 * (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
-  // 0.5% is the bound; Heun at gammadot dt = 2e-3 is accurate to ~1e-6 here.
-  EXPECT_REL_NEAR(measured, T, 5e-3) << "r_e " << r_e;
-  // The orbit constant is conserved by the exact dynamics; 1e-3 bounds the integrator's drift
-  // over three periods.
-  EXPECT_LE(worst_C, 1e-3) << "r_e " << r_e;
+  // Heun at gammadot dt = 2e-3 and the linear interpolation of the crossings: seen <= 1.6e-7
+  // over the r_e tested; 2e-5 is allowed (the bound was 0.5 %).
+  EXPECT_REL_NEAR(measured, T, 2e-5) << "r_e " << r_e;
+  // The orbit constant is conserved by the exact dynamics; the integrator drifts by at most
+  // 9.7e-7 over three periods (seen); 1e-4 is allowed.
+  EXPECT_LE(worst_C, 1e-4) << "r_e " << r_e;
 }
 
 INSTANTIATE_TEST_SUITE_P(AspectRatios, Jeffery, ::testing::Values(2.0, 5.0, 10.5, 20.0));

@@ -16,7 +16,8 @@ namespace {
 TEST(LeesEdwards, MinimumImageMatchesBruteForceOverShiftedImages) {
   // Brute force: every image k_z (delta, 0, side) + (k_x side, k_y side, 0) with k in -1..1
   // (k_x -2..2 covers the shift). Where the nearest image is closer than side/2 it is unique and
-  // the minimum-image rule must find it exactly (to round-off).
+  // the minimum-image rule must find it exactly (to round-off: seen 1.8e-16 side; 2e-14 side
+  // is allowed).
   SplitMix64 rng(7);
   const double side = 10.0;
   int checked = 0;
@@ -34,7 +35,7 @@ TEST(LeesEdwards, MinimumImageMatchesBruteForceOverShiftedImages) {
           }
       if (best >= side / 2) continue;
       ++checked;
-      EXPECT_NEAR(box.minimum_image(b - a).norm(), best, 1e-12 * side);
+      EXPECT_NEAR(box.minimum_image(b - a).norm(), best, 2e-14 * side);
     }
   }
   EXPECT_GT(checked, 10000);
@@ -93,7 +94,7 @@ TEST(LeesEdwards, FiberCrossingTheTopFaceKeepsShapeAndFollowsTheLocalFlow) {
       // The shape changes by one ordinary step of shear bending, nothing more (the flow at the
       // new place differs by a uniform x velocity, which does not bend)...
       EXPECT_LT((shape() - shape_before).norm(), 1.5 * previous_change + 1e-12);
-      EXPECT_LT(max_joint_gap(P, sim.state()), 1e-6 * P.l);
+      EXPECT_LT(max_joint_gap(P, sim.state()), 3e-12);  // seen 2.8e-14 b: round-off
       // ...and the fiber follows the local flow at its new place: its velocity relative to the
       // flow changes by one step's worth, not by the box side a wrong image velocity would add.
       EXPECT_LT((relative_velocity() - u_before).norm(), 1e-3);

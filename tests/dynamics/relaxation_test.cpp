@@ -80,9 +80,11 @@ TEST_P(Relax, ReturnsToEquilibriumWithFallingEnergy) {
     ASSERT_LE(r.energy[k], r.energy[k - 1] * (1.0 + 1e-12) + 1e-15 * r.energy[0])  // round-off floor
         << c.name << " at t " << r.time[k];
   // Relaxation is exponential with rates of order kappa_b/(8 pi l^3 YC) ~ 10/strain: after 6
-  // strain units the slowest mode has decayed by far more than the 1e-4 rad we require.
-  EXPECT_LT(r.max_deviation, 1e-4) << c.name;
-  EXPECT_LT(r.energy.back(), 1e-8 * r.energy.front()) << c.name;
+  // strain units the slowest mode has decayed to seen <= 2.9e-12 rad and the energy to 3.9e-24
+  // of its start (all cases); 100x that is allowed, so a fiber that relaxes markedly slower
+  // (a softer joint, a larger drag) fails here.
+  EXPECT_LT(r.max_deviation, 3e-10) << c.name;
+  EXPECT_LT(r.energy.back(), 4e-22 * r.energy.front()) << c.name;
 }
 
 TEST_P(Relax, DecayTimeScalesAsOneOverStiffness) {

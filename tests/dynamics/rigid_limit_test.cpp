@@ -84,8 +84,9 @@ TEST(RigidLimit, StiffStraightChainTumblesAsOneRigidBody) {
   };
   const double T_rigid = period_from_crossings(rigid_axis, h, 3, 400.0);
   ASSERT_TRUE(std::isfinite(T_chain) && std::isfinite(T_rigid));
-  // 1%: the bound; what remains is the chain's O(1/S_eff) flexibility and O(dt) error.
-  EXPECT_REL_NEAR(T_chain, T_rigid, 1e-2);
+  // What remains is the chain's O(1/S_eff) flexibility and O(dt) error: seen 3.0e-8; 3e-6 is
+  // allowed (the bound was 1 %).
+  EXPECT_REL_NEAR(T_chain, T_rigid, 3e-6);
   // The welded chain is much slower than one of its segments alone.
   EXPECT_GT(T_rigid, 3.0 * jeffery_period(P.r_e));
 }

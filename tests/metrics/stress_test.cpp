@@ -149,7 +149,7 @@ TEST_P(FreeStresslet, MatchesEshelbyRigidInclusion) {
         << "r_e " << r_e << " p " << p.transpose() << "\nS\n"
         << S << "\nEshelby\n"
         << S_ref;
-    EXPECT_NEAR(S.trace(), 0.0, 1e-12 * max_abs(S_ref));
+    EXPECT_NEAR(S.trace(), 0.0, 4e-14 * max_abs(S_ref));  // traceless: seen 3.5e-16
   }
 }
 
@@ -178,8 +178,8 @@ TEST(Stress, DiluteRigidFiberOrbitAverageMatchesEshelbyOnJefferyOrbit) {
     mean += eta / kSamples;
     mean_ref += eta_ref / kSamples;
   }
-  // Same tolerance as the stresslet itself.
-  EXPECT_REL_NEAR(mean, mean_ref, 1e-10);
+  // Round-off of the stresslets' mean: seen 4.6e-16; 5e-14 is allowed.
+  EXPECT_REL_NEAR(mean, mean_ref, 5e-14);
   // Record the intrinsic viscosity eta_sp / phi of this orbit.
   const double phi = P.number_density * 4.0 / 3.0 * M_PI * P.l * (P.l / r_e) * (P.l / r_e);
   EXPECT_GT(mean, 0.0);
@@ -216,7 +216,9 @@ TEST(Stress, DiluteRigidFiberTimeAverageOverSimulatedOrbit) {
     mean_ref +=
         P.number_density * eshelby_free_stresslet(P.l, P.l / r_e, p, shear_E())(0, 2) / kSamples;
   }
-  EXPECT_REL_NEAR(mean, mean_ref, 1e-4);
+  // The orbit integrated at gammadot dt against the exact orbit sampled 600 times: seen 6.9e-8;
+  // 7e-6 is allowed.
+  EXPECT_REL_NEAR(mean, mean_ref, 7e-6);
 }
 
 // ---- 3. Einstein
@@ -264,7 +266,7 @@ TEST(Stress, RotationCouplingIsTransposeOfStrainTorque) {
     for (const Mat3& Eb : basis) {
       const double lhs = (Eb.array() * S_rot.array()).sum();
       const double rhs = -(w - shear_vorticity()).dot(8.0 * M_PI * a3 * P.res.YH * p.cross(Eb * p));
-      EXPECT_NEAR(lhs, rhs, 1e-12 * (std::abs(rhs) + max_abs(S_rot)));
+      EXPECT_NEAR(lhs, rhs, 4e-14 * (std::abs(rhs) + max_abs(S_rot)));  // seen 3.7e-16
     }
   }
 }
@@ -302,9 +304,9 @@ TEST(Stress, StraightTwoSegmentFiberJointTensionMatchesAnalyticForce) {
     sim.evaluate();
     const ParticleStress t = particle_stress_terms(sim);
     const Mat3 expected = two_segment_joint_dipole(P, p);
-    // The direct solve is exact to round-off; 1e-9 also covers the drift target of a joint gap
-    // of ~1e-13 b.
-    EXPECT_LE(max_abs(t.joint * V - expected), 1e-9 * max_abs(expected))
+    // The direct solve is exact to round-off, and to the drift target of a joint gap of ~1e-13
+    // b: seen 1.6e-12; 2e-10 is allowed.
+    EXPECT_LE(max_abs(t.joint * V - expected), 2e-10 * max_abs(expected))
         << "p " << p.transpose() << "\ncode\n"
         << t.joint * V << "\nanalytic\n"
         << expected;
@@ -318,9 +320,10 @@ TEST(Stress, StraightTwoSegmentFiberJointTensionMatchesAnalyticForce) {
   EXPECT_GT(extension.dot(je * extension), 0.0);
   EXPECT_GT(je(0, 2), 0.0);
   EXPECT_LT(compression.dot(jc * compression), 0.0);
-  EXPECT_REL_NEAR(compression.dot(jc * compression), -extension.dot(je * extension), 1e-9);
+  // Both to round-off: seen 6.2e-16 and 1.5e-16; 100x that is allowed.
+  EXPECT_REL_NEAR(compression.dot(jc * compression), -extension.dot(je * extension), 6e-14);
   const double pure_tension = 6.0 * M_PI * std::pow(P.l, 3) * P.res.XA / V;
-  EXPECT_REL_NEAR(extension.dot(je * extension), pure_tension, 1e-9);
+  EXPECT_REL_NEAR(extension.dot(je * extension), pure_tension, 2e-14);
 }
 
 TEST(Stress, DeformedFiberJointDipolesEqualCentreVirialOfDrag) {
@@ -354,7 +357,8 @@ TEST(Stress, DeformedFiberJointDipolesEqualCentreVirialOfDrag) {
   }
   virial /= std::pow(P.box_side, 3);
   const ParticleStress t = particle_stress_terms(sim);
-  EXPECT_LE(max_abs(t.joint - virial), 1e-9 * max_abs(virial)) << t.joint << "\n\n" << virial;
+  // Round-off of the two sums: seen 1.5e-15; 2e-13 is allowed.
+  EXPECT_LE(max_abs(t.joint - virial), 2e-13 * max_abs(virial)) << t.joint << "\n\n" << virial;
   EXPECT_EQ(max_abs(t.contact) + max_abs(t.friction), 0.0);
 }
 
@@ -423,9 +427,10 @@ TEST(Stress, SuspensionDipolesEqualPairFormWithLeesEdwardsImages) {
   friction /= V;
 
   const ParticleStress t = particle_stress_terms(sim);
-  EXPECT_LE(max_abs(t.joint - joint), 1e-9 * max_abs(joint));
-  EXPECT_LE(max_abs(t.contact - contact), 1e-9 * max_abs(contact));
-  EXPECT_LE(max_abs(t.friction - friction), 1e-9 * std::max(max_abs(friction), 1e-300));
+  // The same sums in another order: round-off, seen <= 4.2e-16 of each term; 5e-14 is allowed.
+  EXPECT_LE(max_abs(t.joint - joint), 5e-14 * max_abs(joint));
+  EXPECT_LE(max_abs(t.contact - contact), 5e-14 * max_abs(contact));
+  EXPECT_LE(max_abs(t.friction - friction), 5e-14 * std::max(max_abs(friction), 1e-300));
   EXPECT_GT(across_z, 0);
   RecordProperty("contacts", sim.diagnostics().contacts);
   RecordProperty("contacts_across_z", across_z);

@@ -129,9 +129,10 @@ TEST(Resistance, ModerateAspectRatiosMatchPerrinsFrictionCoefficients) {
   //                                        (32 pi / 3) (a^4 - b^4) / [(2a^2 - b^2) S - 2a],
   // (eta0 = 1) which are 6 pi a XA, 6 pi a YA, 8 pi a^3 XC and 8 pi a^3 YC; and Jeffery's
   // YH = YC (r_e^2 - 1)/(r_e^2 + 1). Evaluated in long double at a = 1, b = 1/r_e. The double
-  // closed forms agree to <= 2e-15 (seen: their round-off, largest in XC, whose value falls as
-  // 1/r_e^2); 100x that is allowed. Kim & Karrila's e and Perrin's S share no intermediate, so
-  // a changed term in any one closed form shows here.
+  // closed forms agree to their round-off: seen <= 7e-15 for XA, YA, YC, YH and 1.1e-13 for XC
+  // (at r_e = 50: XC falls as 1/r_e^2 while the terms of its denominator stay O(1)); 7e-13 and
+  // 1e-11 are allowed. Kim & Karrila's e and Perrin's S share no intermediate, so a changed
+  // term in any one closed form shows here.
   for (double r_e : {1.5, 3.0, 10.5, 21.0, 50.0}) {
     const ResistanceFunctions r = spheroid_resistance(r_e);
     const long double a = 1.0L, b = 1.0L / static_cast<long double>(r_e);
@@ -147,10 +148,10 @@ TEST(Resistance, ModerateAspectRatiosMatchPerrinsFrictionCoefficients) {
                            ((2.0L * a2 - b2) * S - 2.0L * a) / (8.0L * pi * a * a2);
     const long double re2 = static_cast<long double>(r_e) * r_e;
     const long double YH = YC * (re2 - 1.0L) / (re2 + 1.0L);
-    const double tolerance = 2e-13;
+    const double tolerance = 7e-13;
     EXPECT_LE(rel(r.XA, XA), tolerance) << "XA at r_e " << r_e;
     EXPECT_LE(rel(r.YA, YA), tolerance) << "YA at r_e " << r_e;
-    EXPECT_LE(rel(r.XC, XC), tolerance) << "XC at r_e " << r_e;
+    EXPECT_LE(rel(r.XC, XC), 1e-11) << "XC at r_e " << r_e;
     EXPECT_LE(rel(r.YC, YC), tolerance) << "YC at r_e " << r_e;
     EXPECT_LE(rel(r.YH, YH), tolerance) << "YH at r_e " << r_e;
   }
