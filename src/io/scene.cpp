@@ -729,14 +729,14 @@ void check_consistency(const Scene& s, const std::map<std::string, std::string>&
                      float_text(*s.analysis.from_strain), "out of range",
                      fmt::format("a strain in [0, run.strain = {}]", float_text(s.model.strain)));
   }
-  // Frames and checkpoints are counted in whole steps (run_command.cpp): an interval shorter
-  // than one step cannot be kept, and one of more than kMaxRunSteps steps cannot be counted.
+  // Frames and checkpoints are counted in whole steps (run_command.cpp), at least one: an
+  // interval of more than kMaxRunSteps steps cannot be counted. (One shorter than a step means
+  // every step, so that a larger --set run.dt keeps the scene's intervals valid.)
   for (const auto& [key, every] : {std::pair{"run.frame_every", s.run.frame_every},
                                    std::pair{"run.checkpoint_every", s.run.checkpoint_every}}) {
-    if (!(every >= s.model.dt && every / s.model.dt <= kMaxRunSteps)) {
+    if (!(every / s.model.dt <= kMaxRunSteps)) {
       throw SceneError(where(key), key, float_text(every), "out of range",
-                       fmt::format("a strain in [run.dt = {}, {:g} run.dt = {:g}]",
-                                   float_text(s.model.dt), kMaxRunSteps,
+                       fmt::format("a strain in (0, {:g} run.dt = {:g}]", kMaxRunSteps,
                                    kMaxRunSteps * s.model.dt));
     }
   }

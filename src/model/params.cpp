@@ -14,8 +14,8 @@ ResistanceFunctions spheroid_resistance(double r_e) {
   if (e < 1e-2) {
     // Near-sphere: the closed forms lose digits to cancellation (their denominators are
     // O(e^3) differences of O(e) terms: 1e-9 relative at e = 5e-3, 4e-5 at e = 1e-4). Their
-    // series to O(e^4), expanded from the closed forms above, is good to 1e-9 at e = 1e-2
-    // (the O(e^6) terms), as the closed forms are there. YH -> 0 like e^2, the others -> 1.
+    // series to O(e^4), expanded from the closed forms below, is good to 1e-9 at e = 1e-2 (the
+    // O(e^6) terms), where the closed forms are good to 1e-10. YH -> 0 like e^2, the others -> 1.
     // e^2 = (r_e - 1)(r_e + 1)/r_e^2 keeps every digit (r_e - 1 is exact), where
     // 1 - 1/r_e^2 keeps only those above 1e-16 / e^2.
     const double s2 = (r_e - 1.0) * (r_e + 1.0) / (r_e * r_e), s4 = s2 * s2;

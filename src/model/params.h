@@ -55,7 +55,7 @@ struct ModelSpec {
 
 // Most steps one run may take. The step counter is an int64 and strain = step * dt is formed in
 // double, exact to 2^53 = 9e15; the bound is set far lower by what a run can finish: at the
-// engine's fastest (one rigid fiber, ~1e5 steps/s) 1e12 steps take four months, so a larger
+// engine's fastest (two rigid fibers, 3e4 steps/s measured) 1e12 steps take a year, so a larger
 // count is a run.strain or run.dt off by orders of magnitude. Frame and checkpoint intervals
 // are counted in the same steps.
 inline constexpr double kMaxRunSteps = 1e12;

@@ -232,9 +232,9 @@ TEST_F(Cli, BadValuesAreRefusedBeforeAnyWork) {
   };
   const std::vector<Case> cases = {
       {{"run.strain=1e18"}, "run.strain", "1e+18", "at most 1e+12 steps of run.dt"},
-      {{"run.frame_every=1e308"}, "run.frame_every", "1e+308", "a strain in [run.dt = 0.0002"},
+      {{"run.frame_every=1e308"}, "run.frame_every", "1e+308", "a strain in (0, 1e+12 run.dt"},
       {{"run.checkpoint_every=1e308"}, "run.checkpoint_every", "1e+308",
-       "a strain in [run.dt = 0.0002"},
+       "a strain in (0, 1e+12 run.dt"},
       {{"run.dt=1e-300"}, "run.dt", "1e-300", "a number in [1e-8, 0.1]"},
       {{"suspension.fibers=0", "suspension.concentration=1e12"}, "suspension.concentration",
        "1000000000000", "nL^3 at most"},

@@ -258,19 +258,21 @@ TEST(SceneError, StepCountsBeyondWhatARunCanTakeAreRefused) {
   const SceneError strain = error_of([] { parse_scene("[run]\nstrain = 1e18\n", "bad.toml"); });
   expect_message(strain, "bad.toml:2", "run.strain", "1e+18",
                  "at most 1e+12 steps of run.dt = 0.0002: a strain <= 2e+08");
-  // Intervals are whole steps: from one step up to the same bound.
+  // Intervals are counted in the same steps, up to the same bound (1e308 overflowed the count,
+  // which the run loop then clamped to one step: a frame every step).
   const SceneError frames =
       error_of([] { parse_scene("[run]\nframe_every = 1e308\n", "bad.toml"); });
   expect_message(frames, "bad.toml:2", "run.frame_every", "1e+308",
-                 "a strain in [run.dt = 0.0002, 1e+12 run.dt = 2e+08]");
+                 "a strain in (0, 1e+12 run.dt = 2e+08]");
   const SceneError checkpoints =
       error_of([] { parse_scene("[run]\ncheckpoint_every = 1e308\n", "bad.toml"); });
   expect_message(checkpoints, "bad.toml:2", "run.checkpoint_every", "1e+308",
-                 "a strain in [run.dt = 0.0002, 1e+12 run.dt = 2e+08]");
-  const SceneError sub_step =
-      error_of([] { parse_scene("[run]\ndt = 1e-3\nframe_every = 1e-4\n", "bad.toml"); });
-  expect_message(sub_step, "bad.toml:3", "run.frame_every", "0.0001",
-                 "a strain in [run.dt = 0.001,");
+                 "a strain in (0, 1e+12 run.dt = 2e+08]");
+  // The bound follows run.dt: 1e12 steps of 1e-3.
+  const SceneError long_interval = error_of(
+      [] { parse_scene("[run]\ndt = 1e-3\nstrain = 1\ncheckpoint_every = 2e9\n", "bad.toml"); });
+  expect_message(long_interval, "bad.toml:4", "run.checkpoint_every", "2000000000.0",
+                 "a strain in (0, 1e+12 run.dt = 1e+09]");
   // A 1e-8 step to strain 1e4 is 1e12 steps: the largest run accepted.
   EXPECT_NO_THROW(parse_scene("[run]\ndt = 1e-8\nstrain = 1e4\nframe_every = 1e-8\n", "ok.toml"));
 }
