@@ -482,8 +482,9 @@ const std::vector<KeyDef>& schema() {
         [](auto& s) -> auto& { return s.render.color; },
         Choices<ColorBy>{
             {"fiber", ColorBy::fiber}, {"floc", ColorBy::floc}, {"single", ColorBy::single}}));
-    // The sizes `flocsim render --size` draws (render_command.cpp): a 4x multisampled frame of
-    // 8192^2 pixels already holds 2 GiB of colour and depth samples.
+    // The sizes `flocsim render --size` draws (render_command.cpp), so that a run never fails
+    // at its end for a size the renderer refuses: an 8192^2 snapshot already takes 3.3 GB and
+    // half a minute on llvmpipe (measured), its 4x multisampled targets 2 GiB of them.
     const auto pixels = [](long long n) { return n >= 16 && n <= 8192; };
     k.push_back(integer_key(
         "render", "width", "Image width [pixels].", [](auto& s) -> auto& { return s.render.width; },
