@@ -43,6 +43,8 @@ find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
+include(cmake/flocsim_version.cmake)  # FLOCSIM_VERSION_STRING: version and git commit
+
 add_subdirectory(src)
 if(FLOCSIM_BUILD_RENDER)
   add_subdirectory(render)

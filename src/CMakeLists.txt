@@ -21,3 +21,6 @@ if(flocsim_io_sources)
   target_link_libraries(flocsim_io PUBLIC flocsim_core ${HDF5_C_LIBRARIES} tomlplusplus::tomlplusplus
                                    PRIVATE flocsim_warnings)
 endif()
+# The trajectory's /h5md/creator version; only this file is rebuilt when the commit changes.
+set_source_files_properties(io/h5md.cpp PROPERTIES
+                            COMPILE_DEFINITIONS "FLOCSIM_VERSION=\"${FLOCSIM_VERSION_STRING}\"")

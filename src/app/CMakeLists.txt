@@ -5,6 +5,11 @@ if(flocsim_app_sources)
   set_target_properties(flocsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
   target_include_directories(flocsim PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(flocsim PRIVATE flocsim_core CLI11::CLI11 flocsim_warnings)
+  # The version it reports (--version, sweep tables) and the workflow/ it runs sweeps with.
+  target_compile_definitions(flocsim PRIVATE FLOCSIM_VERSION="${FLOCSIM_VERSION_STRING}"
+                                             FLOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  find_package(nlohmann_json 3 REQUIRED)
+  target_link_libraries(flocsim PRIVATE nlohmann_json::nlohmann_json)
   if(TARGET flocsim_io)
     target_link_libraries(flocsim PRIVATE flocsim_io)
   endif()

@@ -6,6 +6,10 @@
 #include <string>
 #include <vector>
 
+namespace CLI {
+class App;
+}
+
 namespace flocsim::app {
 
 inline constexpr int kExitOk = 0;
@@ -56,6 +60,23 @@ struct SheetOptions {
 };
 // The last frame of several runs in one labelled grid, like the paper's Fig. 3 (a)–(d).
 int sheet_command(const SheetOptions& options);
+
+// `flocsim sweep expand|run|collect|report` (sweep_command.cpp).
+struct SweepOptions {
+  std::string action;  // the subcommand given
+  std::string sweep;   // sweep file
+  std::string dir;     // sweep directory
+  int cores = 1;
+  bool slurm = false;
+  std::string profile;   // Snakemake profile for --slurm; empty = workflow/profiles/slurm
+  std::optional<int> jobs;
+  std::string workflow;  // Snakefile; empty = workflow/Snakefile of the source tree
+  bool allow_mixed_versions = false;
+  bool json = false;
+  std::string map, curve, report_json;  // report: "X,Y", "X,METRIC"
+};
+CLI::App* add_sweep_command(CLI::App& cli, SweepOptions& options);
+int sweep_command(const SweepOptions& options);
 
 // Snapshots a finished run asks for in its [render] section (frames "last" or "all").
 int render_snapshots(const std::string& file, const std::string& frames, const std::string& out_dir,

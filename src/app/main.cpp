@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
       "flocsim: particle-level simulation of flexible fiber suspensions in simple shear\n"
       "(Switzer & Klingenberg model), H5MD trajectories, floc metrics and headless snapshots."};
   cli.require_subcommand(1);
+  cli.set_version_flag("--version", std::string("flocsim ") + FLOCSIM_VERSION);
 
   RunOptions run;
   auto* run_cmd = cli.add_subcommand(
@@ -90,6 +91,9 @@ int main(int argc, char** argv) {
   sheet_cmd->add_option("--columns", sheet.columns, "Panels per row")->check(CLI::Range(1, 16))
       ->capture_default_str();
 
+  SweepOptions sweep;
+  auto* sweep_cmd = add_sweep_command(cli, sweep);
+
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -103,6 +107,7 @@ int main(int argc, char** argv) {
     if (*info_cmd) return info_command(info_file);
     if (*render_cmd) return render_command(render);
     if (*sheet_cmd) return sheet_command(sheet);
+    if (*sweep_cmd) return sweep_command(sweep);
   } catch (const std::exception& e) {
     fmt::print(stderr, "flocsim: error: {}\n", e.what());
     return kExitRunFailure;

@@ -1,0 +1,642 @@
+// `flocsim sweep`: parameter sweeps run by Snakemake (workflow/Snakefile), on local cores or
+// through Slurm.
+//
+//   expand  SWEEP            the runs of a sweep file, each with its id (io/sweep_file.h)
+//   run     SWEEP -o DIR     resolve every run, write DIR/plan.json and DIR/runs/<id>/scene.toml,
+//                            call snakemake; a [search] runs round after round of bisection
+//   collect DIR              the table DIR/sweep.csv and DIR/sweep.json from the analyses
+//                            (the workflow's last rule)
+//   report  DIR              plots from the table alone (workflow/scripts/sweep_report.py)
+//
+// Layout of DIR: runs/<run id>/{scene.toml, run.h5, run.json (its own `flocsim analyze --json`),
+// run.log, benchmark.tsv}, points/<point id>.json (`flocsim analyze` of the point's runs, pooled
+// over their seeds), plan.json, sweep.csv, sweep.json, search.json (a search's rounds).
+#include <fcntl.h>
+#include <hdf5.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <csignal>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "app/commands.h"
+#include "io/sweep_file.h"
+
+#ifndef FLOCSIM_VERSION
+#define FLOCSIM_VERSION "unknown"
+#endif
+#ifndef FLOCSIM_SOURCE_DIR
+#define FLOCSIM_SOURCE_DIR "."
+#endif
+
+namespace flocsim::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+
+constexpr const char* kPlanFile = "plan.json";
+
+// The metric columns of the table, after the varied keys (issue: one row per point).
+constexpr const char* kMetricColumns[] = {"g_001L", "g_001L_error", "flocculated", "n_c",
+                                          "eta_sp", "pp_xz",        "flocs",       "seeds",
+                                          "wall_s", "g_002_02L"};
+
+// g(r) over this range of r/L is reported beside g(0.01 L) (DESIGN §5).
+constexpr double kGrFrom = 0.02, kGrTo = 0.2;
+
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path.string());
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Writes through a temporary file and a rename, so a reader (or a killed writer) never leaves
+// half a file.
+void write_file(const fs::path& path, const std::string& text) {
+  const fs::path part = path.string() + ".part";
+  {
+    std::ofstream out(part, std::ios::binary);
+    out << text;
+    if (!out) throw std::runtime_error("cannot write " + part.string());
+  }
+  fs::rename(part, path);
+}
+
+json read_json(const fs::path& path) {
+  try {
+    return json::parse(read_file(path));
+  } catch (const json::exception& e) {
+    throw std::runtime_error(fmt::format("{}: not valid JSON: {}", path.string(), e.what()));
+  }
+}
+
+std::string self_executable() {
+  std::error_code ec;
+  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("flocsim") : p.string();
+}
+
+// /h5md/creator@version of a trajectory: the engine that made it; nullopt if it cannot be read.
+std::optional<std::string> creator_version(const fs::path& file) {
+  H5E_auto2_t handler;
+  void* data;
+  H5Eget_auto2(H5E_DEFAULT, &handler, &data);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  std::optional<std::string> version;
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f >= 0) {
+    if (H5Aexists_by_name(f, "/h5md/creator", "version", H5P_DEFAULT) > 0) {
+      const hid_t a = H5Aopen_by_name(f, "/h5md/creator", "version", H5P_DEFAULT, H5P_DEFAULT);
+      const hid_t t = H5Tcopy(H5T_C_S1);
+      H5Tset_size(t, H5T_VARIABLE);
+      H5Tset_cset(t, H5T_CSET_UTF8);  // as written (io/h5md.cpp): no conversion between sets
+      char* text = nullptr;
+      if (a >= 0 && H5Aread(a, t, &text) >= 0 && text) {
+        version = text;
+        H5free_memory(text);
+      }
+      H5Tclose(t);
+      if (a >= 0) H5Aclose(a);
+    }
+    H5Fclose(f);
+  }
+  H5Eset_auto2(H5E_DEFAULT, handler, data);
+  return version;
+}
+
+// Holds an exclusive flock on DIR/.sweep.lock for the life of the process: one `sweep run` per
+// directory at a time. The kernel drops it when the process dies, however it dies.
+class DirectoryLock {
+ public:
+  explicit DirectoryLock(const fs::path& dir) {
+    const fs::path path = dir / ".sweep.lock";
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw UsageError(fmt::format("cannot open {}: {}", path.string(), std::strerror(errno)));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0)
+      throw UsageError(fmt::format("{} is in use by another `flocsim sweep run`", dir.string()));
+  }
+  ~DirectoryLock() { ::close(fd_); }
+  DirectoryLock(const DirectoryLock&) = delete;
+  DirectoryLock& operator=(const DirectoryLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+pid_t g_child = 0;
+extern "C" void forward_signal(int sig) {
+  if (g_child > 0) ::kill(g_child, sig);
+}
+
+// Runs argv, forwarding SIGINT/SIGTERM to it (snakemake stops its jobs, which checkpoint).
+int spawn(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error(fmt::format("fork: {}", std::strerror(errno)));
+  if (pid == 0) {
+    ::execvp(args[0], args.data());
+    fmt::print(stderr, "flocsim sweep: cannot run {}: {}\n", argv[0], std::strerror(errno));
+    ::_exit(127);
+  }
+  g_child = pid;
+  struct sigaction forward {}, old_int {}, old_term {};
+  forward.sa_handler = forward_signal;
+  sigemptyset(&forward.sa_mask);
+  sigaction(SIGINT, &forward, &old_int);
+  sigaction(SIGTERM, &forward, &old_term);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  sigaction(SIGINT, &old_int, nullptr);
+  sigaction(SIGTERM, &old_term, nullptr);
+  g_child = 0;
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  return 128 + WTERMSIG(status);
+}
+
+bool on_path(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  std::istringstream dirs(path ? path : "");
+  std::string dir;
+  while (std::getline(dirs, dir, ':'))
+    if (!dir.empty() && ::access((fs::path(dir) / program).c_str(), X_OK) == 0) return true;
+  return false;
+}
+
+// ---- the plan: what the workflow runs --------------------------------------------------------
+
+json point_json(const SweepPoint& p) {
+  json values = json::object();
+  for (const auto& [k, v] : p.values) values[k] = v;
+  json runs = json::array();
+  for (const SweepRun& r : p.runs)
+    runs.push_back({{"id", r.id}, {"seed", r.seed}, {"threads", r.threads}, {"overrides", r.overrides}});
+  return {{"id", p.id}, {"values", values}, {"runs", runs}};
+}
+
+json plan_json(const Sweep& sweep, const std::vector<SweepPoint>& points, bool allow_mixed) {
+  json pts = json::array();
+  for (const SweepPoint& p : points) pts.push_back(point_json(p));
+  json report = json::object();
+  if (!sweep.report_map.empty()) report["map"] = sweep.report_map;
+  if (!sweep.report_curve.empty()) report["curve"] = sweep.report_curve;
+  return {{"sweep", sweep.name},
+          {"description", sweep.description},
+          {"sweep_file", fs::absolute(sweep.path).lexically_normal().string()},
+          {"base_scene", fs::absolute(sweep.scene_path).lexically_normal().string()},
+          {"flocsim", self_executable()},
+          {"flocsim_version", FLOCSIM_VERSION},
+          {"allow_mixed_versions", allow_mixed},
+          {"varied", sweep.varied_keys},
+          {"report", report},
+          {"points", pts}};
+}
+
+// Writes each run's scene (only when missing: Snakemake reruns a job whose input is newer than
+// its output) and checks that no finished or half-way run was made by another engine version.
+void prepare_runs(const fs::path& dir, const std::vector<SweepPoint>& points, bool allow_mixed) {
+  std::vector<std::string> foreign;
+  for (const SweepPoint& p : points)
+    for (const SweepRun& r : p.runs) {
+      const fs::path run_dir = dir / "runs" / r.id;
+      fs::create_directories(run_dir);
+      const fs::path scene = run_dir / "scene.toml";
+      if (!fs::exists(scene) || read_file(scene) != r.scene_text) write_file(scene, r.scene_text);
+      if (!fs::exists(run_dir / "run.h5")) continue;
+      const auto version = creator_version(run_dir / "run.h5");
+      if (version && *version != FLOCSIM_VERSION)
+        foreign.push_back(fmt::format("{} (flocsim {})", (run_dir / "run.h5").string(), *version));
+    }
+  if (!foreign.empty() && !allow_mixed)
+    throw UsageError(fmt::format(
+        "{} run{} in {} {} made by another engine version than this flocsim ({}): {}{}. A sweep does "
+        "not mix results of different engine versions: use a new -o DIR, or pass "
+        "--allow-mixed-versions to keep them (the table records each row's version)",
+        foreign.size(), foreign.size() > 1 ? "s" : "", dir.string(), foreign.size() > 1 ? "were" : "was",
+        FLOCSIM_VERSION, foreign.front(), foreign.size() > 1 ? fmt::format(" and {} more", foreign.size() - 1) : ""));
+}
+
+struct RunSettings {
+  fs::path dir;
+  std::string workflow;
+  bool slurm = false;
+  std::string profile;
+  int cores = 1;
+  std::optional<int> jobs;
+  bool allow_mixed = false;
+};
+
+int call_snakemake(const RunSettings& s) {
+  if (!on_path("snakemake"))
+    throw UsageError("snakemake is not on PATH; install Debian's snakemake (scripts/install-deps.sh)");
+  std::vector<std::string> argv{"snakemake",   "--snakefile",     s.workflow,
+                                "--directory", s.dir.string(),    "--config",
+                                fmt::format("plan={}", kPlanFile),
+                                // A rerun is decided by missing outputs and file times only, not
+                                // by a changed workflow text or parameters.
+                                "--rerun-triggers", "mtime", "--rerun-incomplete",
+                                // DIR is held by this process's flock (DirectoryLock): a lock
+                                // left by a killed snakemake must not block the resume.
+                                "--nolock", "--printshellcmds"};
+  if (s.slurm) {
+    argv.insert(argv.end(), {"--profile", s.profile, "--local-cores", "1"});
+    if (s.jobs) argv.insert(argv.end(), {"--jobs", std::to_string(*s.jobs)});
+  } else {
+    argv.insert(argv.end(), {"--cores", std::to_string(s.cores)});
+  }
+  std::string line;
+  for (const std::string& a : argv) line += (line.empty() ? "" : " ") + a;
+  fmt::print(stderr, "flocsim sweep: {}\n", line);
+  return spawn(argv);
+}
+
+// The pooled verdict of a point, from its analysis.
+bool point_flocculated(const fs::path& dir, const SweepPoint& p) {
+  return read_json(dir / "points" / (p.id + ".json")).at("flocculated").get<bool>();
+}
+
+// ---- the table ---------------------------------------------------------------------------------
+
+double wall_seconds(const fs::path& benchmark) {
+  // Snakemake's benchmark file: a header line, then "s\th:m:s\t..." of the job's last execution.
+  std::istringstream lines(read_file(benchmark));
+  std::string header, values;
+  std::getline(lines, header);
+  std::getline(lines, values);
+  return std::stod(values.substr(0, values.find('\t')));
+}
+
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::string csv_value(const json& v) {
+  if (v.is_null()) return "";
+  if (v.is_string()) return csv_field(v.get<std::string>());
+  if (v.is_boolean()) return v.get<bool>() ? "1" : "0";
+  if (v.is_number_integer()) return fmt::format("{}", v.get<std::int64_t>());
+  if (v.is_number()) return fmt::format("{}", v.get<double>());  // shortest exact text
+  return csv_field(v.dump());
+}
+
+// A varied value (TOML text) as a JSON value: a number if it is one.
+json typed_value(const std::string& toml_text) {
+  try {
+    const json v = json::parse(toml_text);
+    if (v.is_number() || v.is_boolean() || v.is_string()) return v;
+  } catch (const json::exception&) {
+  }
+  return toml_text;
+}
+
+int collect(const fs::path& dir) {
+  const json plan = read_json(dir / kPlanFile);
+  const bool allow_mixed = plan.value("allow_mixed_versions", false);
+  json rows = json::array();
+  std::set<std::string> versions;
+  for (const json& point : plan.at("points")) {
+    const std::string id = point.at("id");
+    const json a = read_json(dir / "points" / (id + ".json"));
+    // One run: `analyze` prints that run's object; several: the pooled one with "runs".
+    const json runs = a.contains("runs") ? a.at("runs") : json::array({a});
+    json row;
+    row["point"] = id;
+    for (const auto& [k, v] : point.at("values").items()) row[k] = typed_value(v.get<std::string>());
+    row["g_001L"] = a.at("g_001L");
+    row["g_001L_error"] = a.contains("g_001L_error") ? a.at("g_001L_error") : json(nullptr);
+    row["flocculated"] = a.at("flocculated");
+    row["n_c"] = a.at("n_c");
+    row["eta_sp"] = a.at("eta_sp");
+    // <pp>_xz and the floc count are the means of the runs' (analyze pools only g(r)).
+    double pp_xz = 0.0, flocs = 0.0;
+    for (const json& r : runs) {
+      pp_xz += r.at("pp").at(0).at(2).get<double>();
+      flocs += static_cast<double>(r.at("flocs").size());
+    }
+    const auto n = static_cast<double>(runs.size());
+    row["pp_xz"] = pp_xz / n;
+    row["flocs"] = flocs / n;
+    row["seeds"] = point.at("runs").size();
+    double wall = 0.0;
+    std::vector<std::string> run_versions, seeds, run_ids;
+    for (const json& r : point.at("runs")) {
+      const fs::path run_dir = dir / "runs" / r.at("id").get<std::string>();
+      wall += wall_seconds(run_dir / "benchmark.tsv");
+      const std::string v = creator_version(run_dir / "run.h5").value_or("unknown");
+      if (std::find(run_versions.begin(), run_versions.end(), v) == run_versions.end())
+        run_versions.push_back(v);
+      versions.insert(v);
+      seeds.push_back(fmt::format("{}", r.at("seed").get<std::int64_t>()));
+      run_ids.push_back(r.at("id"));
+    }
+    row["wall_s"] = std::round(wall * 1e4) / 1e4;  // benchmark.tsv has 0.1 ms resolution
+    // g(r) over 0.02-0.2 L: the pooled bins inside that range, and their mean weighted by the
+    // ideal-gas count of each bin (shell volume), i.e. all their pairs over all their ideal pairs.
+    json g_r = json::array();
+    double weighted = 0.0, volume = 0.0;
+    const json& bins = a.at("g_r");
+    const double width = bins.size() >= 2 ? bins[1][0].get<double>() - bins[0][0].get<double>() : 0.0;
+    for (const json& b : bins) {
+      const double r = b[0].get<double>(), lo = r - width / 2, hi = r + width / 2;
+      if (lo < kGrFrom - 1e-9 || hi > kGrTo + 1e-9 || b[1].is_null()) continue;
+      g_r.push_back(b);
+      const double shell = hi * hi * hi - lo * lo * lo;
+      weighted += b[1].get<double>() * shell;
+      volume += shell;
+    }
+    row["g_002_02L"] = volume > 0 ? json(weighted / volume) : json(nullptr);
+    std::string version_text;
+    for (const std::string& v : run_versions) version_text += (version_text.empty() ? "" : " ") + v;
+    row["flocsim_version"] = version_text;
+    std::string seed_text, id_text;
+    for (const std::string& s : seeds) seed_text += (seed_text.empty() ? "" : " ") + s;
+    for (const std::string& s : run_ids) id_text += (id_text.empty() ? "" : " ") + s;
+    row["seed_values"] = seed_text;
+    row["runs"] = id_text;
+    row["scene"] = read_file(dir / "runs" / run_ids.front() / "scene.toml");
+    row["g_r"] = g_r;
+    rows.push_back(std::move(row));
+  }
+  if (versions.size() > 1 && !allow_mixed) {
+    fmt::print(stderr, "flocsim sweep collect: {} holds runs of {} engine versions ({}); a table "
+               "does not mix them unless the sweep was run with --allow-mixed-versions\n",
+               dir.string(), versions.size(), fmt::join(versions, ", "));
+    return kExitBadInput;
+  }
+
+  std::vector<std::string> columns{"point"};
+  for (const json& k : plan.at("varied")) columns.push_back(k);
+  columns.insert(columns.end(), std::begin(kMetricColumns), std::end(kMetricColumns));
+  columns.insert(columns.end(), {"seed_values", "flocsim_version", "runs", "scene"});
+  std::string csv;
+  for (std::size_t c = 0; c < columns.size(); ++c) csv += (c ? "," : "") + csv_field(columns[c]);
+  csv += "\n";
+  for (const json& row : rows) {
+    for (std::size_t c = 0; c < columns.size(); ++c)
+      csv += (c ? "," : "") + (row.contains(columns[c]) ? csv_value(row.at(columns[c])) : "");
+    csv += "\n";
+  }
+  write_file(dir / "sweep.csv", csv);
+  json table{{"sweep", plan.at("sweep")},
+             {"description", plan.at("description")},
+             {"sweep_file", plan.at("sweep_file")},
+             {"base_scene", plan.at("base_scene")},
+             {"flocsim_version", plan.at("flocsim_version")},
+             {"varied", plan.at("varied")},
+             {"columns", columns},
+             {"g_r_range", {kGrFrom, kGrTo}},
+             {"report", plan.at("report")},
+             {"rows", rows}};
+  write_file(dir / "sweep.json", table.dump(1) + "\n");
+  fmt::print("flocsim sweep collect: {} points -> {}, {}\n", rows.size(),
+             (dir / "sweep.csv").string(), (dir / "sweep.json").string());
+  return kExitOk;
+}
+
+// ---- the subcommands ---------------------------------------------------------------------------
+
+int expand(const SweepOptions& o) {
+  const Sweep sweep = load_sweep(o.sweep);
+  std::size_t runs = 0;
+  for (const SweepPoint& p : sweep.points) runs += p.runs.size();
+  if (o.json) {
+    fmt::print("{}\n", plan_json(sweep, sweep.points, false).dump(1));
+    return kExitOk;
+  }
+  fmt::print("sweep {}: {} point{}, {} run{} (base scene {}){}\n", sweep.name, sweep.points.size(),
+             sweep.points.size() == 1 ? "" : "s", runs, runs == 1 ? "" : "s", sweep.scene_path,
+             sweep.search ? fmt::format("; a search on {}: its first round, the bracket ends",
+                                        sweep.search->key)
+                          : "");
+  fmt::print("{:<16}  {:<16}  {:>6}  {}\n", "point", "run", "seed", "values");
+  for (const SweepPoint& p : sweep.points)
+    for (const SweepRun& r : p.runs) {
+      std::string values;
+      for (const auto& [k, v] : p.values) values += fmt::format("{}{}={}", values.empty() ? "" : " ", k, v);
+      fmt::print("{:<16}  {:<16}  {:>6}  {}\n", p.id, r.id, r.seed, values);
+    }
+  return kExitOk;
+}
+
+struct Bracket {
+  double low, high;
+};
+
+// Runs a [search]: round 0 the bracket ends, then points_per_round points spread inside the
+// bracket each round, until high - low < width. Assumes one change of verdict along the key.
+int search(const Sweep& sweep, const RunSettings& s) {
+  const SweepSearch& q = *sweep.search;
+  std::vector<SweepPoint> points = sweep.points;  // every point so far, so the table holds all
+  std::map<double, bool> verdicts;                // value -> flocculated
+  json rounds = json::array();
+  Bracket b{q.low, q.high};
+  const auto value_of = [&](const SweepPoint& p) { return std::stod(p.values.front().second); };
+  const auto side = [&](bool flocculated) { return flocculated == q.flocculated_above; };
+  json result;
+  for (int round = 0;; ++round) {
+    std::vector<double> values;
+    if (round == 0) {
+      values = {q.low, q.high};
+    } else {
+      for (int k = 1; k <= q.points_per_round; ++k) {
+        double v = b.low + (b.high - b.low) * k / (q.points_per_round + 1);
+        if (q.integer) v = std::round(v);
+        if (v > b.low && v < b.high && !verdicts.count(v) &&
+            std::find(values.begin(), values.end(), v) == values.end())
+          values.push_back(v);
+      }
+      if (values.empty()) break;  // integers: no value left inside the bracket
+      for (double v : values) points.push_back(make_point(sweep, {{q.key, toml_number(v, q.integer)}}));
+    }
+    prepare_runs(s.dir, points, s.allow_mixed);
+    write_file(s.dir / kPlanFile, plan_json(sweep, points, s.allow_mixed).dump(1) + "\n");
+    fmt::print(stderr, "flocsim sweep: search round {}: {} = {}\n", round, q.key, fmt::join(values, ", "));
+    if (const int status = call_snakemake(s); status != 0) return status;
+    json round_json = json::array();
+    for (const SweepPoint& p : points) {
+      const double v = value_of(p);
+      if (!verdicts.count(v) && std::find(values.begin(), values.end(), v) != values.end()) {
+        verdicts[v] = point_flocculated(s.dir, p);
+        round_json.push_back({{"value", v}, {"point", p.id}, {"flocculated", verdicts[v]}});
+      }
+    }
+    rounds.push_back(round_json);
+    if (round == 0 && (side(verdicts[q.low]) || !side(verdicts[q.high]))) {
+      const std::string what = q.flocculated_above ? "flocculated at high values" : "flocculated at low values";
+      fmt::print("flocsim sweep: no threshold in [{}, {}]: {} = {} is {} and {} = {} is {}; the search "
+                 "looks for one change of verdict ({}); widen the bracket\n",
+                 q.low, q.high, q.key, q.low, verdicts[q.low] ? "flocculated" : "homogeneous", q.key,
+                 q.high, verdicts[q.high] ? "flocculated" : "homogeneous", what);
+      result = {{"key", q.key}, {"found", false}, {"rounds", rounds}};
+      write_file(s.dir / "search.json", result.dump(1) + "\n");
+      return kExitOk;
+    }
+    // The new bracket: the last value on the low side before the first on the high side.
+    bool monotone = true, seen_high_side = false;
+    std::optional<double> first_high;
+    double last_low = q.low;
+    for (const auto& [v, f] : verdicts) {
+      if (side(f)) {
+        if (!first_high) first_high = v;
+        seen_high_side = true;
+      } else {
+        if (seen_high_side) monotone = false;
+        if (!first_high) last_low = v;
+      }
+    }
+    b = {last_low, *first_high};
+    if (!monotone)
+      fmt::print(stderr, "flocsim sweep: warning: the verdicts along {} change more than once; the "
+                         "bracket kept is the lowest change\n", q.key);
+    if (b.high - b.low < q.width) break;
+  }
+  const std::string high_side = q.flocculated_above ? "flocculated" : "homogeneous";
+  fmt::print("flocsim sweep: {} threshold in ({}, {}]: {} at {} = {}, {} at {} = {} ({} rounds, {} "
+             "points)\n", q.key, b.low, b.high, q.flocculated_above ? "homogeneous" : "flocculated",
+             q.key, b.low, high_side, q.key, b.high, rounds.size(), verdicts.size());
+  result = {{"key", q.key},      {"found", true},       {"low", b.low},     {"high", b.high},
+            {"width", q.width},  {"flocculated", q.flocculated_above ? "above" : "below"},
+            {"rounds", rounds}};
+  write_file(s.dir / "search.json", result.dump(1) + "\n");
+  return kExitOk;
+}
+
+int run(const SweepOptions& o) {
+  const Sweep sweep = load_sweep(o.sweep);  // every point resolved before anything is written
+  RunSettings s;
+  s.dir = o.dir;
+  s.workflow = o.workflow.empty() ? std::string(FLOCSIM_SOURCE_DIR) + "/workflow/Snakefile" : o.workflow;
+  s.slurm = o.slurm;
+  s.profile = o.profile.empty() ? std::string(FLOCSIM_SOURCE_DIR) + "/workflow/profiles/slurm" : o.profile;
+  s.cores = o.cores;
+  s.jobs = o.jobs;
+  s.allow_mixed = o.allow_mixed_versions;
+  if (!fs::is_regular_file(s.workflow)) throw UsageError("no workflow at " + s.workflow + " (--workflow)");
+  if (s.slurm && !fs::is_regular_file(fs::path(s.profile) / "config.yaml"))
+    throw UsageError("no Snakemake profile (config.yaml) in " + s.profile + " (--profile)");
+  if (s.slurm && !on_path("sbatch"))
+    throw UsageError("--slurm: sbatch is not on PATH (is this a Slurm submit host?)");
+  fs::create_directories(s.dir);
+  const DirectoryLock lock(s.dir);
+  if (sweep.search) return search(sweep, s);
+  prepare_runs(s.dir, sweep.points, s.allow_mixed);
+  write_file(s.dir / kPlanFile, plan_json(sweep, sweep.points, s.allow_mixed).dump(1) + "\n");
+  const int status = call_snakemake(s);
+  if (status != 0) {
+    fmt::print(stderr, "flocsim sweep: snakemake stopped (status {}); finished runs are kept and "
+               "the same command resumes the sweep\n", status);
+    return status >= 128 ? status : kExitRunFailure;
+  }
+  return kExitOk;
+}
+
+int report(const SweepOptions& o) {
+  const fs::path script = o.workflow.empty()
+                              ? fs::path(FLOCSIM_SOURCE_DIR) / "workflow/scripts/sweep_report.py"
+                              : fs::path(o.workflow).parent_path() / "scripts/sweep_report.py";
+  const fs::path table = fs::path(o.dir) / "sweep.csv";
+  if (!fs::exists(table)) throw UsageError(table.string() + " does not exist (run the sweep first)");
+  std::vector<std::string> argv{"/usr/bin/python3", script.string(), table.string()};
+  if (!o.map.empty()) argv.insert(argv.end(), {"--map", o.map});
+  if (!o.curve.empty()) argv.insert(argv.end(), {"--curve", o.curve});
+  if (!o.report_json.empty()) argv.insert(argv.end(), {"--report", o.report_json});
+  const int status = spawn(argv);
+  return status == 0 ? kExitOk : status == 2 ? kExitBadInput : kExitRunFailure;
+}
+
+}  // namespace
+
+CLI::App* add_sweep_command(CLI::App& cli, SweepOptions& o) {
+  auto* sweep = cli.add_subcommand(
+      "sweep", "Parameter sweeps: expand a sweep file into runs, run them with Snakemake (local "
+               "cores or Slurm), collect one table, plot it.");
+  sweep->require_subcommand(1);
+  auto* expand_cmd = sweep->add_subcommand("expand", "List the runs of a sweep file with their ids");
+  expand_cmd->add_option("sweep", o.sweep, "Sweep file (TOML); see sweeps/")->required()
+      ->check(CLI::ExistingFile);
+  expand_cmd->add_flag("--json", o.json, "Print the plan the workflow reads, as JSON");
+  expand_cmd->callback([&o] { o.action = "expand"; });
+
+  auto* run_cmd = sweep->add_subcommand(
+      "run", "Run every point of a sweep through Snakemake; a stopped sweep resumes where it was "
+             "(finished runs kept, a half-way run from its checkpoint)");
+  run_cmd->add_option("sweep", o.sweep, "Sweep file (TOML)")->required()->check(CLI::ExistingFile);
+  run_cmd->add_option("-o,--output", o.dir, "Sweep directory (runs, analyses, sweep.csv)")->required();
+  auto* cores = run_cmd->add_option("--cores", o.cores, "Local cores for Snakemake")
+                    ->check(CLI::Range(1, 1024))->capture_default_str();
+  run_cmd->add_flag("--slurm", o.slurm, "Submit each run to Slurm with sbatch (the Slurm profile)")
+      ->excludes(cores);
+  run_cmd->add_option("--profile", o.profile, "Snakemake profile for --slurm (default: "
+                                              "workflow/profiles/slurm)");
+  run_cmd->add_option("--jobs", o.jobs, "With --slurm: jobs in the queue at once (default: the "
+                                        "profile's)")->check(CLI::Range(1, 100000));
+  run_cmd->add_option("--workflow", o.workflow, "Snakefile (default: workflow/Snakefile)");
+  run_cmd->add_flag("--allow-mixed-versions", o.allow_mixed_versions,
+                    "Keep runs that another engine version made in this directory");
+  run_cmd->callback([&o] { o.action = "run"; });
+
+  auto* collect_cmd = sweep->add_subcommand(
+      "collect", "Write DIR/sweep.csv and DIR/sweep.json from the point analyses (the workflow's "
+                 "last rule)");
+  collect_cmd->add_option("dir", o.dir, "Sweep directory")->required()->check(CLI::ExistingDirectory);
+  collect_cmd->callback([&o] { o.action = "collect"; });
+
+  auto* report_cmd = sweep->add_subcommand(
+      "report", "Plots from DIR/sweep.csv alone: a map (filled = flocculated, open = homogeneous) "
+                "and a metric with error bars against one key");
+  report_cmd->add_option("dir", o.dir, "Sweep directory")->required()->check(CLI::ExistingDirectory);
+  report_cmd->add_option("--map", o.map, "X,Y: the two keys of the map (default: the sweep file's "
+                                         "[report] map, else the first two varied keys)");
+  report_cmd->add_option("--curve", o.curve, "X,METRIC: a metric column against one key (default: "
+                                             "[report] curve, else g_001L against the first key)");
+  report_cmd->callback([&o] {
+    o.action = "report";
+    o.report_json = (fs::path(o.dir) / "sweep.json").string();
+  });
+  return sweep;
+}
+
+int sweep_command(const SweepOptions& o) {
+  try {
+    if (o.action == "expand") return expand(o);
+    if (o.action == "run") return run(o);
+    if (o.action == "collect") return collect(o.dir);
+    if (o.action == "report") return report(o);
+  } catch (const SweepError& e) {
+    fmt::print(stderr, "flocsim sweep: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const UsageError& e) {
+    fmt::print(stderr, "flocsim sweep: {}\n", e.what());
+    return kExitBadInput;
+  }
+  return kExitBadInput;
+}
+
+}  // namespace flocsim::app
