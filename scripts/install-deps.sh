@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages flocsim needs to build, test, render and plot.
+# Installs the Debian 12 packages flocsim needs to build, test, render and plot, and to run
+# sweeps (Snakemake; Slurm and munge for the one-node cluster of the Slurm sweep test).
 # Idempotent and non-interactive; run as root (or through sudo).
 set -euo pipefail
 
@@ -8,7 +9,8 @@ packages=(
   libeigen3-dev libhdf5-dev hdf5-tools
   libosmesa6-dev libpng-dev libstb-dev fonts-dejavu-core
   libtomlplusplus-dev libcli11-dev libfmt-dev
-  libgtest-dev libbenchmark-dev
+  libgtest-dev libbenchmark-dev nlohmann-json3-dev
+  snakemake slurm-wlm munge
   python3-matplotlib python3-h5py python3-numpy
 )
 

@@ -28,7 +28,21 @@ if(TARGET flocsim)
   flocsim_add_tests(app flocsim_io)
   add_dependencies(cli_test flocsim)  # run the binary
   add_dependencies(fig3_regression_test flocsim)
+  add_dependencies(sweep_cli_test flocsim)
 endif()
 if(TARGET flocsim_render)
   flocsim_add_tests(render flocsim_render)
+endif()
+
+# Sweeps through Snakemake (workflow/): the CI sweep on 2 local cores, killed half-way and
+# resumed; a threshold search; the same sweep through a one-node Slurm cluster (skipped, saying
+# why, where Slurm cannot start). One at a time: each keeps 2 cores busy.
+if(TARGET flocsim)
+  foreach(case sweep search slurm_sweep)
+    add_test(NAME ${case}_test
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/${case}_test.sh
+                     $<TARGET_FILE:flocsim> ${PROJECT_BINARY_DIR}/${case}_test)
+    set_tests_properties(${case}_test PROPERTIES LABELS workflow TIMEOUT 600 SKIP_RETURN_CODE 77
+                                                  RESOURCE_LOCK sweep_cores)
+  endforeach()
 endif()

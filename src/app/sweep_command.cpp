@@ -248,6 +248,7 @@ struct RunSettings {
   int cores = 1;
   std::optional<int> jobs;
   bool allow_mixed = false;
+  std::vector<std::string> snakemake_args;
 };
 
 int call_snakemake(const RunSettings& s) {
@@ -261,13 +262,14 @@ int call_snakemake(const RunSettings& s) {
                                 "--rerun-triggers", "mtime", "--rerun-incomplete",
                                 // DIR is held by this process's flock (DirectoryLock): a lock
                                 // left by a killed snakemake must not block the resume.
-                                "--nolock", "--printshellcmds"};
+                                "--nolock", "--quiet", "rules"};
   if (s.slurm) {
     argv.insert(argv.end(), {"--profile", s.profile, "--local-cores", "1"});
     if (s.jobs) argv.insert(argv.end(), {"--jobs", std::to_string(*s.jobs)});
   } else {
     argv.insert(argv.end(), {"--cores", std::to_string(s.cores)});
   }
+  argv.insert(argv.end(), s.snakemake_args.begin(), s.snakemake_args.end());
   std::string line;
   for (const std::string& a : argv) line += (line.empty() ? "" : " ") + a;
   fmt::print(stderr, "flocsim sweep: {}\n", line);
@@ -517,10 +519,11 @@ int search(const Sweep& sweep, const RunSettings& s) {
                          "bracket kept is the lowest change\n", q.key);
     if (b.high - b.low < q.width) break;
   }
-  const std::string high_side = q.flocculated_above ? "flocculated" : "homogeneous";
-  fmt::print("flocsim sweep: {} threshold in ({}, {}]: {} at {} = {}, {} at {} = {} ({} rounds, {} "
-             "points)\n", q.key, b.low, b.high, q.flocculated_above ? "homogeneous" : "flocculated",
-             q.key, b.low, high_side, q.key, b.high, rounds.size(), verdicts.size());
+  const auto verdict = [&](double v) { return verdicts.at(v) ? "flocculated" : "homogeneous"; };
+  fmt::print("flocsim sweep: the verdict changes between {} = {:.6g} ({}) and {:.6g} ({}); width "
+             "{:.3g} < {:.3g} after {} rounds, {} points\n",
+             q.key, b.low, verdict(b.low), b.high, verdict(b.high), b.high - b.low, q.width,
+             rounds.size(), verdicts.size());
   result = {{"key", q.key},      {"found", true},       {"low", b.low},     {"high", b.high},
             {"width", q.width},  {"flocculated", q.flocculated_above ? "above" : "below"},
             {"rounds", rounds}};
@@ -538,6 +541,7 @@ int run(const SweepOptions& o) {
   s.cores = o.cores;
   s.jobs = o.jobs;
   s.allow_mixed = o.allow_mixed_versions;
+  s.snakemake_args = o.snakemake_args;
   if (!fs::is_regular_file(s.workflow)) throw UsageError("no workflow at " + s.workflow + " (--workflow)");
   if (s.slurm && !fs::is_regular_file(fs::path(s.profile) / "config.yaml"))
     throw UsageError("no Snakemake profile (config.yaml) in " + s.profile + " (--profile)");
@@ -600,6 +604,9 @@ CLI::App* add_sweep_command(CLI::App& cli, SweepOptions& o) {
   run_cmd->add_option("--workflow", o.workflow, "Snakefile (default: workflow/Snakefile)");
   run_cmd->add_flag("--allow-mixed-versions", o.allow_mixed_versions,
                     "Keep runs that another engine version made in this directory");
+  run_cmd->add_option("--snakemake-arg", o.snakemake_args,
+                      "One more argument for snakemake (repeatable), e.g. --snakemake-arg=--dry-run")
+      ->allow_extra_args(false);
   run_cmd->callback([&o] { o.action = "run"; });
 
   auto* collect_cmd = sweep->add_subcommand(

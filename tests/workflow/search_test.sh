@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# The threshold search of `flocsim sweep run` (search_sweep.toml): rounds of bisection, each a
+# Snakemake run of one new point, until the bracket is narrower than the width. The verdict of
+# every point changes at the g(first bin) of the suspension, so the final bracket must hold that
+# value, read here from the runs' own `flocsim analyze`.
+# Usage: search_test.sh FLOCSIM WORK_DIR
+set -euo pipefail
+flocsim=$1
+work=$2
+here=$(cd "$(dirname "$0")" && pwd)
+rm -rf "$work"
+mkdir -p "$work"
+cp "$here/tiny_scene.toml" "$here/search_sweep.toml" "$work/"
+cd "$work"
+"$flocsim" sweep run search_sweep.toml -o out --cores 2 > search.log 2>&1 ||
+  { echo "search_test: FAIL: the search failed: $(tail -20 search.log)" >&2; exit 1; }
+grep "the verdict changes" search.log
+/usr/bin/python3 - "$flocsim" <<'PY'
+import json, math, subprocess, sys
+flocsim = sys.argv[1]
+s = json.load(open("out/search.json"))
+rows = json.load(open("out/sweep.json"))["rows"]
+problems = []
+run = rows[0]["runs"].split()[0]
+g = json.loads(subprocess.run([flocsim, "analyze", f"out/runs/{run}/run.h5", "--json"],
+                              capture_output=True, text=True, check=True).stdout)["g_001L"]
+if not s["found"]:
+    problems.append(f"no threshold found: {s}")
+else:
+    lo, hi = s["low"], s["high"]
+    # flocculated = "below": flocculated at lo (g >= lo), homogeneous at hi (g < hi).
+    if not (lo <= g < hi):
+        problems.append(f"bracket ({lo}, {hi}] does not hold g(first bin) = {g}")
+    if not hi - lo < 0.3:
+        problems.append(f"bracket width {hi - lo} >= 0.3")
+    # Bisection halves the bracket each round: round 0 (the ends) + ceil(log2(3.95 / 0.3)) rounds.
+    expected = 1 + math.ceil(math.log2((4.0 - 0.05) / 0.3))
+    if len(s["rounds"]) != expected:
+        problems.append(f"{len(s['rounds'])} rounds, bisection takes {expected}")
+    if len(rows) != expected + 1:
+        problems.append(f"{len(rows)} rows in the table, expected one per point: {expected + 1}")
+for r in rows:
+    if r["flocculated"] != (g >= r["analysis.g_threshold"]):
+        problems.append(f"threshold {r['analysis.g_threshold']}: verdict {r['flocculated']} but g = {g}")
+    if r["g_001L"] != g:
+        problems.append(f"threshold {r['analysis.g_threshold']}: g_001L {r['g_001L']} differs from {g}")
+if problems:
+    print("search_test: FAIL:\n  " + "\n  ".join(problems), file=sys.stderr)
+    sys.exit(1)
+print(f"search_test: passed; g(first bin) = {g:.4f} in ({s['low']}, {s['high']}] after {len(s['rounds'])} rounds")
+PY

@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# A real sweep through Snakemake: tiny_sweep.toml (2 x 2 points x 2 seeds of tiny_scene.toml) on
+# 2 local cores, killed (SIGKILL to flocsim, snakemake and every run) once one run has finished
+# and another is half-way, then resumed with the same command. Checks that the finished runs are
+# kept as they were, that the half-way run resumed from its checkpoint and ends as an
+# uninterrupted run of its scene does, that a third call has nothing to do, and that the table
+# agrees with the runs' own `flocsim analyze` (check_table.py).
+# Usage: sweep_test.sh FLOCSIM WORK_DIR
+set -euo pipefail
+flocsim=$1
+work=$2
+here=$(cd "$(dirname "$0")" && pwd)
+rm -rf "$work"
+mkdir -p "$work"
+cp "$here/tiny_scene.toml" "$here/tiny_sweep.toml" "$work/"
+cd "$work"
+fail() { echo "sweep_test: FAIL: $*" >&2; exit 1; }
+finished_runs() {
+  local n=0 f
+  for f in out/runs/*/run.json; do [ -f "$f" ] && n=$((n + 1)); done
+  echo "$n"
+}
+
+# 1. Start, and kill the whole sweep once a run is done and another is at >= 30 % (past its
+# checkpoint at strain 0.1 of 0.4).
+start=$(date +%s.%N)
+setsid "$flocsim" sweep run tiny_sweep.toml -o out --cores 2 > first.log 2>&1 &
+leader=$!
+half=""
+for _ in $(seq 1200); do
+  finished=$(finished_runs)
+  for log in out/runs/*/run.log; do
+    [ -f "$log" ] || continue
+    d=$(dirname "$log")
+    [ -f "$d/run.json" ] && continue
+    grep -qE '\((3[0-9]|[4-9][0-9])%\)' "$log" && half=$d && break
+  done
+  [ "$finished" -ge 1 ] && [ -n "$half" ] && break
+  half=""
+  kill -0 "$leader" 2> /dev/null || fail "the sweep ended before it could be killed half-way: $(tail -5 first.log)"
+  sleep 0.1
+done
+[ -n "$half" ] || fail "no run reached 30 % within 120 s"
+kill -KILL -- "-$leader"
+wait "$leader" 2> /dev/null || true
+sleep 0.5
+[ ! -f "$half/run.json" ] || fail "$half finished before the kill"
+checkpoint=$("$flocsim" info "$half/run.h5" | grep '^checkpoint') || fail "$half/run.h5 has no checkpoint after the kill"
+echo "sweep_test: killed after $(finished_runs) finished runs; $half at its $checkpoint"
+declare -A kept
+for j in out/runs/*/run.json; do kept[$j]=$(stat -c %Y.%y "$j")$(md5sum < "$j"); done
+
+# 2. Resume with the same command.
+"$flocsim" sweep run tiny_sweep.toml -o out --cores 2 > second.log 2>&1 || fail "resume failed: $(tail -20 second.log)"
+end=$(date +%s.%N)
+for j in "${!kept[@]}"; do
+  [ "${kept[$j]}" = "$(stat -c %Y.%y "$j")$(md5sum < "$j")" ] || fail "$j was rewritten by the resumed sweep"
+  attempts=$(grep -c '^== ' "$(dirname "$j")/run.log")
+  [ "$attempts" -eq 1 ] || fail "$(dirname "$j") ran $attempts times"
+done
+grep -q "resuming run.h5 from its checkpoint" "$half/run.log" || fail "$half did not resume from its checkpoint"
+grep -q "(resuming at strain" "$half/run.log" || fail "flocsim run did not resume $half"
+[ "$(finished_runs)" -eq 8 ] || fail "$(finished_runs) of 8 runs finished"
+
+# The resumed run ends as an uninterrupted run of the same scene does (analysis of both equal).
+"$flocsim" run "$half/scene.toml" -o direct.h5 --quiet > /dev/null
+"$flocsim" analyze direct.h5 --json > direct.json
+"$flocsim" analyze "$half/run.h5" --json > resumed.json
+cmp -s direct.json resumed.json || fail "the resumed run's analysis differs from an uninterrupted run's"
+
+# 3. Nothing left to do.
+"$flocsim" sweep run tiny_sweep.toml -o out --cores 2 > third.log 2>&1 || fail "third call failed"
+grep -q "Nothing to be done" third.log || fail "a finished sweep ran again: $(grep -m3 'rule ' third.log)"
+
+/usr/bin/python3 "$here/check_table.py" "$flocsim" out 4 2
+"$flocsim" sweep report out > report.log || fail "sweep report failed"
+[ -s out/map.png ] && [ -s out/curve.png ] || fail "sweep report drew no map.png / curve.png"
+echo "sweep_test: passed; the killed and resumed sweep took $(/usr/bin/python3 -c "print(round($end - $start, 1))") s"
