@@ -51,11 +51,6 @@ using json = nlohmann::ordered_json;
 
 constexpr const char* kPlanFile = "plan.json";
 
-// The metric columns of the table, after the varied keys (issue: one row per point).
-constexpr const char* kMetricColumns[] = {"g_001L", "g_001L_error", "flocculated", "n_c",
-                                          "eta_sp", "pp_xz",        "flocs",       "seeds",
-                                          "wall_s", "g_002_02L"};
-
 // g(r) over this range of r/L is reported beside g(0.01 L) (DESIGN §5).
 constexpr double kGrFrom = 0.02, kGrTo = 0.2;
 
@@ -395,7 +390,7 @@ int collect(const fs::path& dir) {
 
   std::vector<std::string> columns{"point"};
   for (const json& k : plan.at("varied")) columns.push_back(k);
-  columns.insert(columns.end(), std::begin(kMetricColumns), std::end(kMetricColumns));
+  columns.insert(columns.end(), std::begin(kSweepMetrics), std::end(kSweepMetrics));
   columns.insert(columns.end(), {"seed_values", "flocsim_version", "runs", "scene"});
   std::string csv;
   for (std::size_t c = 0; c < columns.size(); ++c) csv += (c ? "," : "") + csv_field(columns[c]);

@@ -18,8 +18,6 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kSeedKey = "run.seed";
-constexpr const char* kMetrics[] = {"g_001L", "g_001L_error", "flocculated", "n_c",  "eta_sp",
-                                    "pp_xz",  "flocs",        "seeds",       "wall_s", "g_002_02L"};
 
 // A key = value of the sweep file, flattened to "section.key".
 struct Item {
@@ -436,7 +434,7 @@ Sweep load_sweep(const std::string& path) {
                sweep.varied_keys.end();
       };
       const auto metric = [](const std::string& m) {
-        return std::find(std::begin(kMetrics), std::end(kMetrics), m) != std::end(kMetrics);
+        return std::find(std::begin(kSweepMetrics), std::end(kSweepMetrics), m) != std::end(kSweepMetrics);
       };
       const std::string keys = fmt::format("{}", fmt::join(sweep.varied_keys, ", "));
       if (!varied(x))
@@ -447,7 +445,7 @@ Sweep load_sweep(const std::string& path) {
                                      y, keys));
       if (name == "curve" && !metric(y))
         throw SweepError(fmt::format("{}: [report] curve y = \"{}\": not a metric; allowed: {}", line,
-                                     y, fmt::join(kMetrics, ", ")));
+                                     y, fmt::join(kSweepMetrics, ", ")));
       (name == "map" ? sweep.report_map : sweep.report_curve) = {x, y};
     }
   }

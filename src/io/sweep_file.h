@@ -42,6 +42,11 @@
 
 namespace flocsim {
 
+// The metric columns of a sweep table, after its varied keys (`flocsim sweep collect`).
+inline constexpr const char* kSweepMetrics[] = {"g_001L", "g_001L_error", "flocculated", "n_c",
+                                                "eta_sp", "pp_xz",        "flocs",       "seeds",
+                                                "wall_s", "g_002_02L"};
+
 class SweepError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

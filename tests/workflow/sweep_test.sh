@@ -44,8 +44,15 @@ done
 kill -KILL -- "-$leader"
 wait "$leader" 2> /dev/null || true
 sleep 0.5
-[ ! -f "$half/run.json" ] || fail "$half finished before the kill"
-checkpoint=$("$flocsim" info "$half/run.h5" | grep '^checkpoint') || fail "$half/run.h5 has no checkpoint after the kill"
+# The half-way run: one left without run.json whose trajectory holds a checkpoint past strain 0
+# (the one seen at >= 30 %, unless it finished in the moment before the kill).
+half=""
+for d in out/runs/*; do
+  [ -f "$d/run.json" ] || [ ! -f "$d/run.h5" ] && continue
+  checkpoint=$("$flocsim" info "$d/run.h5" 2> /dev/null | grep '^checkpoint') || continue
+  [[ "$checkpoint" =~ strain\ 0\.[0-9]*[1-9] ]] && half=$d && break
+done
+[ -n "$half" ] || fail "no half-way run with a checkpoint after the kill"
 echo "sweep_test: killed after $(finished_runs) finished runs; $half at its $checkpoint"
 declare -A kept
 for j in out/runs/*/run.json; do kept[$j]=$(stat -c %Y.%y "$j")$(md5sum < "$j"); done
