@@ -42,6 +42,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
 
+include(cmake/flocsim_version.cmake)  # FLOCSIM_VERSION_STRING: version and git commit
+
 add_subdirectory(src)
 if(FLOCSIM_BUILD_RENDER)
   add_subdirectory(render)
