@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages flocsim needs to build, test, render and plot.
+# Installs the Debian 12 packages flocsim needs to build, test, fuzz, render and plot.
 # Idempotent and non-interactive; run as root (or through sudo).
 set -euo pipefail
 
@@ -9,7 +9,8 @@ packages=(
   libosmesa6-dev libpng-dev libstb-dev fonts-dejavu-core
   libtomlplusplus-dev libcli11-dev libfmt-dev
   libgtest-dev libbenchmark-dev
-  python3-matplotlib python3-h5py python3-numpy
+  python3-matplotlib python3-h5py python3-numpy python3-mdanalysis
+  clang-14 libclang-rt-14-dev
 )
 
 missing=()

@@ -1,4 +1,5 @@
-# The engine: model, dynamics, metrics (flocsim_core) and file I/O (flocsim_io).
+# The engine: model, dynamics, metrics (flocsim_core), file I/O (flocsim_io) and the analysis of
+# whole trajectories (flocsim_analysis).
 # One .h/.cpp pair per concept; new files in these folders are picked up automatically.
 file(GLOB flocsim_core_sources CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/model/*.cpp
@@ -21,3 +22,9 @@ if(flocsim_io_sources)
   target_link_libraries(flocsim_io PUBLIC flocsim_core ${HDF5_C_LIBRARIES} tomlplusplus::tomlplusplus
                                    PRIVATE flocsim_warnings)
 endif()
+
+# Metrics of whole trajectories (g(r) over the steady-state window, <n_c>, flocs): reads through
+# flocsim_io, so that io itself depends on no metric.
+file(GLOB flocsim_analysis_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/*.cpp)
+add_library(flocsim_analysis STATIC ${flocsim_analysis_sources})
+target_link_libraries(flocsim_analysis PUBLIC flocsim_io PRIVATE flocsim_warnings)

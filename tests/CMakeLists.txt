@@ -23,12 +23,25 @@ flocsim_add_tests(dynamics flocsim_core)
 flocsim_add_tests(metrics flocsim_core)
 if(TARGET flocsim_io)
   flocsim_add_tests(io flocsim_io)
+  flocsim_add_tests(analysis flocsim_analysis)
 endif()
 if(TARGET flocsim)
-  flocsim_add_tests(app flocsim_io)
+  flocsim_add_tests(app flocsim_analysis)
   add_dependencies(cli_test flocsim)  # run the binary
   add_dependencies(fig3_regression_test flocsim)
 endif()
 if(TARGET flocsim_render)
   flocsim_add_tests(render flocsim_render)
+endif()
+
+# MDAnalysis reads a fresh trajectory: frames, positions and minimum-image distances through the
+# file's sheared box equal flocsim's (tests/io/mdanalysis_check.py, Debian's python3-mdanalysis).
+if(TARGET flocsim)
+  add_executable(le_pairs io/le_pairs.cpp)
+  target_link_libraries(le_pairs PRIVATE flocsim_io flocsim_warnings)
+  add_test(NAME mdanalysis_reads_trajectory
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/io/mdanalysis_check.py
+                   $<TARGET_FILE:flocsim> $<TARGET_FILE:le_pairs>
+                   ${PROJECT_SOURCE_DIR}/scenes/quick.toml)
+  set_tests_properties(mdanalysis_reads_trajectory PROPERTIES LABELS io TIMEOUT 300)
 endif()

@@ -6,7 +6,7 @@
 #include "app/commands.h"
 #include "io/h5md.h"
 #include "io/scene.h"
-#include "io/trajectory_analysis.h"
+#include "analysis/trajectory_analysis.h"
 
 namespace flocsim::app {
 

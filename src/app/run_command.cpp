@@ -19,7 +19,7 @@
 #include "dynamics/simulation.h"
 #include "io/h5md.h"
 #include "io/scene.h"
-#include "io/trajectory_analysis.h"
+#include "analysis/trajectory_analysis.h"
 #include "metrics/contact_graph.h"
 #include "metrics/orientation.h"
 #include "metrics/stress.h"

@@ -4,10 +4,13 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <functional>
+#include <limits>
+#include <new>
 #include <numeric>
 #include <utility>
 
@@ -28,6 +31,8 @@ constexpr const char* kCreatorVersion = "0.1.0";  // project(flocsim VERSION ...
 constexpr const char* kPosition = "/particles/segments/position";
 constexpr const char* kOrientation = "/particles/segments/orientation";
 constexpr const char* kFlocId = "/particles/fibers/floc_id";
+constexpr const char* kFiberPosition = "/particles/fibers/position";
+constexpr const char* kBoxEdges = "/particles/segments/box/edges";
 constexpr const char* kLeesEdwardsOffset = "/observables/lees_edwards_offset";
 constexpr const char* kContactsPerFiber = "/observables/contacts_per_fiber";
 constexpr const char* kStress = "/observables/stress";
@@ -107,9 +112,29 @@ auto guarded(const std::string& path, F&& body) -> decltype(body()) {
   quiet_hdf5();
   try {
     return body();
+  } catch (const TrajectoryFormatError& e) {
+    throw TrajectoryFormatError(path + ": " + e.what());
   } catch (const std::exception& e) {
     throw TrajectoryError(path + ": " + e.what());
   }
+}
+
+// The same for reading a file: whatever fails there (HDF5 cannot open it, a checksum or a
+// shape check fails, an allocation is refused) is a bad input file.
+template <class F>
+auto guarded_read(const std::string& path, F&& body) -> decltype(body()) {
+  quiet_hdf5();
+  try {
+    return body();
+  } catch (const std::bad_alloc&) {
+    throw TrajectoryFormatError(path + ": a dataset is larger than memory allows");
+  } catch (const std::exception& e) {
+    throw TrajectoryFormatError(path + ": " + e.what());
+  }
+}
+
+[[noreturn]] void bad_file(const std::string& what) {
+  throw TrajectoryFormatError(what);
 }
 
 bool exists(hid_t loc, const std::string& path) {
@@ -161,6 +186,52 @@ hsize_t product(const std::vector<hsize_t>& dims, std::size_t from = 0) {
   hsize_t n = 1;
   for (std::size_t i = from; i < dims.size(); ++i) n *= dims[i];
   return n;
+}
+
+std::string dims_text(const std::vector<hsize_t>& dims) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < dims.size(); ++i) s += fmt::format("{}{}", i ? ", " : "", dims[i]);
+  return s + "]";
+}
+
+// Deflate cannot shrink data by more than about 1032:1 (RFC 1951: 258 bytes per 2-bit code at
+// best); a compressed dataset that claims more than this over its stored bytes is damaged.
+constexpr double kMaxDeflateRatio = 1100.0;
+
+// The extent of a dataset about to be read, checked against the bytes the file stores for it:
+// a flipped byte in a dataspace would otherwise have the reader allocate (and spin over)
+// whatever the damaged extent claims.
+std::vector<hsize_t> stored_dims(hid_t dataset, const std::string& name) {
+  const std::vector<hsize_t> dims = dims_of(dataset);
+  Handle type = own(H5Dget_type(dataset), name);
+  double bytes = static_cast<double>(H5Tget_size(type.get()));
+  for (const hsize_t n : dims) bytes *= static_cast<double>(n);
+  if (bytes == 0.0) return dims;
+  Handle dcpl = own(H5Dget_create_plist(dataset), name);
+  unsigned flags = 0;
+  std::size_t n_values = 0;
+  unsigned config = 0;
+  const bool deflated = H5Pget_filter_by_id2(dcpl.get(), H5Z_FILTER_DEFLATE, &flags, &n_values,
+                                             nullptr, 0, nullptr, &config) >= 0;
+  H5Eclear2(H5E_DEFAULT);
+  const auto stored = static_cast<double>(H5Dget_storage_size(dataset));
+  if (bytes > stored * (deflated ? kMaxDeflateRatio : 1.0) ||
+      bytes > static_cast<double>(std::numeric_limits<std::ptrdiff_t>::max() / 2)) {
+    bad_file(fmt::format("{}: extent {} needs {:.4g} bytes, the file stores {:.4g} for it "
+                         "(damaged dataspace)",
+                         name, dims_text(dims), bytes, stored));
+  }
+  return dims;
+}
+
+// Throws unless `dataset` has exactly `expected` as its extent.
+void expect_dims(hid_t dataset, const std::vector<hsize_t>& expected, const std::string& name,
+                 const std::string& why) {
+  const std::vector<hsize_t> dims = stored_dims(dataset, name);
+  if (dims != expected) {
+    bad_file(fmt::format("{} has shape {}; {} needs {}", name, dims_text(dims), why,
+                         dims_text(expected)));
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -242,9 +313,12 @@ std::optional<AttributeValue> read_attribute(hid_t attr, const std::string& name
         return s;
       }
       const std::size_t size = H5Tget_size(type.get());
+      if (size == 0 || size > (std::size_t{1} << 26))
+        bad_file(fmt::format("{}: a string of {} bytes", what, size));
       Handle memory = own(H5Tcopy(H5T_C_S1), what);
-      check(H5Tset_size(memory.get(), size), what);
-      std::string s(size, '\0');
+      check(H5Tset_size(memory.get(), size + 1), what);  // room for the terminator
+      check(H5Tset_cset(memory.get(), H5Tget_cset(type.get())), what);
+      std::string s(size + 1, '\0');
       check(H5Aread(attr, memory.get(), s.data()), what);
       s.resize(std::strlen(s.c_str()));
       return s;
@@ -310,10 +384,17 @@ std::vector<std::string> link_names(hid_t group) {
 // ---------------------------------------------------------------------------------------------
 // Fixed-size datasets.
 
+// Arrays of numbers are stored as one chunk with HDF5's Fletcher32 checksum, which every read
+// verifies: a damaged byte is then an error naming the dataset, not a wrong number.
 Handle create_dataset(hid_t parent, const std::string& name, hid_t file_type,
                       const std::vector<hsize_t>& dims) {
   Handle space = dataspace(dims);
-  return own(H5Dcreate2(parent, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT,
+  Handle dcpl = own(H5Pcreate(H5P_DATASET_CREATE), "dataset properties");
+  if (!dims.empty() && product(dims) > 0 && H5Tget_class(file_type) != H5T_STRING) {
+    check(H5Pset_chunk(dcpl.get(), static_cast<int>(dims.size()), dims.data()), "chunking");
+    check(H5Pset_fletcher32(dcpl.get()), "checksum filter");
+  }
+  return own(H5Dcreate2(parent, name.c_str(), file_type, space.get(), H5P_DEFAULT, dcpl.get(),
                         H5P_DEFAULT),
              "creating dataset " + name);
 }
@@ -343,7 +424,7 @@ void put_dataset(hid_t parent, const std::string& name, hid_t file_type, hid_t m
 
 template <class T>
 std::vector<T> read_all(hid_t dataset, hid_t memory_type, const std::string& name) {
-  std::vector<T> values(product(dims_of(dataset)));
+  std::vector<T> values(product(stored_dims(dataset, name)));
   if (!values.empty()) {
     check(H5Dread(dataset, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
           "reading dataset " + name);
@@ -357,12 +438,17 @@ std::vector<T> read_all(hid_t parent, const std::string& name, hid_t memory_type
   return read_all<T>(d.get(), memory_type, name);
 }
 
-// Reads entry `index` (along the first axis) of a dataset with entries of `entry_dims`.
-void read_entry(hid_t dataset, hsize_t index, hid_t memory_type, void* out,
-                const std::string& name) {
+// Reads entry `index` (along the first axis) of a dataset whose entries have `entry_shape`
+// (`out` holds exactly one such entry).
+void read_entry(hid_t dataset, hsize_t index, const std::vector<hsize_t>& entry_shape,
+                hid_t memory_type, void* out, const std::string& name) {
   std::vector<hsize_t> dims = dims_of(dataset);
   if (dims.empty() || index >= dims[0]) {
-    throw TrajectoryError(fmt::format("{} has no entry {}", name, index));
+    bad_file(fmt::format("{} has no entry {}", name, index));
+  }
+  if (!std::equal(dims.begin() + 1, dims.end(), entry_shape.begin(), entry_shape.end())) {
+    bad_file(fmt::format("{}: entries of shape {}, expected {}", name,
+                         dims_text({dims.begin() + 1, dims.end()}), dims_text(entry_shape)));
   }
   std::vector<hsize_t> start(dims.size(), 0), count = dims;
   start[0] = index;
@@ -407,6 +493,7 @@ Handle extensible_dataset(hid_t parent, const char* name, hid_t file_type,
     check(H5Pset_shuffle(dcpl.get()), "shuffle filter");
     check(H5Pset_deflate(dcpl.get(), kDeflateLevel), "deflate filter");
   }
+  check(H5Pset_fletcher32(dcpl.get()), "checksum filter");  // last: it checks the stored bytes
   return own(H5Dcreate2(parent, name, file_type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
              std::string("creating dataset ") + name);
 }
@@ -421,7 +508,6 @@ class TimeSeries {
     s.group_ = create_group(file, path);
     s.step_ = extensible_dataset(s.group_.get(), "step", H5T_STD_I64LE, {}, 8, false);
     s.time_ = extensible_dataset(s.group_.get(), "time", H5T_IEEE_F64LE, {}, 8, false);
-    write_attribute(s.time_.get(), "unit", std::string("strain"));
     s.value_ = extensible_dataset(s.group_.get(), "value", value_type, entry_shape,
                                   H5Tget_size(memory_type), compress);
     if (unit) write_attribute(s.value_.get(), "unit", std::string(unit));
@@ -437,17 +523,23 @@ class TimeSeries {
     s.step_ = own(H5Dopen2(s.group_.get(), "step", H5P_DEFAULT), path + "/step");
     s.time_ = own(H5Dopen2(s.group_.get(), "time", H5P_DEFAULT), path + "/time");
     s.value_ = own(H5Dopen2(s.group_.get(), "value", H5P_DEFAULT), path + "/value");
-    const std::vector<hsize_t> dims = dims_of(s.value_.get());
-    if (dims.empty()) throw TrajectoryError(path + "/value is not a time series");
+    const std::vector<hsize_t> dims = stored_dims(s.value_.get(), path + "/value");
+    if (dims.empty()) bad_file(path + "/value is not a time series");
     s.entry_shape_.assign(dims.begin() + 1, dims.end());
     Handle type = own(H5Dget_type(s.value_.get()), path);
     s.memory_type_ = H5Tget_class(type.get()) == H5T_INTEGER ? H5T_NATIVE_INT32 : H5T_NATIVE_DOUBLE;
     s.size_ = dims[0];
-    if (dims_of(s.step_.get()) != std::vector<hsize_t>{s.size_} ||
-        dims_of(s.time_.get()) != std::vector<hsize_t>{s.size_}) {
-      throw TrajectoryError(path + ": step, time and value differ in length");
-    }
+    expect_dims(s.step_.get(), {s.size_}, path + "/step", "one step per value");
+    expect_dims(s.time_.get(), {s.size_}, path + "/time", "one time per value");
     return s;
+  }
+
+  // Refuses to append to a series whose entries have another shape than the run's.
+  void expect_entry_shape(const std::vector<hsize_t>& expected) const {
+    if (entry_shape_ != expected) {
+      bad_file(fmt::format("{}/value has entries of shape {}; the run writes {}", path_,
+                           dims_text(entry_shape_), dims_text(expected)));
+    }
   }
 
   hsize_t size() const { return size_; }
@@ -505,14 +597,16 @@ class TimeSeries {
 Series read_series(hid_t file, const std::string& path) {
   if (!exists(file, path)) throw TrajectoryError("no time series " + path);
   Handle group = open_group(file, path);
+  Handle value = own(H5Dopen2(group.get(), "value", H5P_DEFAULT), path + "/value");
+  const std::vector<hsize_t> dims = stored_dims(value.get(), path + "/value");
+  if (dims.empty()) bad_file(path + "/value is not a time series");
+  for (const char* name : {"step", "time"}) {
+    Handle d = own(H5Dopen2(group.get(), name, H5P_DEFAULT), path + "/" + name);
+    expect_dims(d.get(), {dims[0]}, path + "/" + name, "one entry per value");
+  }
   Series s;
   s.step = read_all<std::int64_t>(group.get(), "step", H5T_NATIVE_INT64);
   s.time = read_all<double>(group.get(), "time", H5T_NATIVE_DOUBLE);
-  Handle value = own(H5Dopen2(group.get(), "value", H5P_DEFAULT), path + "/value");
-  const std::vector<hsize_t> dims = dims_of(value.get());
-  if (dims.empty() || dims[0] != s.step.size() || s.time.size() != s.step.size()) {
-    throw TrajectoryError(path + ": step, time and value differ in length");
-  }
   s.value_shape.assign(dims.begin() + 1, dims.end());
   s.values = read_all<double>(value.get(), H5T_NATIVE_DOUBLE, path + "/value");
   return s;
@@ -602,31 +696,91 @@ std::optional<AnalysisRecord> read_analysis_group(hid_t file) {
 std::map<std::string, hsize_t> checkpoint_series_lengths(hid_t checkpoint) {
   Handle type = string_type();
   Handle names_set = own(H5Dopen2(checkpoint, "series_names", H5P_DEFAULT), "series_names");
-  std::vector<char*> names(product(dims_of(names_set.get())), nullptr);
+  const std::vector<hsize_t> names_dims = stored_dims(names_set.get(), "/checkpoint/series_names");
+  Handle lengths_set =
+      own(H5Dopen2(checkpoint, "series_lengths", H5P_DEFAULT), "/checkpoint/series_lengths");
+  if (names_dims.size() != 1) bad_file("/checkpoint/series_names is not a list");
+  expect_dims(lengths_set.get(), names_dims, "/checkpoint/series_lengths",
+              "one length per entry of /checkpoint/series_names");
+  std::vector<char*> names(product(names_dims), nullptr);
   if (!names.empty()) {
     check(H5Dread(names_set.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, names.data()),
           "reading series_names");
   }
   const auto lengths = read_all<std::int64_t>(checkpoint, "series_lengths", H5T_NATIVE_INT64);
   std::map<std::string, hsize_t> out;
+  bool negative = false;
   for (std::size_t i = 0; i < names.size() && i < lengths.size(); ++i) {
-    out[names[i] ? names[i] : ""] = static_cast<hsize_t>(lengths[i]);
+    out[names[i] ? names[i] : ""] = static_cast<hsize_t>(std::max<std::int64_t>(lengths[i], 0));
+    negative = negative || lengths[i] < 0;
     H5free_memory(names[i]);
   }
+  if (negative) bad_file("/checkpoint/series_lengths: a negative length");
   return out;
 }
 
-std::optional<Checkpoint> read_checkpoint_group(hid_t file) {
+// What a checkpoint must agree with: the trajectory it belongs to and the run's parameters.
+struct RunShape {
+  int segments = 0;
+  int segments_per_fiber = 0;
+  double dt = 0.0;      // [strain]
+  double strain = 0.0;  // the run's total strain
+  hsize_t frames = 0;   // frames in the trajectory
+};
+
+RunShape run_shape(hid_t file, int segments, int segments_per_fiber, hsize_t frames) {
+  Handle parameters = open_group(file, "/parameters");
+  RunShape r{segments, segments_per_fiber, 0.0, 0.0, frames};
+  for (auto [name, value] : {std::pair{"dt", &r.dt}, std::pair{"strain", &r.strain}}) {
+    const AttributeValue v = read_attribute(parameters.get(), name, "/parameters");
+    const double* d = std::get_if<double>(&v);
+    if (!d || !std::isfinite(*d) || !(*d > 0.0))
+      bad_file(fmt::format("/parameters: attribute {} is not a positive number", name));
+    *value = *d;
+  }
+  return r;
+}
+
+// The checkpoint, checked against `run` before anything is read whole: a checkpoint of another
+// shape, or at a step the run can never have taken, is refused (a resume would read past its
+// arrays, or report a run finished that never ran).
+std::optional<Checkpoint> read_checkpoint_group(hid_t file, const RunShape& run) {
   if (!exists(file, kCheckpoint)) return std::nullopt;
   Handle g = open_group(file, kCheckpoint);
   Checkpoint c;
   c.frames = read_integer_attribute(g.get(), "frames", kCheckpoint);
-  c.state.segments_per_fiber =
-      static_cast<int>(read_integer_attribute(g.get(), "segments_per_fiber", kCheckpoint));
+  const std::int64_t spf = read_integer_attribute(g.get(), "segments_per_fiber", kCheckpoint);
   c.state.strain = read_double_attribute(g.get(), "strain", kCheckpoint);
   c.state.step = read_integer_attribute(g.get(), "step", kCheckpoint);
+  if (spf != run.segments_per_fiber)
+    bad_file(fmt::format("/checkpoint: segments_per_fiber = {}; the trajectory has {}", spf,
+                         run.segments_per_fiber));
+  c.state.segments_per_fiber = run.segments_per_fiber;
+  if (c.frames < 0 || static_cast<hsize_t>(c.frames) > run.frames)
+    bad_file(fmt::format("/checkpoint: frames = {}; the trajectory holds {}", c.frames,
+                         run.frames));
+  const double steps = std::round(run.strain / run.dt);  // the run's last step
+  if (c.state.step < 0 || static_cast<double>(c.state.step) > steps)
+    bad_file(fmt::format("/checkpoint: step = {}; the run has steps 0 to {:.0f} (strain {} in "
+                         "steps of {})", c.state.step, steps, run.strain, run.dt));
+  const double strain = static_cast<double>(c.state.step) * run.dt;
+  if (!(std::abs(c.state.strain - strain) <= 1e-9 * std::max(1.0, strain)))
+    bad_file(fmt::format("/checkpoint: strain = {} at step {}; steps of {} give {}",
+                         c.state.strain, c.state.step, run.dt, strain));
+  const auto n = static_cast<hsize_t>(run.segments);
+  for (const auto& [name, width] : {std::pair{"position", 3}, std::pair{"orientation", 4}}) {
+    Handle d = own(H5Dopen2(g.get(), name, H5P_DEFAULT), std::string("/checkpoint/") + name);
+    expect_dims(d.get(), {n, static_cast<hsize_t>(width)}, std::string("/checkpoint/") + name,
+                fmt::format("a trajectory of {} segments", n));
+  }
   c.state.r = positions_from(read_all<double>(g.get(), "position", H5T_NATIVE_DOUBLE));
   c.state.q = quaternions_from_wxyz(read_all<double>(g.get(), "orientation", H5T_NATIVE_DOUBLE));
+  for (std::size_t i = 0; i < c.state.r.size(); ++i) {
+    if (!c.state.r[i].allFinite() || !std::isfinite(c.state.q[i].norm()) ||
+        std::abs(c.state.q[i].norm() - 1.0) > 1e-6)
+      bad_file(fmt::format("/checkpoint: segment {} has a position or orientation that is not "
+                           "finite or not a unit quaternion", i));
+  }
   if (exists(g.get(), "doubles")) {
     Handle d = open_group(g.get(), "doubles");
     for (const std::string& name : link_names(d.get())) {
@@ -655,6 +809,80 @@ void put_extras(hid_t checkpoint, const char* group_name,
   for (const auto& [name, values] : extras) {
     put_dataset(g.get(), name, file_type, memory_type, {values.size()}, values.data());
   }
+}
+
+// The time-independent shape of a trajectory, checked against itself: the segments are whole
+// fibers of `segments_per_fiber`, in the order fiber_index gives, and the box has a side.
+struct Layout {
+  int segments_per_fiber = 0;
+  int segments = 0;
+  int fibers = 0;
+  double box_side = 0.0;         // [b]
+  bool edges_per_frame = false;  // box/edges a time series (else a [3] dataset, older files)
+  std::vector<std::int32_t> fiber_index;
+};
+
+constexpr std::int64_t kMaxSegmentsPerFiber = 1 << 20;
+
+Layout read_layout(hid_t f) {
+  Layout l;
+  Handle parameters = open_group(f, "/parameters");
+  const std::int64_t spf =
+      read_integer_attribute(parameters.get(), "segments_per_fiber", "/parameters");
+  if (spf < 1 || spf > kMaxSegmentsPerFiber)
+    bad_file(fmt::format("/parameters: segments_per_fiber = {}; must be 1 to {}", spf,
+                         kMaxSegmentsPerFiber));
+  l.segments_per_fiber = static_cast<int>(spf);
+
+  const char* index_path = "/particles/segments/fiber_index";
+  Handle index_set = own(H5Dopen2(f, index_path, H5P_DEFAULT), index_path);
+  const std::vector<hsize_t> dims = stored_dims(index_set.get(), index_path);
+  if (dims.size() != 1 || dims[0] < 1 ||
+      dims[0] > static_cast<hsize_t>(std::numeric_limits<int>::max()))
+    bad_file(fmt::format("{} has shape {}; it needs one entry per segment", index_path,
+                         dims_text(dims)));
+  l.fiber_index = read_all<std::int32_t>(index_set.get(), H5T_NATIVE_INT32, index_path);
+  l.segments = static_cast<int>(l.fiber_index.size());
+  if (l.segments % l.segments_per_fiber != 0)
+    bad_file(fmt::format("{}: {} segments are not whole fibers of segments_per_fiber = {}",
+                         index_path, l.segments, l.segments_per_fiber));
+  l.fibers = l.segments / l.segments_per_fiber;
+  for (int i = 0; i < l.segments; ++i) {
+    if (l.fiber_index[i] != i / l.segments_per_fiber)
+      bad_file(fmt::format("{}: segment {} is in fiber {}; with segments_per_fiber = {} it is in "
+                           "fiber {}",
+                           index_path, i, l.fiber_index[i], l.segments_per_fiber,
+                           i / l.segments_per_fiber));
+  }
+  if (check(H5Aexists(parameters.get(), "total_segments"), "/parameters") > 0) {
+    const std::int64_t total =
+        read_integer_attribute(parameters.get(), "total_segments", "/parameters");
+    if (total != l.segments)
+      bad_file(fmt::format("/parameters: total_segments = {}; {} has {}", total, index_path,
+                           l.segments));
+  }
+
+  l.edges_per_frame = exists(f, std::string(kBoxEdges) + "/value");
+  if (l.edges_per_frame) {
+    l.box_side = read_double_attribute(parameters.get(), "box_side", "/parameters");
+  } else {
+    Handle edges = own(H5Dopen2(f, kBoxEdges, H5P_DEFAULT), kBoxEdges);
+    expect_dims(edges.get(), {3}, kBoxEdges, "a cubic box");
+    const auto e = read_all<double>(edges.get(), H5T_NATIVE_DOUBLE, kBoxEdges);
+    if (e[1] != e[0] || e[2] != e[0])
+      bad_file(fmt::format("{} = [{}, {}, {}]: the box is a cube", kBoxEdges, e[0], e[1], e[2]));
+    l.box_side = e[0];
+  }
+  if (!std::isfinite(l.box_side) || !(l.box_side > 0.0))
+    bad_file(fmt::format("box side {} b: must be a positive number", l.box_side));
+  return l;
+}
+
+// The 3x3 Lees–Edwards image lattice (rows: the images of the box along x, y, z [b]); the z+
+// image is shifted by the offset in x. A reader that applies minimum images over this lattice
+// finds flocsim's (LeesEdwardsBox::minimum_image).
+std::array<double, 9> image_lattice(const LeesEdwardsBox& box) {
+  return {box.side, 0.0, 0.0, 0.0, box.side, 0.0, box.offset, 0.0, box.side};
 }
 
 }  // namespace
@@ -728,6 +956,9 @@ struct TrajectoryWriter::Impl {
   double box_side = 0.0;                     // [b]
   std::int64_t frames = 0;                   // length of the position series
   std::map<std::string, TimeSeries> series;  // by group path
+  // Files written before the box edges and fiber centres became time series keep their layout
+  // when resumed.
+  bool edges_per_frame = true;
 
   bool failed = false;  // an update failed halfway: never commit again
 
@@ -774,10 +1005,18 @@ struct TrajectoryWriter::Impl {
     journaled_file::commit(file.get());
   }
 
+  // After a failed write (a full disk, a file-size limit) H5Fclose may fail to flush and keep
+  // the file open inside HDF5, which then flushes it again at exit, from its atexit handler,
+  // with the writer gone. The file is therefore closed with its objects released first and,
+  // if closing still fails, the library shut down here, where the failure can be reported.
   void close() {
     if (!file.valid()) return;
     series.clear();
-    check(H5Fclose(file.release()), "closing");
+    const hid_t id = file.release();
+    if (H5Fclose(id) >= 0) return;
+    const std::string errors = hdf5_errors();
+    H5close();
+    throw TrajectoryError("closing (" + errors + ")");
   }
 
   void add_series(const std::string& group_path, hid_t value_type, hid_t memory_type,
@@ -824,6 +1063,9 @@ TrajectoryWriter TrajectoryWriter::create(const std::string& path, const Params&
     m->box_side = params.box_side;
 
     Handle fapl(journaled_file::access_plist());
+    // The 1.10 formats checksum every piece of metadata (object headers, chunk indexes, the
+    // superblock), so that a damaged file is found on reading; HDF5 1.10 and later read them.
+    check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V110, H5F_LIBVER_LATEST), "file format");
     m->file = own(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), "creating");
     const hid_t f = m->file.get();
 
@@ -838,15 +1080,18 @@ TrajectoryWriter TrajectoryWriter::create(const std::string& path, const Params&
       write_attribute(creator.get(), "version", std::string(kCreatorVersion));
     }
     {
-      Handle particles = create_group(f, "/particles");
+      // Readers such as MDAnalysis take the first group under /particles as the particles:
+      // links in creation order, segments first.
+      Handle gcpl = own(H5Pcreate(H5P_GROUP_CREATE), "group properties");
+      check(H5Pset_link_creation_order(gcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED),
+            "link order");
+      Handle particles = own(
+          H5Gcreate2(f, "/particles", H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), "creating /particles");
       Handle segments = create_group(f, "/particles/segments");
       Handle box = create_group(segments.get(), "box");
       write_attribute(box.get(), "dimension", std::int64_t{3});
       write_string_array_attribute(box.get(), "boundary", {"periodic", "periodic", "periodic"});
-      const std::vector<double> edges(3, params.box_side);
-      Handle edges_set = create_dataset(box.get(), "edges", H5T_IEEE_F64LE, {3});
-      write_all(edges_set.get(), H5T_NATIVE_DOUBLE, edges.data(), "edges");
-      write_attribute(edges_set.get(), "unit", std::string("b"));
+      m->add_series(kBoxEdges, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {3, 3}, nullptr);
 
       std::vector<std::int32_t> fiber_index(static_cast<std::size_t>(m->segments));
       for (int i = 0; i < m->segments; ++i) fiber_index[i] = i / m->segments_per_fiber;
@@ -855,13 +1100,15 @@ TrajectoryWriter TrajectoryWriter::create(const std::string& path, const Params&
       write_all(index_set.get(), H5T_NATIVE_INT32, fiber_index.data(), "fiber_index");
 
       const auto n = static_cast<hsize_t>(m->segments);
-      m->add_series(kPosition, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n, 3}, "b", true);
+      m->add_series(kPosition, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n, 3}, nullptr, true);
       m->add_series(kOrientation, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n, 4}, nullptr, true);
 
       Handle fibers = create_group(f, "/particles/fibers");
       check(H5Lcreate_hard(f, "/particles/segments/box", f, "/particles/fibers/box", H5P_DEFAULT,
                            H5P_DEFAULT),
             "linking /particles/fibers/box");
+      m->add_series(kFiberPosition, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+                    {static_cast<hsize_t>(m->fibers), 3}, nullptr, true);
       m->add_series(kFlocId, H5T_STD_I32LE, H5T_NATIVE_INT32, {static_cast<hsize_t>(m->fibers)},
                     nullptr, true);
     }
@@ -892,35 +1139,59 @@ TrajectoryWriter TrajectoryWriter::open_append(const std::string& path) {
     m->file = own(H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.get()), "opening for writing");
     const hid_t f = m->file.get();
 
-    Handle parameters = open_group(f, "/parameters");
-    m->segments_per_fiber = static_cast<int>(
-        read_integer_attribute(parameters.get(), "segments_per_fiber", "/parameters"));
-    m->segments = static_cast<int>(
-        read_all<std::int32_t>(f, "/particles/segments/fiber_index", H5T_NATIVE_INT32).size());
-    m->fibers = m->segments / std::max(m->segments_per_fiber, 1);
-    m->box_side = read_all<double>(f, "/particles/segments/box/edges", H5T_NATIVE_DOUBLE).at(0);
+    // Everything is checked before the first write: a file that does not fit is left as it was.
+    const Layout layout = read_layout(f);
+    m->segments_per_fiber = layout.segments_per_fiber;
+    m->segments = layout.segments;
+    m->fibers = layout.fibers;
+    m->box_side = layout.box_side;
+    m->edges_per_frame = layout.edges_per_frame;
 
-    m->open_series(kPosition);
-    m->open_series(kOrientation);
-    m->open_series(kFlocId);
+    const auto n = static_cast<hsize_t>(m->segments);
+    const auto n_fib = static_cast<hsize_t>(m->fibers);
+    const std::vector<std::pair<const char*, std::vector<hsize_t>>> fixed = {
+        {kPosition, {n, 3}},           {kOrientation, {n, 4}},  {kFlocId, {n_fib}},
+        {kLeesEdwardsOffset, {}},      {kContactsPerFiber, {}}, {kStress, {3, 3}},
+        {kBoxEdges, {3, 3}},           {kFiberPosition, {n_fib, 3}}};
     Handle observables = open_group(f, kObservables);
     for (const std::string& name : link_names(observables.get())) {
       m->open_series(std::string(kObservables) + "/" + name);
     }
+    for (const auto& [group_path, shape] : fixed) {
+      if (!m->series.count(group_path)) {
+        const bool optional = !layout.edges_per_frame &&
+                              (group_path == std::string(kBoxEdges) || group_path == std::string(kFiberPosition));
+        if (optional) continue;
+        m->open_series(group_path);
+      }
+      m->at(group_path).expect_entry_shape(shape);
+    }
 
     if (!exists(f, kCheckpoint)) {
-      throw TrajectoryError("no checkpoint to resume from (the run ended before its first)");
+      throw TrajectoryFormatError("no checkpoint to resume from (the run ended before its first)");
     }
+    const auto checkpoint_read =
+        read_checkpoint_group(f, run_shape(f, m->segments, m->segments_per_fiber,
+                                           m->at(kPosition).size()));
     Handle checkpoint = open_group(f, kCheckpoint);
-    const auto frames = read_integer_attribute(checkpoint.get(), "frames", kCheckpoint);
+    const auto frames = checkpoint_read->frames;
     const auto lengths = checkpoint_series_lengths(checkpoint.get());
+    for (const auto& [group_path, s] : m->series) {
+      const auto it = lengths.find(group_path);
+      if (it != lengths.end() && it->second > s.size())
+        throw TrajectoryFormatError(fmt::format("{} holds {} entries, fewer than the checkpoint's {}",
+                                                group_path, s.size(), it->second));
+    }
+    if (lengths.count(kPosition) && lengths.at(kPosition) != static_cast<hsize_t>(frames))
+      throw TrajectoryFormatError(fmt::format(
+          "the checkpoint records {} frames and {} positions", frames, lengths.at(kPosition)));
     for (auto& [group_path, s] : m->series) {
       const auto it = lengths.find(group_path);
       s.truncate(it != lengths.end() ? it->second : 0);  // absent then: created after it
     }
     if (m->at(kPosition).size() != static_cast<hsize_t>(frames)) {
-      throw TrajectoryError(fmt::format("the checkpoint records {} frames, the trajectory has {}",
-                                        frames, m->at(kPosition).size()));
+      throw TrajectoryFormatError(fmt::format(
+          "the checkpoint records {} frames, the trajectory has {}", frames, m->at(kPosition).size()));
     }
     m->frames = frames;
     m->commit();
@@ -959,6 +1230,17 @@ void TrajectoryWriter::append_frame(const State& state, const LeesEdwardsBox& bo
       const std::vector<double> q = quaternions_wxyz(state.q);
       m.at(kOrientation).append(step, time, q.data());
       m.at(kLeesEdwardsOffset).append(step, time, &box.offset);
+      if (m.edges_per_frame) {
+        const std::array<double, 9> lattice = image_lattice(box);
+        m.at(kBoxEdges).append(step, time, lattice.data());
+        std::vector<double> centres;
+        centres.reserve(3 * static_cast<std::size_t>(m.fibers));
+        for (int fiber = 0; fiber < m.fibers; ++fiber) {
+          const Vec3 c = fiber_center(state, fiber);
+          centres.insert(centres.end(), {c.x(), c.y(), c.z()});
+        }
+        m.at(kFiberPosition).append(step, time, centres.data());
+      }
       if (observables.contacts_per_fiber) {
         m.at(kContactsPerFiber).append(step, time, &*observables.contacts_per_fiber);
       }
@@ -1056,7 +1338,9 @@ std::optional<Checkpoint> TrajectoryWriter::checkpoint() const {
   Impl& m = *impl_;
   return guarded(m.path, [&] {
     if (!m.file.valid()) throw TrajectoryError("trajectory already closed");
-    return read_checkpoint_group(m.file.get());
+    return read_checkpoint_group(
+        m.file.get(), run_shape(m.file.get(), m.segments, m.segments_per_fiber,
+                                static_cast<hsize_t>(m.frames)));
   });
 }
 
@@ -1079,6 +1363,10 @@ void write_analysis(const std::string& path, const AnalysisRecord& record) {
 // -----------------------------------------------------------------------------------------------
 // Reader.
 
+// Limits of what a frame may hold (read_frame).
+constexpr double kMaxPositionOverSide = 1e3;
+constexpr double kUnitQuaternionTolerance = 1e-6;
+
 struct TrajectoryReader::Impl {
   std::string path;
   Handle file;
@@ -1100,7 +1388,7 @@ TrajectoryReader& TrajectoryReader::operator=(TrajectoryReader&&) noexcept = def
 TrajectoryReader::~TrajectoryReader() = default;
 
 TrajectoryReader TrajectoryReader::open(const std::string& path) {
-  return guarded(path, [&] {
+  return guarded_read(path, [&] {
     journaled_file::recover(path);
     auto m = std::make_unique<Impl>();
     m->path = path;
@@ -1110,34 +1398,69 @@ TrajectoryReader TrajectoryReader::open(const std::string& path) {
       throw TrajectoryError("not a flocsim H5MD trajectory (no /h5md or " + std::string(kPosition) +
                             ")");
     }
+    const Layout layout = read_layout(f);
+    m->segments_per_fiber = layout.segments_per_fiber;
+    m->segments = layout.segments;
+    m->fibers = layout.fibers;
+    m->box_side = layout.box_side;
+    m->fiber_index = layout.fiber_index;
     Handle parameters = open_group(f, "/parameters");
-    m->segments_per_fiber = static_cast<int>(
-        read_integer_attribute(parameters.get(), "segments_per_fiber", "/parameters"));
     if (check(H5Aexists(parameters.get(), "shear_rate"), "/parameters") > 0) {
       m->shear_rate = read_double_attribute(parameters.get(), "shear_rate", "/parameters");
+      if (!std::isfinite(m->shear_rate))
+        bad_file(fmt::format("/parameters: shear_rate = {}", m->shear_rate));
     }
-    m->fiber_index = read_all<std::int32_t>(f, "/particles/segments/fiber_index", H5T_NATIVE_INT32);
-    m->segments = static_cast<int>(m->fiber_index.size());
-    m->fibers = m->segments / std::max(m->segments_per_fiber, 1);
-    m->box_side = read_all<double>(f, "/particles/segments/box/edges", H5T_NATIVE_DOUBLE).at(0);
 
+    // Every per-frame series has one entry per frame of the shape the layout gives, checked
+    // before any is read: a reader trusting the file would read past its buffers.
     const auto open_value = [&](const std::string& group_path) {
       return own(H5Dopen2(f, (group_path + "/value").c_str(), H5P_DEFAULT), group_path + "/value");
     };
+    const auto n = static_cast<hsize_t>(m->segments);
+    const auto n_fib = static_cast<hsize_t>(m->fibers);
+    Handle steps = own(H5Dopen2(f, (std::string(kPosition) + "/step").c_str(), H5P_DEFAULT),
+                       std::string(kPosition) + "/step");
+    const std::vector<hsize_t> step_dims =
+        stored_dims(steps.get(), std::string(kPosition) + "/step");
+    if (step_dims.size() != 1) bad_file(std::string(kPosition) + "/step is not a list");
+    const hsize_t frames = step_dims[0];
+    std::vector<std::pair<const char*, std::vector<hsize_t>>> per_frame = {
+        {kPosition, {frames, n, 3}}, {kOrientation, {frames, n, 4}}, {kLeesEdwardsOffset, {frames}}};
+    if (layout.edges_per_frame) {
+      per_frame.push_back({kBoxEdges, {frames, 3, 3}});
+      per_frame.push_back({kFiberPosition, {frames, n_fib, 3}});
+    }
+    for (const auto& [group_path, shape] : per_frame) {
+      const std::string g = group_path;
+      Handle value = open_value(g);
+      expect_dims(value.get(), shape, g + "/value", fmt::format("{} frames of {} segments", frames, n));
+      for (const char* name : {"/step", "/time"}) {
+        Handle d = own(H5Dopen2(f, (g + name).c_str(), H5P_DEFAULT), g + name);
+        expect_dims(d.get(), {frames}, g + name, fmt::format("{} frames", frames));
+      }
+    }
     m->position = open_value(kPosition);
     m->orientation = open_value(kOrientation);
     m->offset = open_value(kLeesEdwardsOffset);
-    m->steps = read_all<std::int64_t>(f, std::string(kPosition) + "/step", H5T_NATIVE_INT64);
+    m->steps = read_all<std::int64_t>(steps.get(), H5T_NATIVE_INT64, std::string(kPosition) + "/step");
     m->times = read_all<double>(f, std::string(kPosition) + "/time", H5T_NATIVE_DOUBLE);
-    const hsize_t frames = m->steps.size();
-    if (dims_of(m->position.get()).at(0) != frames ||
-        dims_of(m->orientation.get()).at(0) != frames || dims_of(m->offset.get()).at(0) != frames ||
-        m->times.size() != frames) {
-      throw TrajectoryError("positions, orientations and Lees-Edwards offsets differ in length");
+    for (hsize_t k = 0; k < frames; ++k) {
+      if (!std::isfinite(m->times[k]) || (k > 0 && m->steps[k] <= m->steps[k - 1]))
+        bad_file(fmt::format("{}: frame {} at step {}, strain {}: steps must increase and "
+                             "strains be finite", kPosition, k, m->steps[k], m->times[k]));
     }
     if (exists(f, kFlocId)) {
       m->floc_id = open_value(kFlocId);
-      m->floc_steps = read_all<std::int64_t>(f, std::string(kFlocId) + "/step", H5T_NATIVE_INT64);
+      const std::string g = kFlocId;
+      const std::vector<hsize_t> dims = stored_dims(m->floc_id.get(), g + "/value");
+      if (dims.size() != 2 || dims[1] != n_fib || dims[0] > frames)
+        bad_file(fmt::format("{}/value has shape {}; it needs at most {} frames of {} fibers", g,
+                             dims_text(dims), frames, n_fib));
+      Handle d = own(H5Dopen2(f, (g + "/step").c_str(), H5P_DEFAULT), g + "/step");
+      expect_dims(d.get(), {dims[0]}, g + "/step", "one step per entry");
+      m->floc_steps = read_all<std::int64_t>(d.get(), H5T_NATIVE_INT64, g + "/step");
+      if (!std::is_sorted(m->floc_steps.begin(), m->floc_steps.end()))
+        bad_file(g + "/step: steps must increase");
     }
     return TrajectoryReader(std::move(m));
   });
@@ -1164,30 +1487,44 @@ const std::vector<std::int32_t>& TrajectoryReader::fiber_index() const {
 
 Frame TrajectoryReader::read_frame(std::int64_t k) const {
   const Impl& m = *impl_;
-  return guarded(m.path, [&] {
+  return guarded_read(m.path, [&] {
     if (k < 0 || k >= frames()) {
       throw TrajectoryError(fmt::format("no frame {} (the trajectory has {})", k, frames()));
     }
     const auto index = static_cast<hsize_t>(k);
-    const auto n = static_cast<std::size_t>(m.segments);
+    const auto n = static_cast<hsize_t>(m.segments);
     Frame frame;
     frame.step = m.steps[index];
     frame.strain = m.times[index];
-    std::vector<double> buffer(4 * n);
-    read_entry(m.position.get(), index, H5T_NATIVE_DOUBLE, buffer.data(), kPosition);
-    buffer.resize(3 * n);
+    std::vector<double> buffer(3 * n);
+    read_entry(m.position.get(), index, {n, 3}, H5T_NATIVE_DOUBLE, buffer.data(), kPosition);
     frame.r = positions_from(buffer);
     buffer.resize(4 * n);
-    read_entry(m.orientation.get(), index, H5T_NATIVE_DOUBLE, buffer.data(), kOrientation);
+    read_entry(m.orientation.get(), index, {n, 4}, H5T_NATIVE_DOUBLE, buffer.data(), kOrientation);
     frame.q = quaternions_from_wxyz(buffer);
     frame.box.side = m.box_side;
     frame.box.shear_rate = m.shear_rate;
-    read_entry(m.offset.get(), index, H5T_NATIVE_DOUBLE, &frame.box.offset, kLeesEdwardsOffset);
+    read_entry(m.offset.get(), index, {}, H5T_NATIVE_DOUBLE, &frame.box.offset,
+               kLeesEdwardsOffset);
+    if (!std::isfinite(frame.box.offset))
+      bad_file(fmt::format("{}: frame {} has offset {}", kLeesEdwardsOffset, k, frame.box.offset));
+    // Fibers are kept whole with their centres in the box: a segment far outside it, or a
+    // rotation that is not one, is damage (and would overflow the cell indices of a search).
+    const double reach = kMaxPositionOverSide * m.box_side;
+    for (std::size_t i = 0; i < frame.r.size(); ++i) {
+      if (!(frame.r[i].cwiseAbs().maxCoeff() <= reach))
+        bad_file(fmt::format("{}: frame {}, segment {} at ({}, {}, {}) b, beyond {} box sides",
+                             kPosition, k, i, frame.r[i].x(), frame.r[i].y(), frame.r[i].z(),
+                             kMaxPositionOverSide));
+      if (!(std::abs(frame.q[i].norm() - 1.0) <= kUnitQuaternionTolerance))
+        bad_file(fmt::format("{}: frame {}, segment {}: |q| = {}, not a unit quaternion",
+                             kOrientation, k, i, frame.q[i].norm()));
+    }
     const auto it = std::lower_bound(m.floc_steps.begin(), m.floc_steps.end(), frame.step);
     if (it != m.floc_steps.end() && *it == frame.step) {
       frame.floc_id.resize(static_cast<std::size_t>(m.fibers));
-      read_entry(m.floc_id.get(), static_cast<hsize_t>(it - m.floc_steps.begin()), H5T_NATIVE_INT32,
-                 frame.floc_id.data(), kFlocId);
+      read_entry(m.floc_id.get(), static_cast<hsize_t>(it - m.floc_steps.begin()),
+                 {static_cast<hsize_t>(m.fibers)}, H5T_NATIVE_INT32, frame.floc_id.data(), kFlocId);
     }
     return frame;
   });
@@ -1206,7 +1543,7 @@ State TrajectoryReader::read_state(std::int64_t k) const {
 
 std::string TrajectoryReader::scene_text() const {
   const Impl& m = *impl_;
-  return guarded(m.path, [&] {
+  return guarded_read(m.path, [&] {
     Handle parameters = open_group(m.file.get(), "/parameters");
     const AttributeValue v = read_attribute(parameters.get(), "scene", "/parameters");
     if (const auto* s = std::get_if<std::string>(&v)) return *s;
@@ -1216,7 +1553,7 @@ std::string TrajectoryReader::scene_text() const {
 
 std::map<std::string, AttributeValue> TrajectoryReader::parameters() const {
   const Impl& m = *impl_;
-  return guarded(m.path, [&] {
+  return guarded_read(m.path, [&] {
     Handle parameters = open_group(m.file.get(), "/parameters");
     auto all = read_attributes(parameters.get());
     all.erase("scene");
@@ -1226,7 +1563,7 @@ std::map<std::string, AttributeValue> TrajectoryReader::parameters() const {
 
 std::vector<std::string> TrajectoryReader::observable_names() const {
   const Impl& m = *impl_;
-  return guarded(m.path, [&] {
+  return guarded_read(m.path, [&] {
     Handle observables = open_group(m.file.get(), kObservables);
     return link_names(observables.get());
   });
@@ -1238,17 +1575,20 @@ Series TrajectoryReader::read_observable(const std::string& name) const {
 
 Series TrajectoryReader::read_series(const std::string& group_path) const {
   const Impl& m = *impl_;
-  return guarded(m.path, [&] { return flocsim::read_series(m.file.get(), group_path); });
+  return guarded_read(m.path, [&] { return flocsim::read_series(m.file.get(), group_path); });
 }
 
 std::optional<Checkpoint> TrajectoryReader::read_checkpoint() const {
   const Impl& m = *impl_;
-  return guarded(m.path, [&] { return read_checkpoint_group(m.file.get()); });
+  return guarded_read(m.path, [&] {
+    return read_checkpoint_group(
+        m.file.get(), run_shape(m.file.get(), m.segments, m.segments_per_fiber, m.steps.size()));
+  });
 }
 
 std::optional<AnalysisRecord> TrajectoryReader::read_analysis() const {
   const Impl& m = *impl_;
-  return guarded(m.path, [&] { return read_analysis_group(m.file.get()); });
+  return guarded_read(m.path, [&] { return read_analysis_group(m.file.get()); });
 }
 
 }  // namespace flocsim

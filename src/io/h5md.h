@@ -54,6 +54,14 @@ class TrajectoryError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The file is not a trajectory that can be read: not HDF5, truncated, a checksum that fails, a
+// dataset whose shape disagrees with the others, a checkpoint that does not fit the run. Bad
+// input (exit status 2), where a TrajectoryError while writing is a run-time failure (3).
+class TrajectoryFormatError : public TrajectoryError {
+ public:
+  using TrajectoryError::TrajectoryError;
+};
+
 // A small array of doubles in row-major order; shape {} is a scalar.
 struct Array {
   std::vector<std::size_t> shape;

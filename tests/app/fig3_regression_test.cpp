@@ -21,7 +21,7 @@
 #include <gtest/gtest.h>
 #include <toml++/toml.h>
 
-#include "io/trajectory_analysis.h"
+#include "analysis/trajectory_analysis.h"
 
 namespace flocsim {
 namespace {

@@ -111,7 +111,9 @@ void expect_time_series(hid_t file, const std::string& group, std::vector<hsize_
   EXPECT_EQ(dims(file, group + "/value"), value_dims);
   EXPECT_TRUE(has_type(file, group + "/step", H5T_STD_I64LE));
   EXPECT_TRUE(has_type(file, group + "/time", H5T_IEEE_F64LE));
-  EXPECT_EQ(string_attribute(file, group + "/time", "unit"), "strain");
+  // No unit attribute on time: H5MD reads that as a reduced unit (strain here); readers such as
+  // MDAnalysis refuse unit names they do not know.
+  EXPECT_LE(H5Aexists_by_name(file, (group + "/time").c_str(), "unit", H5P_DEFAULT), 0);
   H5 d(H5Dopen2(file, (group + "/value").c_str(), H5P_DEFAULT));
   H5 space(H5Dget_space(d.id));
   std::vector<hsize_t> max(value_dims.size());
@@ -156,7 +158,8 @@ TEST(H5md, FileHasEveryGroupDatasetAndAttributeOfTheDesign) {
   expect_time_series(f.id, "/particles/segments/position", {3, n, 3});
   EXPECT_TRUE(has_type(f.id, "/particles/segments/position/value", H5T_IEEE_F64LE));
   EXPECT_TRUE(deflated(f.id, "/particles/segments/position/value"));
-  EXPECT_EQ(string_attribute(f.id, "/particles/segments/position/value", "unit"), "b");
+  EXPECT_LE(H5Aexists_by_name(f.id, "/particles/segments/position/value", "unit", H5P_DEFAULT), 0)
+      << "lengths in b, a reduced unit: no unit name a reader would misread";
   expect_time_series(f.id, "/particles/segments/orientation", {3, n, 4});
   EXPECT_TRUE(has_type(f.id, "/particles/segments/orientation/value", H5T_IEEE_F64LE));
   EXPECT_TRUE(deflated(f.id, "/particles/segments/orientation/value"));
@@ -178,12 +181,40 @@ TEST(H5md, FileHasEveryGroupDatasetAndAttributeOfTheDesign) {
       H5free_memory(b);
     }
   }
-  EXPECT_EQ(dims(f.id, "/particles/segments/box/edges"), std::vector<hsize_t>{3});
+  // The box of each frame as its Lees–Edwards image lattice: rows (side, 0, 0), (0, side, 0),
+  // (offset, 0, side).
+  expect_time_series(f.id, "/particles/segments/box/edges", {3, 3, 3});
   {
-    H5 d(H5Dopen2(f.id, "/particles/segments/box/edges", H5P_DEFAULT));
-    double edges[3] = {};
-    H5Dread(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, edges);
-    for (double e : edges) EXPECT_EQ(e, p.box_side);
+    H5 d(H5Dopen2(f.id, "/particles/segments/box/edges/value", H5P_DEFAULT));
+    double edges[3][3][3] = {};
+    ASSERT_GE(H5Dread(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, edges), 0);
+    for (std::int64_t k = 0; k < 3; ++k) {
+      const LeesEdwardsBox box = frame_box(p, frame_state(p, k));
+      const double expected[3][3] = {
+          {p.box_side, 0, 0}, {0, p.box_side, 0}, {box.offset, 0, p.box_side}};
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) EXPECT_EQ(edges[k][i][j], expected[i][j]) << k << i << j;
+    }
+  }
+  // Readers that take the first group under /particles as the particles find the segments.
+  {
+    H5 particles(H5Gopen2(f.id, "/particles", H5P_DEFAULT));
+    char first[64] = {};
+    ASSERT_GT(H5Lget_name_by_idx(particles.id, ".", H5_INDEX_CRT_ORDER, H5_ITER_INC, 0, first,
+                                 sizeof first, H5P_DEFAULT), 0);
+    EXPECT_STREQ(first, "segments");
+  }
+  // Fiber centres, the points of the paper's g(r), as a particle group of their own.
+  expect_time_series(f.id, "/particles/fibers/position", {3, static_cast<hsize_t>(p.N_fib), 3});
+  {
+    H5 d(H5Dopen2(f.id, "/particles/fibers/position/value", H5P_DEFAULT));
+    std::vector<double> centres(3 * 3 * static_cast<std::size_t>(p.N_fib));
+    ASSERT_GE(H5Dread(d.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, centres.data()), 0);
+    const State last = frame_state(p, 2);
+    for (int fiber = 0; fiber < p.N_fib; ++fiber)
+      for (int c = 0; c < 3; ++c)
+        EXPECT_EQ(centres[3 * (2 * static_cast<std::size_t>(p.N_fib) + fiber) + c],
+                  fiber_center(last, fiber)[c]);
   }
 
   expect_time_series(f.id, "/particles/fibers/floc_id", {2, static_cast<hsize_t>(p.N_fib)});

@@ -1,7 +1,8 @@
-#include "io/trajectory_analysis.h"
+#include "analysis/trajectory_analysis.h"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <variant>
 
@@ -69,68 +70,110 @@ std::string json_g_r(const PairDistribution& g) {
   return out + "]";
 }
 
+// The counts behind g(0.01L); 0 and NaN when g(r) is undefined (fewer than two fibers).
+std::int64_t first_bin_pairs(const PairDistribution& g) {
+  return g.pairs.empty() ? 0 : g.pairs.front();
+}
+double first_bin_ideal_pairs(const PairDistribution& g) {
+  return g.ideal_pairs.empty() ? std::numeric_limits<double>::quiet_NaN() : g.ideal_pairs.front();
+}
+
+std::string joined(const std::vector<std::string>& lines, const char* separator) {
+  std::string out;
+  for (std::size_t i = 0; i < lines.size(); ++i) out += (i ? separator : "") + lines[i];
+  return out;
+}
+
 }  // namespace
 
-TrajectoryAnalysis analyze_trajectory(const TrajectoryReader& reader,
-                                      const AnalysisOptions& options) {
+// The analysis follows the paper's Sec. 3.1: (1) a steady-state window of the strain, (2) g(r)
+// of the fiber centres of mass over it and the verdict on g(0.01L), (3) <n_c>(gamma) and whether
+// it has plateaued, then what the paper reads beside them: (4) flocs, their percolation and how
+// long close pairs last, (5) the orientation tensor <pp> and the specific viscosity eta_sp.
+namespace {
+
+struct WindowFrames {
+  std::vector<Frame> frames;   // every frame of the run
+  std::vector<double> strain;  // per frame
+  FrameWindow window;
+};
+
+// (1) The steady-state window: from `from_strain`, else the last third of the strain reached.
+WindowFrames read_window(const TrajectoryReader& reader, const AnalysisOptions& options) {
   const std::int64_t n = reader.frames();
   if (n < 1) throw TrajectoryError("the trajectory has no frames");
-  const auto params = reader.parameters();
-  const double L = attribute_double(params, "fiber_length");
-
-  std::vector<double> strain(n);
-  std::vector<Frame> frames;
-  frames.reserve(n);
+  WindowFrames w;
+  w.frames.reserve(static_cast<std::size_t>(n));
   for (std::int64_t k = 0; k < n; ++k) {
-    frames.push_back(reader.read_frame(k));
-    strain[k] = frames.back().strain;
+    w.frames.push_back(reader.read_frame(k));
+    w.strain.push_back(w.frames.back().strain);
   }
-  const FrameWindow window = options.from_strain ? steady_state_window(strain, *options.from_strain)
-                                                 : steady_state_window(strain);
+  w.window = options.from_strain ? steady_state_window(w.strain, *options.from_strain)
+                                 : steady_state_window(w.strain);
+  if (w.window.empty())
+    throw TrajectoryError(fmt::format(
+        "no frames in the analysis window from strain {} (the run reached {})",
+        options.from_strain.value_or(0.0), w.strain.back()));
+  return w;
+}
 
-  TrajectoryAnalysis a;
-  a.g_threshold = options.g_threshold;
-  a.strain_reached = strain.back();
-  a.from_strain = window.strain_begin;
-  a.to_strain = window.strain_end;
-  a.frames = static_cast<int>(window.size());
-  if (window.empty()) throw TrajectoryError(fmt::format(
-      "no frames in the analysis window from strain {} (the run reached {})",
-      options.from_strain.value_or(0.0), strain.back()));
+// (2)-(4) over the window frames: g(r) of the centres, <pp>, percolation of the largest floc,
+// and the close pairs of the window's first frame kept in its last.
+void analyse_structure(const TrajectoryReader& reader, const WindowFrames& w,
+                       const AnalysisOptions& options, TrajectoryAnalysis& a) {
+  const Params P = make_params(parse_scene(reader.scene_text(), "/parameters/scene").model);
+  const double L = attribute_double(reader.parameters(), "fiber_length");
+  // g(r) counts pairs of fiber centres: a single fiber has none, and g, its verdict and the
+  // close pairs are then undefined rather than zero.
+  const bool pairs_defined = reader.fibers() >= 2;
+  if (!pairs_defined)
+    a.undefined.push_back(fmt::format(
+        "g(r), g(0.01L), the verdict and the close pairs: they count pairs of fiber centres, "
+        "and the run has {} fiber", reader.fibers()));
 
-  PairDistributionAccumulator acc(reader.box_side(), L, options.bin_width);
+  std::optional<PairDistributionAccumulator> g;
+  if (pairs_defined) g.emplace(reader.box_side(), L, options.bin_width);
   State s;
   s.segments_per_fiber = reader.segments_per_fiber();
   Mat3 pp_sum = Mat3::Zero();
-  const Params P = make_params(parse_scene(reader.scene_text(), "/parameters/scene").model);
   NeighborSearch search(P, 1);  // one cell list for every window frame
   std::vector<Contact> contacts;
   int spanning_frames = 0;
   std::vector<Vec3> first_centres, last_centres;  // of the window's first and last frames
+  const FrameWindow& window = w.window;
   for (std::size_t k = window.begin; k < window.end; ++k) {
-    s.r = frames[k].r;
-    s.q = frames[k].q;
+    const Frame& frame = w.frames[k];
+    s.r = frame.r;
+    s.q = frame.q;
     const std::vector<Vec3> centres = fiber_centers(s);
     if (k == window.begin) first_centres = centres;
     if (k + 1 == window.end) last_centres = centres;
-    acc.add_frame(centres, frames[k].box);
-    pp_sum += orientation_tensor(std::span<const Quat>(frames[k].q));
-    search.find(s, frames[k].box, contacts);
-    const FlocPercolation spans = floc_percolation(s, frames[k].box, contacts);
+    if (g) g->add_frame(centres, frame.box);
+    pp_sum += orientation_tensor(std::span<const Quat>(frame.q));
+    search.find(s, frame.box, contacts);
+    const FlocPercolation spans = floc_percolation(s, frame.box, contacts);
     spanning_frames += spans.largest_spans() ? 1 : 0;
     if (k + 1 == window.end && !spans.spans.empty()) a.largest_floc_spans = spans.spans[0];
   }
-  a.largest_floc_spans_share = static_cast<double>(spanning_frames) / static_cast<double>(window.size());
+  const auto window_frames = static_cast<double>(window.size());
+  a.largest_floc_spans_share = static_cast<double>(spanning_frames) / window_frames;
+  a.pp = pp_sum / window_frames;
+  if (!g) {
+    a.g_001L = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
   const ClosePairsKept close =
-      close_pairs_kept(first_centres, frames[window.begin].box, last_centres,
-                       frames[window.end - 1].box, kClosePairRadiusOverL * L);
+      close_pairs_kept(first_centres, w.frames[window.begin].box, last_centres,
+                       w.frames[window.end - 1].box, kClosePairRadiusOverL * L);
   a.close_pairs = close.pairs;
   a.close_pairs_kept = close.kept;
-  a.g = acc.result();
+  a.g = g->result();
   a.g_001L = g_first_bin(a.g);
   a.flocculated = is_flocculated(a.g, options.g_threshold);
-  a.pp = pp_sum / static_cast<double>(window.size());
+}
 
+// (3) <n_c>(gamma) over the window and its plateau; (5) eta_sp = <sigma_p,xz> / (eta0 gammadot).
+void analyse_observables(const TrajectoryReader& reader, TrajectoryAnalysis& a) {
   const auto names = reader.observable_names();
   auto has = [&](const std::string& name) {
     return std::find(names.begin(), names.end(), name) != names.end();
@@ -143,6 +186,8 @@ TrajectoryAnalysis analyze_trajectory(const TrajectoryReader& reader,
   }
   if (has("stress")) {
     const Series st = reader.read_observable("stress");
+    if (st.value_shape != std::vector<std::size_t>{3, 3})
+      throw TrajectoryError("/observables/stress/value: entries are not 3x3");
     const FrameWindow w = steady_state_window(st.time, a.from_strain);
     if (!w.empty()) {
       double sum = 0.0;
@@ -150,16 +195,36 @@ TrajectoryAnalysis analyze_trajectory(const TrajectoryReader& reader,
       a.eta_sp = sum / static_cast<double>(w.size());
     }
   }
-  const std::vector<std::int32_t>& floc = frames.back().floc_id;
-  if (!floc.empty()) {
-    std::map<int, int> sizes;
-    for (int id : floc)
-      if (id >= 0) ++sizes[id];
-    for (const auto& [id, size] : sizes) a.floc_sizes.push_back(size);
-    std::sort(a.floc_sizes.rbegin(), a.floc_sizes.rend());
-    if (!a.floc_sizes.empty())
-      a.largest_floc_share = static_cast<double>(a.floc_sizes.front()) / static_cast<double>(floc.size());
-  }
+}
+
+// (4) The flocs of the last frame: connected components of its contact graph, by size.
+void analyse_flocs(const Frame& last, TrajectoryAnalysis& a) {
+  const std::vector<std::int32_t>& floc = last.floc_id;
+  if (floc.empty()) return;
+  std::map<int, int> sizes;
+  for (int id : floc)
+    if (id >= 0) ++sizes[id];
+  for (const auto& [id, size] : sizes) a.floc_sizes.push_back(size);
+  std::sort(a.floc_sizes.rbegin(), a.floc_sizes.rend());
+  if (!a.floc_sizes.empty())
+    a.largest_floc_share =
+        static_cast<double>(a.floc_sizes.front()) / static_cast<double>(floc.size());
+}
+
+}  // namespace
+
+TrajectoryAnalysis analyze_trajectory(const TrajectoryReader& reader,
+                                      const AnalysisOptions& options) {
+  const WindowFrames w = read_window(reader, options);
+  TrajectoryAnalysis a;
+  a.g_threshold = options.g_threshold;
+  a.strain_reached = w.strain.back();
+  a.from_strain = w.window.strain_begin;
+  a.to_strain = w.window.strain_end;
+  a.frames = static_cast<int>(w.window.size());
+  analyse_structure(reader, w, options, a);
+  analyse_observables(reader, a);
+  analyse_flocs(w.frames.back(), a);
   return a;
 }
 
@@ -168,8 +233,9 @@ AnalysisRecord to_record(const TrajectoryAnalysis& a) {
   r.attributes["g_001L"] = a.g_001L;
   r.attributes["flocculated"] = static_cast<std::int64_t>(a.flocculated);
   r.attributes["g_threshold"] = a.g_threshold;
-  r.attributes["g_001L_pairs"] = a.g.pairs.front();
-  r.attributes["g_001L_ideal_pairs"] = a.g.ideal_pairs.front();
+  r.attributes["g_001L_pairs"] = first_bin_pairs(a.g);
+  r.attributes["g_001L_ideal_pairs"] = first_bin_ideal_pairs(a.g);
+  if (!a.undefined.empty()) r.attributes["undefined"] = joined(a.undefined, "; ");
   r.attributes["n_c"] = a.n_c;
   r.attributes["steady"] = static_cast<std::int64_t>(a.n_c_plateau.steady);
   r.attributes["n_c_relative_change"] = a.n_c_plateau.relative_change;
@@ -186,7 +252,7 @@ AnalysisRecord to_record(const TrajectoryAnalysis& a) {
   Array table{{bins, 3}, {}};
   for (std::size_t k = 0; k < bins; ++k)
     table.values.insert(table.values.end(), {a.g.r_over_L[k], a.g.g[k], a.g.g_error[k]});
-  r.datasets["g_r"] = table;  // columns r/L, g, standard error
+  if (bins > 0) r.datasets["g_r"] = table;  // columns r/L, g, standard error
   Array pp{{3, 3}, {}};
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) pp.values.push_back(a.pp(i, j));
@@ -202,6 +268,9 @@ AnalysisRecord to_record(const TrajectoryAnalysis& a) {
 
 std::string to_json(const TrajectoryAnalysis& a) {
   const auto num = json_number;
+  std::string undefined;
+  for (std::size_t k = 0; k < a.undefined.size(); ++k)
+    undefined += fmt::format("{}{}", k ? ", " : "", json_string(a.undefined[k]));
   std::string pp = "[";
   for (int i = 0; i < 3; ++i) {
     pp += i ? ", [" : "[";
@@ -220,24 +289,28 @@ std::string to_json(const TrajectoryAnalysis& a) {
       "\"to_strain\": {}, \"strain_reached\": {}, \"frames\": {}, \"flocs\": {}, "
       "\"largest_floc_share\": {}, \"largest_floc_spans_share\": {}, "
       "\"largest_floc_spans\": [{}, {}, {}], \"close_pairs\": {}, \"close_pairs_kept\": {}, "
-      "\"g_r\": {}}}",
-      num(a.g_001L), a.flocculated ? "true" : "false", num(a.g_threshold), a.g.pairs.front(),
-      num(a.g.ideal_pairs.front()), num(a.n_c),
+      "\"g_r\": {}, \"undefined\": [{}]}}",
+      num(a.g_001L), a.flocculated ? "true" : "false", num(a.g_threshold), first_bin_pairs(a.g),
+      num(first_bin_ideal_pairs(a.g)), num(a.n_c),
       a.n_c_plateau.steady ? "true" : "false", num(a.n_c_plateau.relative_change),
       a.eta_sp ? num(*a.eta_sp) : "null", pp, num(a.from_strain), num(a.to_strain),
       num(a.strain_reached), a.frames, flocs, num(a.largest_floc_share),
       num(a.largest_floc_spans_share), a.largest_floc_spans[0], a.largest_floc_spans[1],
-      a.largest_floc_spans[2], a.close_pairs, num(a.close_pairs_kept), json_g_r(a.g));
+      a.largest_floc_spans[2], a.close_pairs, num(a.close_pairs_kept), json_g_r(a.g), undefined);
 }
 
 std::string summary_text(const TrajectoryAnalysis& a) {
   std::string s;
   s += fmt::format("  window        strain {:.4g} .. {:.4g} ({} frames; run reached {:.4g})\n",
                    a.from_strain, a.to_strain, a.frames, a.strain_reached);
-  s += fmt::format("  g(0.01L)      {:.3f}  ->  {} (threshold {}; from {} centre pairs in the first "
-                   "bin, an ideal gas gives {:.1f})\n",
-                   a.g_001L, a.flocculated ? "FLOCCULATED" : "homogeneous", a.g_threshold,
-                   a.g.pairs.front(), a.g.ideal_pairs.front());
+  if (a.g.g.empty())
+    s += "  g(0.01L)      undefined\n";
+  else
+    s += fmt::format("  g(0.01L)      {:.3f}  ->  {} (threshold {}; from {} centre pairs in the "
+                     "first bin, an ideal gas gives {:.1f})\n",
+                     a.g_001L, a.flocculated ? "FLOCCULATED" : "homogeneous", a.g_threshold,
+                     a.g.pairs.front(), a.g.ideal_pairs.front());
+  for (const std::string& line : a.undefined) s += "  undefined     " + line + "\n";
   const PlateauTest& pt = a.n_c_plateau;
   s += pt.samples < PlateauCriterion{}.min_samples
            ? fmt::format("  <n_c>         {:.3f}  (steady state not judged: {} frames in the window, "
@@ -311,6 +384,10 @@ PooledAnalysis pool_analyses(std::vector<std::string> files,
                                         files[i], runs[0].g_threshold, runs[i].g_threshold));
   }
 
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    if (runs[i].g.g.empty())
+      throw TrajectoryError(fmt::format("{}: g(r) is undefined for this run ({}), so it cannot be "
+                                        "pooled", files[i], joined(runs[i].undefined, "; ")));
   std::vector<PairDistribution> parts;
   double n_c_sum = 0.0, eta_sum = 0.0, kept_pairs = 0.0;
   bool every_eta = true;

@@ -1,7 +1,7 @@
 // Metric regression: the metrics of a stored trajectory (tests/data/metrics/small_run.h5) equal
 // the values pinned when it was made, and the analysis of a hand-built trajectory has the
 // known answers.
-#include "io/trajectory_analysis.h"
+#include "analysis/trajectory_analysis.h"
 
 #include <cmath>
 #include <filesystem>

@@ -43,6 +43,9 @@ struct TrajectoryAnalysis {
   std::int64_t close_pairs = 0;
   double close_pairs_kept = 0.0;
   double strain_reached = 0.0;
+  // Metrics that do not exist for this run, each with the reason (a single fiber has no centre
+  // pairs: g(r) is then empty and g_001L NaN). Empty for the runs of the paper.
+  std::vector<std::string> undefined;
 };
 
 TrajectoryAnalysis analyze_trajectory(const TrajectoryReader& reader, const AnalysisOptions& options);
