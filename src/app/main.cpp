@@ -1,4 +1,5 @@
 // flocsim: simulate, analyse and draw flocculation in sheared fiber suspensions.
+#include <csignal>
 #include <cstdio>
 #include <exception>
 
@@ -6,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "app/commands.h"
+#include "io/h5md.h"
 #include "io/scene.h"
 
 int main(int argc, char** argv) {
@@ -90,6 +92,10 @@ int main(int argc, char** argv) {
   sheet_cmd->add_option("--columns", sheet.columns, "Panels per row")->check(CLI::Range(1, 16))
       ->capture_default_str();
 
+  // A file-size limit (ulimit -f) then makes a write fail with EFBIG, which the writer reports
+  // (exit 3, the file kept at its last commit), instead of killing the process.
+  std::signal(SIGXFSZ, SIG_IGN);
+
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -103,6 +109,12 @@ int main(int argc, char** argv) {
     if (*info_cmd) return info_command(info_file);
     if (*render_cmd) return render_command(render);
     if (*sheet_cmd) return sheet_command(sheet);
+  } catch (const flocsim::TrajectoryFormatError& e) {  // a damaged or foreign file: bad input
+    fmt::print(stderr, "flocsim: error: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const flocsim::SceneError& e) {  // the scene stored in a trajectory
+    fmt::print(stderr, "flocsim: error: {}\n", e.what());
+    return kExitBadInput;
   } catch (const std::exception& e) {
     fmt::print(stderr, "flocsim: error: {}\n", e.what());
     return kExitRunFailure;

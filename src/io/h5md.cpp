@@ -1005,18 +1005,14 @@ struct TrajectoryWriter::Impl {
     journaled_file::commit(file.get());
   }
 
-  // After a failed write (a full disk, a file-size limit) H5Fclose may fail to flush and keep
-  // the file open inside HDF5, which then flushes it again at exit, from its atexit handler,
-  // with the writer gone. The file is therefore closed with its objects released first and,
-  // if closing still fails, the library shut down here, where the failure can be reported.
+  // Closing commits, unless a write failed since the last commit: the file then goes back to it.
   void close() {
     if (!file.valid()) return;
     series.clear();
-    const hid_t id = file.release();
-    if (H5Fclose(id) >= 0) return;
-    const std::string errors = hdf5_errors();
-    H5close();
-    throw TrajectoryError("closing (" + errors + ")");
+    const std::string write_error = journaled_file::write_error(file.get());
+    if (!write_error.empty()) journaled_file::discard_on_close(file.get());
+    check(H5Fclose(file.release()), "closing");
+    if (!write_error.empty()) throw TrajectoryError("closing: " + write_error);
   }
 
   void add_series(const std::string& group_path, hid_t value_type, hid_t memory_type,
@@ -1068,64 +1064,66 @@ TrajectoryWriter TrajectoryWriter::create(const std::string& path, const Params&
     check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V110, H5F_LIBVER_LATEST), "file format");
     m->file = own(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), "creating");
     const hid_t f = m->file.get();
-
-    {
-      Handle h5md = create_group(f, "/h5md");
-      write_int32_array_attribute(h5md.get(), "version", {1, 1});
-      Handle author = create_group(h5md.get(), "author");
-      const char* user = std::getenv("USER");
-      write_attribute(author.get(), "name", std::string(user && *user ? user : "unknown"));
-      Handle creator = create_group(h5md.get(), "creator");
-      write_attribute(creator.get(), "name", std::string("flocsim"));
-      write_attribute(creator.get(), "version", std::string(kCreatorVersion));
-    }
-    {
-      // Readers such as MDAnalysis take the first group under /particles as the particles:
-      // links in creation order, segments first.
-      Handle gcpl = own(H5Pcreate(H5P_GROUP_CREATE), "group properties");
-      check(H5Pset_link_creation_order(gcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED),
-            "link order");
-      Handle particles = own(
-          H5Gcreate2(f, "/particles", H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), "creating /particles");
-      Handle segments = create_group(f, "/particles/segments");
-      Handle box = create_group(segments.get(), "box");
-      write_attribute(box.get(), "dimension", std::int64_t{3});
-      write_string_array_attribute(box.get(), "boundary", {"periodic", "periodic", "periodic"});
-      m->add_series(kBoxEdges, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {3, 3}, nullptr);
-
-      std::vector<std::int32_t> fiber_index(static_cast<std::size_t>(m->segments));
-      for (int i = 0; i < m->segments; ++i) fiber_index[i] = i / m->segments_per_fiber;
-      Handle index_set =
-          create_dataset(segments.get(), "fiber_index", H5T_STD_I32LE, {fiber_index.size()});
-      write_all(index_set.get(), H5T_NATIVE_INT32, fiber_index.data(), "fiber_index");
-
-      const auto n = static_cast<hsize_t>(m->segments);
-      m->add_series(kPosition, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n, 3}, nullptr, true);
-      m->add_series(kOrientation, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n, 4}, nullptr, true);
-
-      Handle fibers = create_group(f, "/particles/fibers");
-      check(H5Lcreate_hard(f, "/particles/segments/box", f, "/particles/fibers/box", H5P_DEFAULT,
-                           H5P_DEFAULT),
-            "linking /particles/fibers/box");
-      m->add_series(kFiberPosition, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
-                    {static_cast<hsize_t>(m->fibers), 3}, nullptr, true);
-      m->add_series(kFlocId, H5T_STD_I32LE, H5T_NATIVE_INT32, {static_cast<hsize_t>(m->fibers)},
-                    nullptr, true);
-    }
-    {
-      Handle observables = create_group(f, kObservables);
-      m->add_series(kLeesEdwardsOffset, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, "b");
-      m->add_series(kContactsPerFiber, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, nullptr);
-      m->add_series(kStress, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {3, 3}, "eta0 gammadot");
-    }
-    {
-      Handle parameters = create_group(f, "/parameters");
-      write_attribute(parameters.get(), "scene", scene_text);
-      for (const NamedValue& v : parameter_attributes(params)) {
-        write_attribute(parameters.get(), v.name, v.value);
+    // A failure from here on (a full disk) leaves a file to roll back, closed with the writer.
+    m->update([&] {
+      {
+        Handle h5md = create_group(f, "/h5md");
+        write_int32_array_attribute(h5md.get(), "version", {1, 1});
+        Handle author = create_group(h5md.get(), "author");
+        const char* user = std::getenv("USER");
+        write_attribute(author.get(), "name", std::string(user && *user ? user : "unknown"));
+        Handle creator = create_group(h5md.get(), "creator");
+        write_attribute(creator.get(), "name", std::string("flocsim"));
+        write_attribute(creator.get(), "version", std::string(kCreatorVersion));
       }
-    }
-    m->commit();
+      {
+        // Readers such as MDAnalysis take the first group under /particles as the particles:
+        // links in creation order, segments first.
+        Handle gcpl = own(H5Pcreate(H5P_GROUP_CREATE), "group properties");
+        check(H5Pset_link_creation_order(gcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED),
+              "link order");
+        Handle particles = own(
+            H5Gcreate2(f, "/particles", H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), "creating /particles");
+        Handle segments = create_group(f, "/particles/segments");
+        Handle box = create_group(segments.get(), "box");
+        write_attribute(box.get(), "dimension", std::int64_t{3});
+        write_string_array_attribute(box.get(), "boundary", {"periodic", "periodic", "periodic"});
+        m->add_series(kBoxEdges, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {3, 3}, nullptr);
+
+        std::vector<std::int32_t> fiber_index(static_cast<std::size_t>(m->segments));
+        for (int i = 0; i < m->segments; ++i) fiber_index[i] = i / m->segments_per_fiber;
+        Handle index_set =
+            create_dataset(segments.get(), "fiber_index", H5T_STD_I32LE, {fiber_index.size()});
+        write_all(index_set.get(), H5T_NATIVE_INT32, fiber_index.data(), "fiber_index");
+
+        const auto n = static_cast<hsize_t>(m->segments);
+        m->add_series(kPosition, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n, 3}, nullptr, true);
+        m->add_series(kOrientation, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n, 4}, nullptr, true);
+
+        Handle fibers = create_group(f, "/particles/fibers");
+        check(H5Lcreate_hard(f, "/particles/segments/box", f, "/particles/fibers/box", H5P_DEFAULT,
+                             H5P_DEFAULT),
+              "linking /particles/fibers/box");
+        m->add_series(kFiberPosition, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+                      {static_cast<hsize_t>(m->fibers), 3}, nullptr, true);
+        m->add_series(kFlocId, H5T_STD_I32LE, H5T_NATIVE_INT32, {static_cast<hsize_t>(m->fibers)},
+                      nullptr, true);
+      }
+      {
+        Handle observables = create_group(f, kObservables);
+        m->add_series(kLeesEdwardsOffset, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, "b");
+        m->add_series(kContactsPerFiber, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, nullptr);
+        m->add_series(kStress, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {3, 3}, "eta0 gammadot");
+      }
+      {
+        Handle parameters = create_group(f, "/parameters");
+        write_attribute(parameters.get(), "scene", scene_text);
+        for (const NamedValue& v : parameter_attributes(params)) {
+          write_attribute(parameters.get(), v.name, v.value);
+        }
+      }
+      m->commit();
+    });
     return TrajectoryWriter(std::move(m));
   });
 }
@@ -1185,16 +1183,17 @@ TrajectoryWriter TrajectoryWriter::open_append(const std::string& path) {
     if (lengths.count(kPosition) && lengths.at(kPosition) != static_cast<hsize_t>(frames))
       throw TrajectoryFormatError(fmt::format(
           "the checkpoint records {} frames and {} positions", frames, lengths.at(kPosition)));
-    for (auto& [group_path, s] : m->series) {
-      const auto it = lengths.find(group_path);
-      s.truncate(it != lengths.end() ? it->second : 0);  // absent then: created after it
-    }
-    if (m->at(kPosition).size() != static_cast<hsize_t>(frames)) {
+    if (!lengths.count(kPosition) && m->at(kPosition).size() != static_cast<hsize_t>(frames))
       throw TrajectoryFormatError(fmt::format(
           "the checkpoint records {} frames, the trajectory has {}", frames, m->at(kPosition).size()));
-    }
+    m->update([&] {
+      for (auto& [group_path, s] : m->series) {
+        const auto it = lengths.find(group_path);
+        s.truncate(it != lengths.end() ? it->second : 0);  // absent then: created after it
+      }
+      m->commit();
+    });
     m->frames = frames;
-    m->commit();
     return TrajectoryWriter(std::move(m));
   });
 }
@@ -1353,9 +1352,14 @@ void write_analysis(const std::string& path, const AnalysisRecord& record) {
     journaled_file::recover(path);
     Handle fapl(journaled_file::access_plist());
     Handle file = own(H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.get()), "opening for writing");
-    write_analysis_group(file.get(), record);
-    check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), "flushing");
-    journaled_file::commit(file.get());
+    try {
+      write_analysis_group(file.get(), record);
+      check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), "flushing");
+      journaled_file::commit(file.get());
+    } catch (...) {
+      journaled_file::discard_on_close(file.get());  // back to the file as it was
+      throw;
+    }
     check(H5Fclose(file.release()), "closing");
   });
 }

@@ -178,6 +178,7 @@ struct Journal {
   std::uint64_t committed_size = 0;
   std::uint64_t journal_end = 0;
   bool discard = false;                           // close rolls back instead of committing
+  std::string write_error;                        // the first failed write, "" if none
   std::unordered_set<std::uint64_t> saved_pages;  // pages already in the journal this epoch
 };
 
@@ -364,13 +365,20 @@ herr_t driver_read(H5FD_t* f, H5FD_mem_t, hid_t, haddr_t addr, size_t size, void
 herr_t driver_write(H5FD_t* f, H5FD_mem_t, hid_t, haddr_t addr, size_t size, const void* buf) {
   Journal& j = journal_of(f);
   if (addr == HADDR_UNDEF || addr + size > kMaxAddress || j.journal_fd < 0) return -1;
+  // A failed write (a full disk, a file-size limit) is not reported to HDF5: a dataset or file
+  // whose flush fails can then be neither closed nor freed, and HDF5 crashes on it at exit.
+  // The failure is kept instead, the file is rolled back to its last commit when closed, and
+  // every later write (all of them lost with the rollback) is dropped; commit() reports it.
+  if (!j.write_error.empty() || j.discard) return 0;
   if (!save_pages(j, addr, addr + size)) {
-    push_error(fmt::format("{}: journal write failed: {}", j.journal, std::strerror(errno)));
-    return -1;
+    j.write_error = fmt::format("{}: journal write failed: {}", j.journal, std::strerror(errno));
+    j.discard = true;
+    return 0;
   }
   if (!faulty_pwrite(j.fd, buf, size, static_cast<off_t>(addr))) {
-    push_error(fmt::format("{}: write failed: {}", j.path, std::strerror(errno)));
-    return -1;
+    j.write_error = fmt::format("{}: write failed: {}", j.path, std::strerror(errno));
+    j.discard = true;
+    return 0;
   }
   j.eof = std::max<haddr_t>(j.eof, addr + size);
   return 0;
@@ -378,7 +386,7 @@ herr_t driver_write(H5FD_t* f, H5FD_mem_t, hid_t, haddr_t addr, size_t size, con
 
 herr_t driver_truncate(H5FD_t* f, hid_t, hbool_t) {
   Journal& j = journal_of(f);
-  if (j.eoa == j.eof) return 0;
+  if (j.eoa == j.eof || j.discard || !j.write_error.empty()) return 0;
   if (j.eoa < j.eof && !save_pages(j, j.eoa, j.eof)) return -1;
   if (::ftruncate(j.fd, static_cast<off_t>(j.eoa)) != 0) return -1;
   j.eof = j.eoa;
@@ -452,6 +460,7 @@ Journal& writable_journal(hid_t file, const char* what) {
 
 void commit(hid_t file) {
   Journal& j = writable_journal(file, "commit");
+  if (!j.write_error.empty()) throw std::runtime_error(j.write_error);
   if (!begin_epoch(j)) {
     throw std::runtime_error(fmt::format("{}: commit failed: {}", j.path, std::strerror(errno)));
   }
@@ -459,6 +468,10 @@ void commit(hid_t file) {
 
 void discard_on_close(hid_t file) {
   writable_journal(file, "discard_on_close").discard = true;
+}
+
+std::string write_error(hid_t file) {
+  return writable_journal(file, "write_error").write_error;
 }
 
 void recover(const std::string& path) {

@@ -41,6 +41,11 @@ void commit(hid_t file);
 // writer that failed halfway through an update.
 void discard_on_close(hid_t file);
 
+// The first write to the file that failed since it was opened, "" if none. A failed write is
+// kept here rather than reported to HDF5 (which cannot close what it failed to flush); the file
+// then takes no more writes and closing rolls it back. commit() throws with this text.
+std::string write_error(hid_t file);
+
 // Rolls `path` back to its last commit if its writer died. Throws std::runtime_error if a
 // running process has it open for writing. A file without a journal is left alone.
 void recover(const std::string& path);
