@@ -775,6 +775,10 @@ std::optional<Checkpoint> read_checkpoint_group(hid_t file, const RunShape& run)
   }
   c.state.r = positions_from(read_all<double>(g.get(), "position", H5T_NATIVE_DOUBLE));
   c.state.q = quaternions_from_wxyz(read_all<double>(g.get(), "orientation", H5T_NATIVE_DOUBLE));
+  const auto lengths = checkpoint_series_lengths(g.get());
+  if (!lengths.count(kPosition) || lengths.at(kPosition) != static_cast<hsize_t>(c.frames))
+    bad_file(fmt::format("/checkpoint: series_lengths gives no {} frames for {}", c.frames,
+                         kPosition));
   for (std::size_t i = 0; i < c.state.r.size(); ++i) {
     if (!c.state.r[i].allFinite() || !std::isfinite(c.state.q[i].norm()) ||
         std::abs(c.state.q[i].norm() - 1.0) > 1e-6)
