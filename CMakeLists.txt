@@ -20,6 +20,7 @@ option(FLOCSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(FLOCSIM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FLOCSIM_BUILD_BENCH "Build the Google Benchmark targets" ON)
 option(FLOCSIM_BUILD_RENDER "Build the OSMesa renderer" ON)
+option(FLOCSIM_FUZZ "Build only the libFuzzer harnesses (clang; scripts/fuzz.sh)" OFF)
 
 # Warnings as an interface target, linked by every flocsim target.
 add_library(flocsim_warnings INTERFACE)
@@ -42,6 +43,11 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+
+if(FLOCSIM_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 add_subdirectory(src)
 if(FLOCSIM_BUILD_RENDER)

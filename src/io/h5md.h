@@ -1,15 +1,23 @@
 // Trajectories in H5MD 1.1 (https://www.nongnu.org/h5md/), DESIGN §6. Lengths in fiber radii b,
-// time in 1/gammadot (= strain); each dataset with a unit carries it in a `unit` attribute.
+// time in 1/gammadot (= strain): reduced units, so the datasets that generic readers (MDAnalysis)
+// interpret carry no `unit` attribute; observables carry theirs.
 //
 //   /h5md                          attr version = [1, 1]; groups author (name), creator (name,
-//   version) /particles/segments/
+//                                  version)
+//   /particles                     links in creation order: segments first, since readers take
+//                                  the first group as "the" particles
+//   /particles/segments/
 //     position/{step,time,value}   value float64 [frame, segment, 3]: segment centres [b], each
 //                                  fiber contiguous with its centre of mass in the box
 //     orientation/{step,time,value} value float64 [frame, segment, 4]: unit quaternions (w,x,y,z)
 //     fiber_index                  int32 [segment]; a fiber's segments are consecutive, in chain
-//     order box                          attrs dimension = 3, boundary = periodic x3; dataset edges
-//     [3] [b]
+//                                  order
+//     box                          attrs dimension = 3, boundary = periodic x3;
+//       edges/{step,time,value}    value float64 [frame, 3, 3]: the Lees–Edwards image lattice,
+//                                  rows (side, 0, 0), (0, side, 0), (offset, 0, side) [b]
+//                                  (files before it: a dataset edges [3])
 //   /particles/fibers/
+//     position/{step,time,value}   value float64 [frame, fiber, 3]: fiber centres of mass [b]
 //     floc_id/{step,time,value}    int32 [frame, fiber]: contact-cluster id per fiber
 //     box                          hard link to /particles/segments/box
 //   /observables/
@@ -21,6 +29,11 @@
 //                                  and derived quantity (parameter_attributes())
 //   /analysis                      attributes and datasets given by name (AnalysisRecord)
 //   /checkpoint                    the State bit for bit, extras, and every series' length
+//
+// Damage. Every numeric dataset is chunked with HDF5's Fletcher32 checksum and the file uses the
+// HDF5 1.10 formats, which checksum the metadata; the reader checks every extent against the
+// bytes stored for it and every shape and attribute against the others before reading, and
+// throws TrajectoryFormatError naming the dataset (frames in undamaged chunks stay readable).
 //
 // Every time series has its own step (int64) and time (float64) datasets, so an observable may
 // skip frames. Frame values are chunked one frame per chunk and deflate-compressed.
