@@ -57,10 +57,11 @@ int info_command(const std::string& file) {
   for (const auto& [name, value] : params)
     std::visit([&](const auto& v) { fmt::print("  {:<28} {}\n", name, v); }, value);
   const std::int64_t n = reader.frames();
-  // Every frame is read, so that its checksums and shapes are verified: a damaged file is
-  // reported here, not first by the analysis.
+  // Every frame and observable is read, so that their checksums and shapes are verified: a
+  // damaged file is reported here, not first by the analysis.
   for (std::int64_t k = 0; k + 1 < n; ++k) reader.read_frame(k);
-  fmt::print("frames          {} (every frame read and its checksums verified)\n", n);
+  for (const std::string& name : reader.observable_names()) reader.read_observable(name);
+  fmt::print("frames          {} (every frame and observable read, checksums verified)\n", n);
   if (n > 0) {
     const Frame last = reader.read_frame(n - 1);
     fmt::print("strain reached  {:.6g} (step {})\n", last.strain, last.step);

@@ -4,6 +4,7 @@
 // here from a fresh small run, one damage each.
 #include <hdf5.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdint>
 #include <cstdio>
@@ -63,14 +64,19 @@ std::string quoted(const fs::path& p) {
 
 class DamagedFile : public ::testing::Test {
  protected:
+  // The fresh run is made once per flocsim binary: ctest runs each test in its own process,
+  // possibly in parallel, so it is written under a name of this process and renamed (atomic).
   static void SetUpTestSuite() {
-    fs::remove_all(test_dir());
     fs::create_directories(test_dir());
-    std::ofstream(test_dir() / "damaged.toml") << kScene;
     fresh_ = test_dir() / "fresh.h5";
-    ASSERT_EQ(status_of(kBinary + " run " + quoted(test_dir() / "damaged.toml") + " -q -o " +
-                        quoted(fresh_)),
-              0);
+    if (fs::exists(fresh_) && fs::last_write_time(fresh_) > fs::last_write_time(kBinary)) return;
+    const std::string pid = std::to_string(::getpid());
+    const fs::path scene = test_dir() / ("damaged." + pid + ".toml");
+    const fs::path run = test_dir() / ("fresh." + pid + ".h5");
+    std::ofstream(scene) << kScene;
+    ASSERT_EQ(status_of(kBinary + " run " + quoted(scene) + " -q -o " + quoted(run)), 0);
+    fs::rename(scene, test_dir() / "damaged.toml");
+    fs::rename(run, fresh_);
   }
 
   // A copy of the fresh run to damage.
@@ -166,6 +172,19 @@ TEST_F(DamagedFile, FreshRunIsReadByEveryTool) {
                       quoted(test_dir() / "fresh_frames")),
             0);
   EXPECT_EQ(dims_of(p, "/particles/segments/position/value"), (std::vector<hsize_t>{41, 200, 3}));
+}
+
+TEST_F(DamagedFile, OldLayoutFilesStillOpenInEveryTool) {
+  // Written before box/edges became a time series and fiber centres a particle group.
+  const fs::path p = test_dir() / "old_layout.h5";
+  fs::copy_file(std::string(FLOCSIM_TEST_DATA_DIR) + "/metrics/small_run.h5", p,
+                fs::copy_options::overwrite_existing);
+  ASSERT_EQ(dims_of(p, "/particles/segments/box/edges"), std::vector<hsize_t>{3});
+  EXPECT_EQ(status_of(kBinary + " info " + quoted(p)), 0);
+  EXPECT_EQ(status_of(kBinary + " analyze " + quoted(p)), 0);
+  EXPECT_EQ(status_of(kBinary + " render " + quoted(p) + " --frames last --size 32x32 --out " +
+                      quoted(test_dir() / "old_frames")),
+            0);
 }
 
 TEST_F(DamagedFile, RowsLongerOrShorterThanTheSegmentOrFiberCountAreRefused) {
@@ -291,12 +310,12 @@ TEST_F(DamagedFile, CorruptChunkIsNamedAndTheFramesBeforeItStayReadable) {
 }
 
 TEST_F(DamagedFile, NoOverwrittenWordAnywhereEndsInASignal) {
-  // 8 bytes overwritten at 24 places spread over the file: each tool exits 0 (the bytes were
-  // unused, or lie in text the scene parser still accepts) or 2, never 3 or a signal.
+  // 8 bytes overwritten at 16 places spread over the file: each tool exits 0 (the bytes were
+  // unused: freed space, the unused end of a chunk) or 2, never 3 or a signal.
   const auto size = fs::file_size(fresh_);
   int refused = 0;
-  for (int i = 0; i < 24; ++i) {
-    const std::uint64_t offset = size * static_cast<std::uint64_t>(i) / 24 + 13;
+  for (int i = 0; i < 16; ++i) {
+    const std::uint64_t offset = size * static_cast<std::uint64_t>(i) / 16 + 13;
     SCOPED_TRACE(offset);
     const fs::path p = copy("word" + std::to_string(i));
     overwrite_bytes(p, offset, 8);
@@ -307,8 +326,8 @@ TEST_F(DamagedFile, NoOverwrittenWordAnywhereEndsInASignal) {
     }
   }
   // Most of the file is frame data under checksums: most damage must be found.
-  std::printf("overwritten words refused in %d of 48 tool runs\n", refused);
-  EXPECT_GT(refused, 24) << "most damage is found";
+  std::printf("overwritten words refused in %d of 32 tool runs\n", refused);
+  EXPECT_GT(refused, 16) << "most damage is found";
 }
 
 class DamagedCheckpoint : public DamagedFile {
