@@ -12,6 +12,7 @@
 #include <limits>
 #include <new>
 #include <numeric>
+#include <tuple>
 #include <utility>
 
 #include "io/journaled_file.h"
@@ -605,8 +606,8 @@ Series read_series(hid_t file, const std::string& path) {
     expect_dims(d.get(), {dims[0]}, path + "/" + name, "one entry per value");
   }
   Series s;
-  s.step = read_all<std::int64_t>(group.get(), "step", H5T_NATIVE_INT64);
-  s.time = read_all<double>(group.get(), "time", H5T_NATIVE_DOUBLE);
+  s.step = read_all<std::int64_t>(file, path + "/step", H5T_NATIVE_INT64);
+  s.time = read_all<double>(file, path + "/time", H5T_NATIVE_DOUBLE);
   s.value_shape.assign(dims.begin() + 1, dims.end());
   s.values = read_all<double>(value.get(), H5T_NATIVE_DOUBLE, path + "/value");
   return s;
@@ -1432,16 +1433,21 @@ TrajectoryReader TrajectoryReader::open(const std::string& path) {
         stored_dims(steps.get(), std::string(kPosition) + "/step");
     if (step_dims.size() != 1) bad_file(std::string(kPosition) + "/step is not a list");
     const hsize_t frames = step_dims[0];
-    std::vector<std::pair<const char*, std::vector<hsize_t>>> per_frame = {
-        {kPosition, {frames, n, 3}}, {kOrientation, {frames, n, 4}}, {kLeesEdwardsOffset, {frames}}};
+    const std::string segments_text = fmt::format("{} frames of {} segments", frames, n);
+    const std::string frames_text = fmt::format("{} frames", frames);
+    const std::string fibers_text = fmt::format("{} frames of {} fibers", frames, n_fib);
+    std::vector<std::tuple<const char*, std::vector<hsize_t>, const std::string*>> per_frame = {
+        {kPosition, {frames, n, 3}, &segments_text},
+        {kOrientation, {frames, n, 4}, &segments_text},
+        {kLeesEdwardsOffset, {frames}, &frames_text}};
     if (layout.edges_per_frame) {
-      per_frame.push_back({kBoxEdges, {frames, 3, 3}});
-      per_frame.push_back({kFiberPosition, {frames, n_fib, 3}});
+      per_frame.emplace_back(kBoxEdges, std::vector<hsize_t>{frames, 3, 3}, &frames_text);
+      per_frame.emplace_back(kFiberPosition, std::vector<hsize_t>{frames, n_fib, 3}, &fibers_text);
     }
-    for (const auto& [group_path, shape] : per_frame) {
+    for (const auto& [group_path, shape, why] : per_frame) {
       const std::string g = group_path;
       Handle value = open_value(g);
-      expect_dims(value.get(), shape, g + "/value", fmt::format("{} frames of {} segments", frames, n));
+      expect_dims(value.get(), shape, g + "/value", *why);
       for (const char* name : {"/step", "/time"}) {
         Handle d = own(H5Dopen2(f, (g + name).c_str(), H5P_DEFAULT), g + name);
         expect_dims(d.get(), {frames}, g + name, fmt::format("{} frames", frames));
