@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages flocsim needs to build, test, render and plot, and to run
-# sweeps (Snakemake; Slurm and munge for the one-node cluster of the Slurm sweep test).
+# Installs the Debian 12 packages flocsim needs to build, test, fuzz, render and plot, and to
+# run sweeps (Snakemake; Slurm and munge for the one-node cluster of the Slurm sweep test).
 # Idempotent and non-interactive; run as root (or through sudo).
 set -euo pipefail
 
@@ -11,7 +11,8 @@ packages=(
   libtomlplusplus-dev libcli11-dev libfmt-dev
   libgtest-dev libbenchmark-dev nlohmann-json3-dev
   snakemake slurm-wlm munge
-  python3-matplotlib python3-h5py python3-numpy
+  python3-matplotlib python3-h5py python3-numpy python3-mdanalysis
+  clang-14 libclang-rt-14-dev
 )
 
 missing=()

@@ -1,5 +1,6 @@
 // flocsim: simulate, analyse and draw flocculation in sheared fiber suspensions.
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -8,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "app/commands.h"
+#include "io/h5md.h"
 #include "io/scene.h"
 
 int main(int argc, char** argv) {
@@ -114,6 +116,10 @@ int main(int argc, char** argv) {
   SweepOptions sweep;
   auto* sweep_cmd = add_sweep_command(cli, sweep);
 
+  // A file-size limit (ulimit -f) then makes a write fail with EFBIG, which the writer reports
+  // (exit 3, the file kept at its last commit), instead of killing the process.
+  std::signal(SIGXFSZ, SIG_IGN);
+
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -128,6 +134,12 @@ int main(int argc, char** argv) {
     if (*render_cmd) return render_command(render);
     if (*sheet_cmd) return sheet_command(sheet);
     if (*sweep_cmd) return sweep_command(sweep);
+  } catch (const flocsim::TrajectoryFormatError& e) {  // a damaged or foreign file: bad input
+    fmt::print(stderr, "flocsim: error: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const flocsim::SceneError& e) {  // the scene stored in a trajectory
+    fmt::print(stderr, "flocsim: error: {}\n", e.what());
+    return kExitBadInput;
   } catch (const std::exception& e) {
     fmt::print(stderr, "flocsim: error: {}\n", e.what());
     return kExitRunFailure;
