@@ -7,8 +7,33 @@
 #include "io/h5md.h"
 #include "io/scene.h"
 #include "io/trajectory_analysis.h"
+#include "io/trajectory_flocs.h"
 
 namespace flocsim::app {
+
+namespace {
+
+// `, "floc_tracking": {...}` for one run; for several, a list of them with each run's file.
+std::string floc_tracking_json(const std::vector<std::string>& files, bool pooled) {
+  std::string out = ", \"floc_tracking\": ";
+  if (pooled) out += "[";
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    std::string t = to_json(track_trajectory_flocs(TrajectoryReader::open(files[i])).tracking);
+    if (pooled) {
+      std::string file;  // as a JSON string: quotes, backslashes and control characters escaped
+      for (const char ch : files[i]) {
+        if (ch == '"' || ch == '\\') file += std::string("\\") + ch;
+        else if (static_cast<unsigned char>(ch) < 0x20) file += fmt::format("\\u{:04x}", int(ch));
+        else file += ch;
+      }
+      t.insert(1, fmt::format("\"file\": \"{}\", ", file));
+    }
+    out += (i ? ", " : "") + t;
+  }
+  return pooled ? out + "]" : out;
+}
+
+}  // namespace
 
 int analyze_command(const AnalyzeOptions& o) {
   std::vector<TrajectoryAnalysis> runs;
@@ -39,7 +64,9 @@ int analyze_command(const AnalyzeOptions& o) {
   const std::vector<TrajectoryAnalysis>& analysed = pooled ? pooled->runs : runs;
   for (std::size_t i = 0; i < analysed.size(); ++i) write_analysis(o.files[i], to_record(analysed[i]));
   if (o.json) {
-    fmt::print("{}\n", pooled ? to_json(*pooled) : to_json(analysed[0]));
+    std::string json = pooled ? to_json(*pooled) : to_json(analysed[0]);
+    json.insert(json.rfind('}'), floc_tracking_json(o.files, pooled.has_value()));
+    fmt::print("{}\n", json);
     return kExitOk;
   }
   for (std::size_t i = 0; i < analysed.size(); ++i)
