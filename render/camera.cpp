@@ -119,4 +119,15 @@ Camera fit_camera(View view, const Eigen::Vector3d& box_edges, const Eigen::Alig
   return camera;
 }
 
+Camera fit_camera_around(View view, const Eigen::AlignedBox3f& region, int width, int height) {
+  const Eigen::Vector3f origin = region.min();
+  const Eigen::AlignedBox3f local(Eigen::Vector3f::Zero(), region.max() - origin);
+  Camera camera = fit_camera(view, local.max().cast<double>(), local, width, height);
+  Eigen::Matrix4f to_local = Eigen::Matrix4f::Identity();
+  to_local.block<3, 1>(0, 3) = -origin;
+  camera.view = camera.view * to_local;
+  camera.eye += origin;
+  return camera;
+}
+
 }  // namespace flocsim::render

@@ -26,4 +26,8 @@ struct Camera {
 Camera fit_camera(View view, const Eigen::Vector3d& box_edges, const Eigen::AlignedBox3f& contents,
                   int width, int height);
 
+// fit_camera for an arbitrary region instead of the box at the origin: frames `region` (the box
+// and whatever sticks out of it) as fit_camera frames a box of the region's size.
+Camera fit_camera_around(View view, const Eigen::AlignedBox3f& region, int width, int height);
+
 }  // namespace flocsim::render

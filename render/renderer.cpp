@@ -248,8 +248,14 @@ Image Renderer::render(const Frame& frame, const RenderOptions& options) {
 
   std::vector<Capsule> capsules =
       fiber_capsules(frame, options.color, options.single_color, options.periodic_images);
-  const Camera camera =
-      fit_camera(options.view, frame.box_edges, bounds(capsules), options.width, options.height);
+  const Camera camera = options.fit_contents
+                            ? fit_camera_around(options.view,
+                                                bounds(capsules)
+                                                    .extend(Eigen::Vector3f::Zero())
+                                                    .extend(frame.box_edges.cast<float>()),
+                                                options.width, options.height)
+                            : fit_camera(options.view, frame.box_edges, bounds(capsules),
+                                         options.width, options.height);
   if (options.draw_box) {
     const auto edge_radius = float(0.5 * options.box_edge_width) * camera.pixel_size;
     const std::vector<Capsule> edges =

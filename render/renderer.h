@@ -29,6 +29,9 @@ struct RenderOptions {
   std::vector<std::string> caption;  // lines, top-left
   double caption_height = 0.0;       // [px]; 0 = height / 32
   int samples = 4;                   // MSAA samples per pixel; 1 = no antialiasing
+  // Fit the camera to the box and everything drawn (fibers moved out of the box, as whole flocs
+  // are), centred on both, instead of to the box alone.
+  bool fit_contents = false;
 };
 
 class Renderer {

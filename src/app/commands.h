@@ -39,6 +39,7 @@ struct RenderCommandOptions {
   std::string view = "iso";
   std::string color = "fiber";
   bool periodic_images = false;
+  bool whole_flocs = false;  // each floc drawn contiguous, moved by box images
   bool mp4 = false;
   int threads = 1;
 };

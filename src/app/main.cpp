@@ -62,12 +62,19 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   render_cmd->add_option("--out", render.out_dir, "Output folder (default: <file stem>_frames)");
   render_cmd->add_option("--size", render.size, "Image size WxH")->capture_default_str();
-  render_cmd->add_option("--view", render.view, "iso | flow-gradient | flow-vorticity")
-      ->check(CLI::IsMember({"iso", "flow-gradient", "flow-vorticity"}))->capture_default_str();
-  render_cmd->add_option("--color", render.color, "fiber | floc | single")
+  render_cmd->add_option("--view", render.view,
+                         "iso | flow-gradient | flow-vorticity | panel (the three side by side)")
+      ->check(CLI::IsMember({"iso", "flow-gradient", "flow-vorticity", "panel"}))
+      ->capture_default_str();
+  render_cmd->add_option("--color", render.color,
+                         "fiber | floc (a floc keeps its colour while it lives) | single")
       ->check(CLI::IsMember({"fiber", "floc", "single"}))->capture_default_str();
   render_cmd->add_flag("--images", render.periodic_images,
                        "Also draw periodic images, clipped at the box faces");
+  render_cmd->add_flag("--whole-flocs", render.whole_flocs,
+                       "Draw each floc whole across the box faces (moved by box images, centred, "
+                       "box drawn for reference); a floc joined to its own image stays wrapped "
+                       "and the caption says it spans");
   render_cmd->add_flag("--mp4", render.mp4, "Also encode frames.mp4 with ffmpeg");
   render_cmd->add_option("--threads", render.threads, "llvmpipe rasteriser threads")
       ->check(CLI::Range(1, 64))->capture_default_str();
@@ -83,8 +90,10 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   sheet_cmd->add_option("-o,--out", sheet.out, "Output PNG")->capture_default_str();
   sheet_cmd->add_option("--size", sheet.size, "Size of each panel, WxH")->capture_default_str();
-  sheet_cmd->add_option("--view", sheet.view, "iso | flow-gradient | flow-vorticity")
-      ->check(CLI::IsMember({"iso", "flow-gradient", "flow-vorticity"}))->capture_default_str();
+  sheet_cmd->add_option("--view", sheet.view,
+                        "iso | flow-gradient | flow-vorticity | panel (the three side by side)")
+      ->check(CLI::IsMember({"iso", "flow-gradient", "flow-vorticity", "panel"}))
+      ->capture_default_str();
   sheet_cmd->add_option("--color", sheet.color, "fiber | floc | single")
       ->check(CLI::IsMember({"fiber", "floc", "single"}))->capture_default_str();
   sheet_cmd->add_option("--columns", sheet.columns, "Panels per row")->check(CLI::Range(1, 16))

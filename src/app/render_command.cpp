@@ -7,9 +7,12 @@
 #include "app/commands.h"
 #include "io/h5md.h"
 #include "io/scene.h"
+#include "io/trajectory_flocs.h"
+#include "metrics/floc_unwrap.h"
 
 #ifdef FLOCSIM_HAVE_RENDER
 #include "render/contact_sheet.h"
+#include "render/panel.h"
 #include "render/png.h"
 #include "render/renderer.h"
 #endif
@@ -67,13 +70,30 @@ render::ColorMode color_of(const std::string& c) {
   return render::ColorMode::per_fiber;
 }
 
-// One trajectory opened for drawing: its scene, parameters and stored g(0.01L).
+// How frames are drawn beyond RenderOptions: the three views at once, whole flocs.
+struct DrawStyle {
+  bool panel = false;        // iso, flow-gradient and flow-vorticity side by side
+  bool whole_flocs = false;  // each floc moved by box images to be contiguous (floc_unwrap.h)
+};
+
+// "x, z" for the axes along which a floc spans.
+std::string axes_text(const std::array<bool, 3>& spans) {
+  std::string s;
+  for (int a = 0; a < 3; ++a)
+    if (spans[std::size_t(a)]) s += std::string(s.empty() ? "" : ", ") + "xyz"[a];
+  return s;
+}
+
+// One trajectory opened for drawing: its scene, parameters, stored g(0.01L) and, when colours
+// or captions name flocs, their identities tracked over the whole run (so a floc keeps its
+// colour while it lives, whichever frames are drawn).
 struct DrawableTrajectory {
-  explicit DrawableTrajectory(const std::string& file)
+  explicit DrawableTrajectory(const std::string& file, bool track = false)
       : reader(TrajectoryReader::open(file)),
         scene(parse_scene(reader.scene_text(), file + ":/parameters/scene")),
         P(make_params(scene.model)) {
     if (reader.frames() == 0) throw std::invalid_argument(file + " holds no frames");
+    if (track) flocs = track_trajectory_flocs(reader);
     if (const auto analysis = reader.read_analysis()) {
       const auto it = analysis->attributes.find("g_001L");
       if (it != analysis->attributes.end())
@@ -82,7 +102,8 @@ struct DrawableTrajectory {
   }
 
   // Frame k with its caption (scene name, strain, S_eff, mu_stat, theta_eq, phi_eq, g(0.01L)).
-  render::Image draw(render::Renderer& renderer, render::RenderOptions ro, std::int64_t k) const {
+  render::Image draw(render::Renderer& renderer, render::RenderOptions ro, std::int64_t k,
+                     const DrawStyle& style = {}) const {
     const Frame f = reader.read_frame(k);
     render::Frame rf;
     rf.position = f.r;
@@ -92,19 +113,54 @@ struct DrawableTrajectory {
     rf.le_offset = f.box.offset;
     rf.segment_half_length = P.l;
     rf.floc_id.assign(f.floc_id.begin(), f.floc_id.end());
+    std::vector<int> tracked;
+    if (flocs) tracked = flocs->ids_at_frame(k);
+    if (!tracked.empty()) rf.floc_id = tracked;
+    std::vector<std::string> floc_lines;
+    if (style.whole_flocs) floc_lines = unwrap(f, tracked, rf);
+    ro.fit_contents = style.whole_flocs;
     ro.caption = {
         fmt::format("{}   strain {:.1f}", scene.name, f.strain),
         fmt::format("S_eff {:g}   mu_stat {:g}   theta_eq {:g}   phi_eq {:g}", P.spec.stiffness,
                     P.spec.mu_stat, P.spec.theta_eq, P.spec.phi_eq)};
     if (g_001L && k == reader.frames() - 1)
       ro.caption.push_back(fmt::format("g(0.01L) = {:.2f}", *g_001L));
-    return renderer.render(rf, ro);
+    ro.caption.insert(ro.caption.end(), floc_lines.begin(), floc_lines.end());
+    return style.panel ? render::render_panel(renderer, rf, ro) : renderer.render(rf, ro);
+  }
+
+  // Moves every floc of frame f whole (by box images) in rf; the caption lines that say so, and
+  // which flocs span the box and stay wrapped. Flocs are named by tracked id where known.
+  std::vector<std::string> unwrap(const Frame& f, const std::vector<int>& tracked,
+                                  render::Frame& rf) const {
+    State s;
+    s.segments_per_fiber = reader.segments_per_fiber();
+    s.r = f.r;
+    s.q = f.q;
+    const FlocUnwrap u = unwrap_flocs(P, s, f.box);
+    for (std::size_t i = 0; i < rf.position.size(); ++i)
+      rf.position[i] += u.shift[std::size_t(rf.fiber_index[i])];
+    if (rf.floc_id.empty()) rf.floc_id = u.floc_of_fiber;  // a frame stored without floc ids
+    std::vector<std::string> lines{"whole flocs: each moved by box images, box drawn for reference"};
+    for (std::size_t floc = 0; floc < u.spans.size(); ++floc) {
+      if (!u.floc_spans(int(floc))) continue;
+      int name = int(floc);
+      for (std::size_t fiber = 0; fiber < u.floc_of_fiber.size(); ++fiber)
+        if (u.floc_of_fiber[fiber] == int(floc) && fiber < tracked.size() && tracked[fiber] >= 0) {
+          name = tracked[fiber];
+          break;
+        }
+      lines.push_back(fmt::format("floc {} spans the box along {}: drawn wrapped", name,
+                                  axes_text(u.spans[floc])));
+    }
+    return lines;
   }
 
   TrajectoryReader reader;
   Scene scene;
   Params P;
   std::optional<double> g_001L;
+  std::optional<TrajectoryFlocs> flocs;
 };
 
 render::RenderOptions options_of(int width, int height, const std::string& view,
@@ -122,8 +178,9 @@ render::RenderOptions options_of(int width, int height, const std::string& view,
 std::vector<std::string> render_frames(const std::string& file, const std::string& frames,
                                        const std::string& out_dir, int width, int height,
                                        const std::string& view, const std::string& color,
-                                       bool periodic_images, int threads) {
-  const DrawableTrajectory t(file);
+                                       bool periodic_images, int threads, bool whole_flocs = false) {
+  const DrawStyle style{view == "panel", whole_flocs};
+  const DrawableTrajectory t(file, color == "floc" || whole_flocs);
   const FrameRange range = parse_frames(frames, t.reader.frames());
   std::filesystem::create_directories(out_dir);
   render::Renderer renderer(threads);
@@ -131,7 +188,7 @@ std::vector<std::string> render_frames(const std::string& file, const std::strin
   std::vector<std::string> written;
   for (std::int64_t k = range.first; k <= range.last; k += range.stride) {
     const std::string path = fmt::format("{}/frame_{:05}.png", out_dir, k);
-    render::write_png(path, t.draw(renderer, ro, k));
+    render::write_png(path, t.draw(renderer, ro, k, style));
     written.push_back(path);
   }
   return written;
@@ -166,7 +223,8 @@ int render_command(const RenderCommandOptions& o) {
                               : o.out_dir;
   std::vector<std::string> written;
   try {
-    written = render_frames(o.file, o.frames, dir, w, h, o.view, o.color, o.periodic_images, o.threads);
+    written = render_frames(o.file, o.frames, dir, w, h, o.view, o.color, o.periodic_images,
+                            o.threads, o.whole_flocs);
   } catch (const std::invalid_argument& e) {
     fmt::print(stderr, "flocsim render: {}\n", e.what());
     return kExitBadInput;
@@ -200,8 +258,8 @@ int sheet_command(const SheetOptions& o) {
   std::vector<render::Image> panels;
   std::vector<std::string> labels = o.labels;
   for (const std::string& file : o.files) {
-    const DrawableTrajectory t(file);
-    panels.push_back(t.draw(renderer, ro, t.reader.frames() - 1));
+    const DrawableTrajectory t(file, o.color == "floc");
+    panels.push_back(t.draw(renderer, ro, t.reader.frames() - 1, {o.view == "panel", false}));
     if (o.labels.empty()) labels.push_back(t.scene.name);
   }
   render::write_png(o.out, render::contact_sheet(panels, labels, o.columns));
