@@ -31,4 +31,5 @@ if(TARGET flocsim)
 endif()
 if(TARGET flocsim_render)
   flocsim_add_tests(render flocsim_render)
+  flocsim_add_tests(views flocsim_render flocsim_core)  # floc geometry drawn
 endif()
