@@ -58,6 +58,17 @@ struct SheetOptions {
 // The last frame of several runs in one labelled grid, like the paper's Fig. 3 (a)–(d).
 int sheet_command(const SheetOptions& options);
 
+struct ReportOptions {
+  std::vector<std::string> files;  // several: realisations of one suspension, verdict pooled
+  std::string out_dir = "report";
+  std::optional<double> from_strain;
+  std::string size = "480x480";  // of each frame
+  int max_frames = 60;           // frames in the animation, evenly spaced, the last included
+  int threads = 1;
+};
+// A self-contained static HTML page (DIR/index.html, frames beside it) for a browser.
+int report_command(const ReportOptions& options);
+
 // Snapshots a finished run asks for in its [render] section (frames "last" or "all").
 int render_snapshots(const std::string& file, const std::string& frames, const std::string& out_dir,
                      int width, int height, const std::string& view, const std::string& color);

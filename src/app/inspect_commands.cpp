@@ -62,7 +62,15 @@ int analyze_command(const AnalyzeOptions& o) {
     }
   }
   const std::vector<TrajectoryAnalysis>& analysed = pooled ? pooled->runs : runs;
-  for (std::size_t i = 0; i < analysed.size(); ++i) write_analysis(o.files[i], to_record(analysed[i]));
+  for (std::size_t i = 0; i < analysed.size(); ++i) {
+    AnalysisRecord record = to_record(analysed[i]);
+    // The run's wall time is no analysis result: keep what `run` recorded.
+    if (const auto before = TrajectoryReader::open(o.files[i]).read_analysis()) {
+      const auto wall = before->attributes.find("run_wall_seconds");
+      if (wall != before->attributes.end()) record.attributes.insert(*wall);
+    }
+    write_analysis(o.files[i], record);
+  }
   if (o.json) {
     std::string json = pooled ? to_json(*pooled) : to_json(analysed[0]);
     json.insert(json.rfind('}'), floc_tracking_json(o.files, pooled.has_value()));

@@ -99,6 +99,24 @@ int main(int argc, char** argv) {
   sheet_cmd->add_option("--columns", sheet.columns, "Panels per row")->check(CLI::Range(1, 16))
       ->capture_default_str();
 
+  ReportOptions report;
+  auto* report_cmd = cli.add_subcommand(
+      "report", "Write a static HTML page for a browser: the frames as an animation coloured by "
+                "floc, g(r), <n_c>, floc count and size against strain, the verdict (pooled over "
+                "several realisations), parameters and wall time. Needs no network to view.");
+  report_cmd->add_option("files", report.files,
+                         "Trajectories (.h5); several = independent realisations to pool")
+      ->required()->check(CLI::ExistingFile);
+  report_cmd->add_option("-o,--out", report.out_dir, "Output folder (index.html and the frames)")
+      ->capture_default_str();
+  report_cmd->add_option("--from", report.from_strain,
+                         "Start of the steady-state window [strain] (default as for analyze)");
+  report_cmd->add_option("--size", report.size, "Frame size WxH")->capture_default_str();
+  report_cmd->add_option("--max-frames", report.max_frames, "Most frames in the animation")
+      ->check(CLI::Range(1, 100000))->capture_default_str();
+  report_cmd->add_option("--threads", report.threads, "llvmpipe rasteriser threads")
+      ->check(CLI::Range(1, 64))->capture_default_str();
+
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -112,6 +130,7 @@ int main(int argc, char** argv) {
     if (*info_cmd) return info_command(info_file);
     if (*render_cmd) return render_command(render);
     if (*sheet_cmd) return sheet_command(sheet);
+    if (*report_cmd) return report_command(report);
   } catch (const std::exception& e) {
     fmt::print(stderr, "flocsim: error: {}\n", e.what());
     return kExitRunFailure;

@@ -256,7 +256,9 @@ int run_command(const RunOptions& o) {
   AnalysisOptions ao{scene.analysis.from_strain, scene.analysis.bin_width, scene.analysis.g_threshold};
   writer->close();
   const TrajectoryAnalysis a = analyze_trajectory(TrajectoryReader::open(out), ao);
-  write_analysis(out, to_record(a));
+  AnalysisRecord record = to_record(a);
+  record.attributes["run_wall_seconds"] = elapsed;  // of this process (a resumed run: since resuming)
+  write_analysis(out, record);
 
   const double steps_done = static_cast<double>(sim.state().step - first_step);
   fmt::print("flocsim run {} -> {}\n", scene.name, out);
