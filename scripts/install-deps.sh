@@ -10,6 +10,7 @@ packages=(
   libtomlplusplus-dev libcli11-dev libfmt-dev
   libgtest-dev libbenchmark-dev
   python3-matplotlib python3-h5py python3-numpy
+  chromium  # the browser test of `flocsim report`
 )
 
 missing=()

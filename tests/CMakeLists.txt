@@ -33,3 +33,13 @@ if(TARGET flocsim_render)
   flocsim_add_tests(render flocsim_render)
   flocsim_add_tests(views flocsim_render flocsim_core)  # floc geometry drawn
 endif()
+
+# `flocsim report` in headless Chromium (tests/report/report_browser_test.py); skipped, saying
+# so, where Chromium is not installed.
+if(TARGET flocsim AND TARGET flocsim_render)
+  add_test(NAME report_in_browser
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report/report_browser_test.py
+                   $<TARGET_FILE:flocsim> ${CMAKE_CURRENT_SOURCE_DIR}/data/metrics/small_run.h5
+                   ${PROJECT_BINARY_DIR}/report_browser_test)
+  set_tests_properties(report_in_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 LABELS app)
+endif()
