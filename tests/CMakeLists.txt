@@ -28,6 +28,7 @@ if(TARGET flocsim)
   flocsim_add_tests(app flocsim_io)
   add_dependencies(cli_test flocsim)  # run the binary
   add_dependencies(fig3_regression_test flocsim)
+  add_dependencies(floc_views_cli_test flocsim)
 endif()
 if(TARGET flocsim_render)
   flocsim_add_tests(render flocsim_render)

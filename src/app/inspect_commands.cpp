@@ -14,11 +14,12 @@ namespace flocsim::app {
 namespace {
 
 // `, "floc_tracking": {...}` for one run; for several, a list of them with each run's file.
-std::string floc_tracking_json(const std::vector<std::string>& files, bool pooled) {
+std::string floc_tracking_json(const std::vector<std::string>& files,
+                               const std::vector<TrajectoryFlocs>& flocs, bool pooled) {
   std::string out = ", \"floc_tracking\": ";
   if (pooled) out += "[";
   for (std::size_t i = 0; i < files.size(); ++i) {
-    std::string t = to_json(track_trajectory_flocs(TrajectoryReader::open(files[i])).tracking);
+    std::string t = to_json(flocs[i].tracking);
     if (pooled) {
       std::string file;  // as a JSON string: quotes, backslashes and control characters escaped
       for (const char ch : files[i]) {
@@ -62,8 +63,11 @@ int analyze_command(const AnalyzeOptions& o) {
     }
   }
   const std::vector<TrajectoryAnalysis>& analysed = pooled ? pooled->runs : runs;
+  std::vector<TrajectoryFlocs> flocs;
+  for (const std::string& file : o.files) flocs.push_back(track_trajectory_flocs(TrajectoryReader::open(file)));
   for (std::size_t i = 0; i < analysed.size(); ++i) {
     AnalysisRecord record = to_record(analysed[i]);
+    add_floc_tracking(flocs[i], record);
     // The run's wall time is no analysis result: keep what `run` recorded.
     if (const auto before = TrajectoryReader::open(o.files[i]).read_analysis()) {
       const auto wall = before->attributes.find("run_wall_seconds");
@@ -73,7 +77,7 @@ int analyze_command(const AnalyzeOptions& o) {
   }
   if (o.json) {
     std::string json = pooled ? to_json(*pooled) : to_json(analysed[0]);
-    json.insert(json.rfind('}'), floc_tracking_json(o.files, pooled.has_value()));
+    json.insert(json.rfind('}'), floc_tracking_json(o.files, flocs, pooled.has_value()));
     fmt::print("{}\n", json);
     return kExitOk;
   }

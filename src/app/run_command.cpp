@@ -20,6 +20,7 @@
 #include "io/h5md.h"
 #include "io/scene.h"
 #include "io/trajectory_analysis.h"
+#include "io/trajectory_flocs.h"
 #include "metrics/contact_graph.h"
 #include "metrics/orientation.h"
 #include "metrics/stress.h"
@@ -258,6 +259,7 @@ int run_command(const RunOptions& o) {
   const TrajectoryAnalysis a = analyze_trajectory(TrajectoryReader::open(out), ao);
   AnalysisRecord record = to_record(a);
   record.attributes["run_wall_seconds"] = elapsed;  // of this process (a resumed run: since resuming)
+  add_floc_tracking(track_trajectory_flocs(TrajectoryReader::open(out)), record);
   write_analysis(out, record);
 
   const double steps_done = static_cast<double>(sim.state().step - first_step);

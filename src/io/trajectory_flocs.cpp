@@ -45,4 +45,25 @@ TrajectoryFlocs track_trajectory_flocs(const TrajectoryReader& reader) {
   return out;
 }
 
+void add_floc_tracking(const TrajectoryFlocs& flocs, AnalysisRecord& record) {
+  const FlocTracking& t = flocs.tracking;
+  Array events{{0, 5}, {}};
+  for (std::size_t e = 0; e < t.events.size(); ++e) {
+    const FlocEvent& ev = t.events[e];
+    for (int side = 0; side < 2; ++side)
+      for (const int id : side == 0 ? ev.from : ev.to) {
+        events.values.insert(events.values.end(), {double(e), ev.strain, double(ev.kind),
+                                                   double(side), double(id)});
+        ++events.shape[0];
+      }
+  }
+  Array lifetimes{{t.lifetimes.size(), 5}, {}};
+  for (const FlocLifetime& l : t.lifetimes)
+    lifetimes.values.insert(lifetimes.values.end(), {double(l.id), l.born_strain, l.last_strain,
+                                                     l.alive_at_end ? 1.0 : 0.0, double(l.max_size)});
+  if (events.shape[0] > 0) record.datasets["floc_events"] = events;
+  if (!t.lifetimes.empty()) record.datasets["floc_lifetimes"] = lifetimes;
+  record.attributes["floc_events_count"] = static_cast<std::int64_t>(t.events.size());
+}
+
 }  // namespace flocsim

@@ -25,4 +25,13 @@ struct TrajectoryFlocs {
 // Throws TrajectoryError naming the file when the floc ids do not match the frames.
 TrajectoryFlocs track_trajectory_flocs(const TrajectoryReader& reader);
 
+// The tracking as /analysis datasets:
+//   floc_events     [rows, 5]: event, strain, kind (0 birth, 1 death, 2 merge, 3 split),
+//                   side (0 a floc before the event, 1 after), tracked floc id; one row per floc
+//                   an event involves (a birth has only an "after" row, a death a "before" row)
+//   floc_lifetimes  [flocs, 5]: id, born strain, last strain seen, alive at the end (0/1),
+//                   most fibers held
+// and the attribute floc_events_count.
+void add_floc_tracking(const TrajectoryFlocs& flocs, AnalysisRecord& record);
+
 }  // namespace flocsim
