@@ -1,6 +1,11 @@
 // `flocsim render` and the end-of-run snapshots: trajectory frames -> PNG (and MP4).
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <future>
 
 #include <fmt/format.h>
 
@@ -102,8 +107,18 @@ struct DrawableTrajectory {
   }
 
   // Frame k with its caption (scene name, strain, S_eff, mu_stat, theta_eq, phi_eq, g(0.01L)).
-  render::Image draw(render::Renderer& renderer, render::RenderOptions ro, std::int64_t k,
+  render::Image draw(render::Renderer& renderer, const render::RenderOptions& ro, std::int64_t k,
                      const DrawStyle& style = {}) const {
+    return draw(renderer, prepare(ro, k, style), style);
+  }
+
+  // What drawing frame k needs, read and computed without the renderer (so that it can run on
+  // another thread while the previous frame is drawn).
+  struct Prepared {
+    render::Frame frame;
+    render::RenderOptions options;
+  };
+  Prepared prepare(render::RenderOptions ro, std::int64_t k, const DrawStyle& style) const {
     const Frame f = reader.read_frame(k);
     render::Frame rf;
     rf.position = f.r;
@@ -126,7 +141,12 @@ struct DrawableTrajectory {
     if (g_001L && k == reader.frames() - 1)
       ro.caption.push_back(fmt::format("g(0.01L) = {:.2f}", *g_001L));
     ro.caption.insert(ro.caption.end(), floc_lines.begin(), floc_lines.end());
-    return style.panel ? render::render_panel(renderer, rf, ro) : renderer.render(rf, ro);
+    return {std::move(rf), std::move(ro)};
+  }
+
+  static render::Image draw(render::Renderer& renderer, const Prepared& p, const DrawStyle& style) {
+    return style.panel ? render::render_panel(renderer, p.frame, p.options)
+                       : renderer.render(p.frame, p.options);
   }
 
   // Moves every floc of frame f whole (by box images) in rf; the caption lines that say so, and
@@ -186,11 +206,36 @@ std::vector<std::string> render_frames(const std::string& file, const std::strin
   render::Renderer renderer(threads);
   const render::RenderOptions ro = options_of(width, height, view, color, periodic_images);
   std::vector<std::string> written;
-  for (std::int64_t k = range.first; k <= range.last; k += range.stride) {
+  // A pipeline: while frame k is drawn here (the GL context lives on this thread), frame k + S
+  // is read (and unwrapped) on one worker and frame k - S encoded to PNG on another. HDF5 is
+  // only ever called from one thread at a time: the reader's worker, or this thread before and
+  // after it.
+  const std::int64_t count = (range.last - range.first) / range.stride + 1;
+  const bool tty = isatty(fileno(stderr)) != 0 && count > 1;
+  using clock = std::chrono::steady_clock;
+  const auto t_start = clock::now();
+  auto prepare = [&](std::int64_t k) { return t.prepare(ro, k, style); };
+  std::future<DrawableTrajectory::Prepared> next = std::async(std::launch::async, prepare, range.first);
+  std::future<void> encoding;
+  for (std::int64_t i = 0; i < count; ++i) {
+    const std::int64_t k = range.first + i * range.stride;
+    DrawableTrajectory::Prepared current = next.get();
+    if (i + 1 < count) next = std::async(std::launch::async, prepare, k + range.stride);
+    render::Image image = DrawableTrajectory::draw(renderer, current, style);
+    if (encoding.valid()) encoding.get();  // rethrows a failed write
     const std::string path = fmt::format("{}/frame_{:05}.png", out_dir, k);
-    render::write_png(path, t.draw(renderer, ro, k, style));
+    encoding = std::async(std::launch::async,
+                          [path, image = std::move(image)] { render::write_png(path, image); });
     written.push_back(path);
+    if (tty) {
+      const double elapsed = std::chrono::duration<double>(clock::now() - t_start).count();
+      const double fps = double(i + 1) / std::max(elapsed, 1e-9);
+      fmt::print(stderr, "\r  frame {} / {}  ({:.1f} frames/s, ETA {:.0f} s)   ", i + 1, count, fps,
+                 double(count - i - 1) / fps);
+    }
   }
+  if (encoding.valid()) encoding.get();
+  if (tty) fmt::print(stderr, "\n");
   return written;
 }
 
