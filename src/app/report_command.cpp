@@ -19,6 +19,10 @@
 #include "io/trajectory_analysis.h"
 #include "io/trajectory_flocs.h"
 
+#ifdef FLOCSIM_HAVE_RENDER
+#include "render/scene.h"
+#endif
+
 namespace flocsim::app {
 
 namespace {
@@ -217,6 +221,19 @@ void draw_frames(RunReport& r, int index, const std::filesystem::path& dir, cons
   }
 }
 
+// A small square in floc `id`'s colour in the frames (empty without the renderer).
+std::string swatch(int id) {
+#ifdef FLOCSIM_HAVE_RENDER
+  const Eigen::Vector3f c = render::palette_color(id);
+  auto byte = [](float v) { return int(std::lround(255.0f * std::clamp(v, 0.0f, 1.0f))); };
+  return fmt::format("<span class=\"swatch\" style=\"background:rgb({},{},{})\"></span> ",
+                     byte(c.x()), byte(c.y()), byte(c.z()));
+#else
+  (void)id;
+  return "";
+#endif
+}
+
 std::string number(double v, const char* format = "{:.3g}") {
   return std::isfinite(v) ? fmt::format(fmt::runtime(format), v) : std::string("—");
 }
@@ -263,6 +280,7 @@ th{background:#f3f3f3}.note{color:#555;font-size:.92em}.floc{color:#a02020}.homo
 .plot .frame{fill:none;stroke:#999}.plot .grid{stroke:#eee}.plot .tick{stroke:#999}
 .plot .series{stroke-width:1.8;fill:none}.plot .errorbar{stroke-width:1}.plot .threshold{stroke:#999;stroke-dasharray:5 4}
 .player{display:inline-block;margin:.5em 1em .5em 0;vertical-align:top}.player img{display:block;border:1px solid #ddd;max-width:100%;height:auto}
+.swatch{display:inline-block;width:.9em;height:.9em;border:1px solid #888;vertical-align:middle}
 .controls{display:flex;align-items:center;gap:.6em;margin-top:.3em}.slider{flex:1}pre{background:#f6f6f6;padding:.6em;overflow:auto;font-size:.85em}
 )";
 
@@ -372,7 +390,7 @@ flocculated when it is at least the threshold (3).</p>
   h += "<h2>Floc events</h2>\n<p class=\"note\">Between consecutive frames a floc is <i>born</i> "
        "(its fibers touched no other before), <i>dies</i> (all its fibers come apart), two or more "
        "<i>merge</i> (the one that gave most fibers keeps its id) or one <i>splits</i> (the piece "
-       "with most of its fibers keeps its id). Ids are the colours' numbers.</p>\n";
+       "with most of its fibers keeps its id). The square beside each id is its colour in the frames.</p>\n";
   for (const RunReport& r : runs) {
     const auto& t = r.flocs.tracking;
     std::map<std::string, int> kinds;
@@ -387,8 +405,8 @@ flocculated when it is at least the threshold (3).</p>
     h += "<table><tr><th>floc id</th><th>born at strain</th><th>last seen at strain</th>"
          "<th>lifetime (strain)</th><th>most fibers</th></tr>\n";
     for (std::size_t i = 0; i < longest.size() && i < 10; ++i)
-      h += fmt::format("<tr><td>{}</td><td>{:g}</td><td>{:g}{}</td><td>{:g}</td><td>{}</td></tr>\n",
-                       longest[i].id, longest[i].born_strain, longest[i].last_strain,
+      h += fmt::format("<tr><td>{}{}</td><td>{:g}</td><td>{:g}{}</td><td>{:g}</td><td>{}</td></tr>\n",
+                       swatch(longest[i].id), longest[i].id, longest[i].born_strain, longest[i].last_strain,
                        longest[i].alive_at_end ? " (alive at the end)" : "", longest[i].lifetime(),
                        longest[i].max_size);
     h += "</table>\n<details><summary>every event</summary><table><tr><th>strain</th><th>event</th>"
