@@ -13,6 +13,7 @@ packages=(
   snakemake slurm-wlm munge
   python3-matplotlib python3-h5py python3-numpy python3-mdanalysis
   clang-14 libclang-rt-14-dev
+  chromium  # the browser test of `flocsim report`
 )
 
 missing=()

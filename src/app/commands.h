@@ -44,6 +44,7 @@ struct RenderCommandOptions {
   std::string view = "iso";
   std::string color = "fiber";
   bool periodic_images = false;
+  bool whole_flocs = false;  // each floc drawn contiguous, moved by box images
   bool mp4 = false;
   int threads = 1;
 };
@@ -79,6 +80,17 @@ struct SweepOptions {
 };
 CLI::App* add_sweep_command(CLI::App& cli, SweepOptions& options);
 int sweep_command(const SweepOptions& options);
+
+struct ReportOptions {
+  std::vector<std::string> files;  // several: realisations of one suspension, verdict pooled
+  std::string out_dir = "report";
+  std::optional<double> from_strain;
+  std::string size = "480x480";  // of each frame
+  int max_frames = 60;           // frames in the animation, evenly spaced, the last included
+  int threads = 1;
+};
+// A self-contained static HTML page (DIR/index.html, frames beside it) for a browser.
+int report_command(const ReportOptions& options);
 
 // Snapshots a finished run asks for in its [render] section (frames "last" or "all").
 int render_snapshots(const std::string& file, const std::string& frames, const std::string& out_dir,

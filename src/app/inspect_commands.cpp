@@ -7,8 +7,34 @@
 #include "io/h5md.h"
 #include "io/scene.h"
 #include "analysis/trajectory_analysis.h"
+#include "analysis/trajectory_flocs.h"
 
 namespace flocsim::app {
+
+namespace {
+
+// `, "floc_tracking": {...}` for one run; for several, a list of them with each run's file.
+std::string floc_tracking_json(const std::vector<std::string>& files,
+                               const std::vector<TrajectoryFlocs>& flocs, bool pooled) {
+  std::string out = ", \"floc_tracking\": ";
+  if (pooled) out += "[";
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    std::string t = to_json(flocs[i].tracking);
+    if (pooled) {
+      std::string file;  // as a JSON string: quotes, backslashes and control characters escaped
+      for (const char ch : files[i]) {
+        if (ch == '"' || ch == '\\') file += std::string("\\") + ch;
+        else if (static_cast<unsigned char>(ch) < 0x20) file += fmt::format("\\u{:04x}", int(ch));
+        else file += ch;
+      }
+      t.insert(1, fmt::format("\"file\": \"{}\", ", file));
+    }
+    out += (i ? ", " : "") + t;
+  }
+  return pooled ? out + "]" : out;
+}
+
+}  // namespace
 
 int analyze_command(const AnalyzeOptions& o) {
   std::vector<TrajectoryAnalysis> runs;
@@ -44,9 +70,22 @@ int analyze_command(const AnalyzeOptions& o) {
     }
   }
   const std::vector<TrajectoryAnalysis>& analysed = pooled ? pooled->runs : runs;
-  for (std::size_t i = 0; i < analysed.size(); ++i) write_analysis(o.files[i], to_record(analysed[i]));
+  std::vector<TrajectoryFlocs> flocs;
+  for (const std::string& file : o.files) flocs.push_back(track_trajectory_flocs(TrajectoryReader::open(file)));
+  for (std::size_t i = 0; i < analysed.size(); ++i) {
+    AnalysisRecord record = to_record(analysed[i]);
+    add_floc_tracking(flocs[i], record);
+    // The run's wall time is no analysis result: keep what `run` recorded.
+    if (const auto before = TrajectoryReader::open(o.files[i]).read_analysis()) {
+      const auto wall = before->attributes.find("run_wall_seconds");
+      if (wall != before->attributes.end()) record.attributes.insert(*wall);
+    }
+    write_analysis(o.files[i], record);
+  }
   if (o.json) {
-    fmt::print("{}\n", pooled ? to_json(*pooled) : to_json(analysed[0]));
+    std::string json = pooled ? to_json(*pooled) : to_json(analysed[0]);
+    json.insert(json.rfind('}'), floc_tracking_json(o.files, flocs, pooled.has_value()));
+    fmt::print("{}\n", json);
     return kExitOk;
   }
   for (std::size_t i = 0; i < analysed.size(); ++i)

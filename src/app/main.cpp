@@ -85,12 +85,19 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   render_cmd->add_option("--out", render.out_dir, "Output folder (default: <file stem>_frames)");
   render_cmd->add_option("--size", render.size, "Image size WxH")->capture_default_str();
-  render_cmd->add_option("--view", render.view, "iso | flow-gradient | flow-vorticity")
-      ->check(CLI::IsMember({"iso", "flow-gradient", "flow-vorticity"}))->capture_default_str();
-  render_cmd->add_option("--color", render.color, "fiber | floc | single")
+  render_cmd->add_option("--view", render.view,
+                         "iso | flow-gradient | flow-vorticity | panel (the three side by side)")
+      ->check(CLI::IsMember({"iso", "flow-gradient", "flow-vorticity", "panel"}))
+      ->capture_default_str();
+  render_cmd->add_option("--color", render.color,
+                         "fiber | floc (a floc keeps its colour while it lives) | single")
       ->check(CLI::IsMember({"fiber", "floc", "single"}))->capture_default_str();
   render_cmd->add_flag("--images", render.periodic_images,
                        "Also draw periodic images, clipped at the box faces");
+  render_cmd->add_flag("--whole-flocs", render.whole_flocs,
+                       "Draw each floc whole across the box faces (moved by box images, centred, "
+                       "box drawn for reference); a floc joined to its own image stays wrapped "
+                       "and the caption says it spans");
   render_cmd->add_flag("--mp4", render.mp4, "Also encode frames.mp4 with ffmpeg");
   render_cmd->add_option("--threads", render.threads, "llvmpipe rasteriser threads")
       ->check(CLI::Range(1, 64))->capture_default_str();
@@ -106,8 +113,10 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   sheet_cmd->add_option("-o,--out", sheet.out, "Output PNG")->capture_default_str();
   sheet_cmd->add_option("--size", sheet.size, "Size of each panel, WxH")->capture_default_str();
-  sheet_cmd->add_option("--view", sheet.view, "iso | flow-gradient | flow-vorticity")
-      ->check(CLI::IsMember({"iso", "flow-gradient", "flow-vorticity"}))->capture_default_str();
+  sheet_cmd->add_option("--view", sheet.view,
+                        "iso | flow-gradient | flow-vorticity | panel (the three side by side)")
+      ->check(CLI::IsMember({"iso", "flow-gradient", "flow-vorticity", "panel"}))
+      ->capture_default_str();
   sheet_cmd->add_option("--color", sheet.color, "fiber | floc | single")
       ->check(CLI::IsMember({"fiber", "floc", "single"}))->capture_default_str();
   sheet_cmd->add_option("--columns", sheet.columns, "Panels per row")->check(CLI::Range(1, 16))
@@ -115,6 +124,24 @@ int main(int argc, char** argv) {
 
   SweepOptions sweep;
   auto* sweep_cmd = add_sweep_command(cli, sweep);
+
+  ReportOptions report;
+  auto* report_cmd = cli.add_subcommand(
+      "report", "Write a static HTML page for a browser: the frames as an animation coloured by "
+                "floc, g(r), <n_c>, floc count and size against strain, the verdict (pooled over "
+                "several realisations), parameters and wall time. Needs no network to view.");
+  report_cmd->add_option("files", report.files,
+                         "Trajectories (.h5); several = independent realisations to pool")
+      ->required()->check(CLI::ExistingFile);
+  report_cmd->add_option("-o,--out", report.out_dir, "Output folder (index.html and the frames)")
+      ->capture_default_str();
+  report_cmd->add_option("--from", report.from_strain,
+                         "Start of the steady-state window [strain] (default as for analyze)");
+  report_cmd->add_option("--size", report.size, "Frame size WxH")->capture_default_str();
+  report_cmd->add_option("--max-frames", report.max_frames, "Most frames in the animation")
+      ->check(CLI::Range(1, 100000))->capture_default_str();
+  report_cmd->add_option("--threads", report.threads, "llvmpipe rasteriser threads")
+      ->check(CLI::Range(1, 64))->capture_default_str();
 
   // A file-size limit (ulimit -f) then makes a write fail with EFBIG, which the writer reports
   // (exit 3, the file kept at its last commit), instead of killing the process.
@@ -134,6 +161,7 @@ int main(int argc, char** argv) {
     if (*render_cmd) return render_command(render);
     if (*sheet_cmd) return sheet_command(sheet);
     if (*sweep_cmd) return sweep_command(sweep);
+    if (*report_cmd) return report_command(report);
   } catch (const flocsim::TrajectoryFormatError& e) {  // a damaged or foreign file: bad input
     fmt::print(stderr, "flocsim: error: {}\n", e.what());
     return kExitBadInput;

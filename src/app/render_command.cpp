@@ -1,15 +1,23 @@
 // `flocsim render` and the end-of-run snapshots: trajectory frames -> PNG (and MP4).
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <future>
 
 #include <fmt/format.h>
 
 #include "app/commands.h"
 #include "io/h5md.h"
 #include "io/scene.h"
+#include "analysis/trajectory_flocs.h"
+#include "metrics/floc_unwrap.h"
 
 #ifdef FLOCSIM_HAVE_RENDER
 #include "render/contact_sheet.h"
+#include "render/panel.h"
 #include "render/png.h"
 #include "render/renderer.h"
 #endif
@@ -67,13 +75,30 @@ render::ColorMode color_of(const std::string& c) {
   return render::ColorMode::per_fiber;
 }
 
-// One trajectory opened for drawing: its scene, parameters and stored g(0.01L).
+// How frames are drawn beyond RenderOptions: the three views at once, whole flocs.
+struct DrawStyle {
+  bool panel = false;        // iso, flow-gradient and flow-vorticity side by side
+  bool whole_flocs = false;  // each floc moved by box images to be contiguous (floc_unwrap.h)
+};
+
+// "x, z" for the axes along which a floc spans.
+std::string axes_text(const std::array<bool, 3>& spans) {
+  std::string s;
+  for (int a = 0; a < 3; ++a)
+    if (spans[std::size_t(a)]) s += std::string(s.empty() ? "" : ", ") + "xyz"[a];
+  return s;
+}
+
+// One trajectory opened for drawing: its scene, parameters, stored g(0.01L) and, when colours
+// or captions name flocs, their identities tracked over the whole run (so a floc keeps its
+// colour while it lives, whichever frames are drawn).
 struct DrawableTrajectory {
-  explicit DrawableTrajectory(const std::string& file)
+  explicit DrawableTrajectory(const std::string& file, bool track = false)
       : reader(TrajectoryReader::open(file)),
         scene(parse_scene(reader.scene_text(), file + ":/parameters/scene")),
         P(make_params(scene.model)) {
     if (reader.frames() == 0) throw std::invalid_argument(file + " holds no frames");
+    if (track) flocs = track_trajectory_flocs(reader);
     if (const auto analysis = reader.read_analysis()) {
       const auto it = analysis->attributes.find("g_001L");
       if (it != analysis->attributes.end())
@@ -82,7 +107,18 @@ struct DrawableTrajectory {
   }
 
   // Frame k with its caption (scene name, strain, S_eff, mu_stat, theta_eq, phi_eq, g(0.01L)).
-  render::Image draw(render::Renderer& renderer, render::RenderOptions ro, std::int64_t k) const {
+  render::Image draw(render::Renderer& renderer, const render::RenderOptions& ro, std::int64_t k,
+                     const DrawStyle& style = {}) const {
+    return draw(renderer, prepare(ro, k, style), style);
+  }
+
+  // What drawing frame k needs, read and computed without the renderer (so that it can run on
+  // another thread while the previous frame is drawn).
+  struct Prepared {
+    render::Frame frame;
+    render::RenderOptions options;
+  };
+  Prepared prepare(render::RenderOptions ro, std::int64_t k, const DrawStyle& style) const {
     const Frame f = reader.read_frame(k);
     render::Frame rf;
     rf.position = f.r;
@@ -92,19 +128,59 @@ struct DrawableTrajectory {
     rf.le_offset = f.box.offset;
     rf.segment_half_length = P.l;
     rf.floc_id.assign(f.floc_id.begin(), f.floc_id.end());
+    std::vector<int> tracked;
+    if (flocs) tracked = flocs->ids_at_frame(k);
+    if (!tracked.empty()) rf.floc_id = tracked;
+    std::vector<std::string> floc_lines;
+    if (style.whole_flocs) floc_lines = unwrap(f, tracked, rf);
+    ro.fit_contents = style.whole_flocs;
     ro.caption = {
         fmt::format("{}   strain {:.1f}", scene.name, f.strain),
         fmt::format("S_eff {:g}   mu_stat {:g}   theta_eq {:g}   phi_eq {:g}", P.spec.stiffness,
                     P.spec.mu_stat, P.spec.theta_eq, P.spec.phi_eq)};
     if (g_001L && k == reader.frames() - 1)
       ro.caption.push_back(fmt::format("g(0.01L) = {:.2f}", *g_001L));
-    return renderer.render(rf, ro);
+    ro.caption.insert(ro.caption.end(), floc_lines.begin(), floc_lines.end());
+    return {std::move(rf), std::move(ro)};
+  }
+
+  static render::Image draw(render::Renderer& renderer, const Prepared& p, const DrawStyle& style) {
+    return style.panel ? render::render_panel(renderer, p.frame, p.options)
+                       : renderer.render(p.frame, p.options);
+  }
+
+  // Moves every floc of frame f whole (by box images) in rf; the caption lines that say so, and
+  // which flocs span the box and stay wrapped. Flocs are named by tracked id where known.
+  std::vector<std::string> unwrap(const Frame& f, const std::vector<int>& tracked,
+                                  render::Frame& rf) const {
+    State s;
+    s.segments_per_fiber = reader.segments_per_fiber();
+    s.r = f.r;
+    s.q = f.q;
+    const FlocUnwrap u = unwrap_flocs(P, s, f.box);
+    for (std::size_t i = 0; i < rf.position.size(); ++i)
+      rf.position[i] += u.shift[std::size_t(rf.fiber_index[i])];
+    if (rf.floc_id.empty()) rf.floc_id = u.floc_of_fiber;  // a frame stored without floc ids
+    std::vector<std::string> lines{"whole flocs: each moved by box images, box drawn for reference"};
+    for (std::size_t floc = 0; floc < u.spans.size(); ++floc) {
+      if (!u.floc_spans(int(floc))) continue;
+      int name = int(floc);
+      for (std::size_t fiber = 0; fiber < u.floc_of_fiber.size(); ++fiber)
+        if (u.floc_of_fiber[fiber] == int(floc) && fiber < tracked.size() && tracked[fiber] >= 0) {
+          name = tracked[fiber];
+          break;
+        }
+      lines.push_back(fmt::format("floc {} spans the box along {}: drawn wrapped", name,
+                                  axes_text(u.spans[floc])));
+    }
+    return lines;
   }
 
   TrajectoryReader reader;
   Scene scene;
   Params P;
   std::optional<double> g_001L;
+  std::optional<TrajectoryFlocs> flocs;
 };
 
 render::RenderOptions options_of(int width, int height, const std::string& view,
@@ -122,18 +198,44 @@ render::RenderOptions options_of(int width, int height, const std::string& view,
 std::vector<std::string> render_frames(const std::string& file, const std::string& frames,
                                        const std::string& out_dir, int width, int height,
                                        const std::string& view, const std::string& color,
-                                       bool periodic_images, int threads) {
-  const DrawableTrajectory t(file);
+                                       bool periodic_images, int threads, bool whole_flocs = false) {
+  const DrawStyle style{view == "panel", whole_flocs};
+  const DrawableTrajectory t(file, color == "floc" || whole_flocs);
   const FrameRange range = parse_frames(frames, t.reader.frames());
   std::filesystem::create_directories(out_dir);
   render::Renderer renderer(threads);
   const render::RenderOptions ro = options_of(width, height, view, color, periodic_images);
   std::vector<std::string> written;
-  for (std::int64_t k = range.first; k <= range.last; k += range.stride) {
+  // A pipeline: while frame k is drawn here (the GL context lives on this thread), frame k + S
+  // is read (and unwrapped) on one worker and frame k - S encoded to PNG on another. HDF5 is
+  // only ever called from one thread at a time: the reader's worker, or this thread before and
+  // after it.
+  const std::int64_t count = (range.last - range.first) / range.stride + 1;
+  const bool tty = isatty(fileno(stderr)) != 0 && count > 1;
+  using clock = std::chrono::steady_clock;
+  const auto t_start = clock::now();
+  auto prepare = [&](std::int64_t k) { return t.prepare(ro, k, style); };
+  std::future<DrawableTrajectory::Prepared> next = std::async(std::launch::async, prepare, range.first);
+  std::future<void> encoding;
+  for (std::int64_t i = 0; i < count; ++i) {
+    const std::int64_t k = range.first + i * range.stride;
+    DrawableTrajectory::Prepared current = next.get();
+    if (i + 1 < count) next = std::async(std::launch::async, prepare, k + range.stride);
+    render::Image image = DrawableTrajectory::draw(renderer, current, style);
+    if (encoding.valid()) encoding.get();  // rethrows a failed write
     const std::string path = fmt::format("{}/frame_{:05}.png", out_dir, k);
-    render::write_png(path, t.draw(renderer, ro, k));
+    encoding = std::async(std::launch::async,
+                          [path, image = std::move(image)] { render::write_png(path, image); });
     written.push_back(path);
+    if (tty) {
+      const double elapsed = std::chrono::duration<double>(clock::now() - t_start).count();
+      const double fps = double(i + 1) / std::max(elapsed, 1e-9);
+      fmt::print(stderr, "\r  frame {} / {}  ({:.1f} frames/s, ETA {:.0f} s)   ", i + 1, count, fps,
+                 double(count - i - 1) / fps);
+    }
   }
+  if (encoding.valid()) encoding.get();
+  if (tty) fmt::print(stderr, "\n");
   return written;
 }
 
@@ -166,7 +268,8 @@ int render_command(const RenderCommandOptions& o) {
                               : o.out_dir;
   std::vector<std::string> written;
   try {
-    written = render_frames(o.file, o.frames, dir, w, h, o.view, o.color, o.periodic_images, o.threads);
+    written = render_frames(o.file, o.frames, dir, w, h, o.view, o.color, o.periodic_images,
+                            o.threads, o.whole_flocs);
   } catch (const std::invalid_argument& e) {
     fmt::print(stderr, "flocsim render: {}\n", e.what());
     return kExitBadInput;
@@ -200,8 +303,8 @@ int sheet_command(const SheetOptions& o) {
   std::vector<render::Image> panels;
   std::vector<std::string> labels = o.labels;
   for (const std::string& file : o.files) {
-    const DrawableTrajectory t(file);
-    panels.push_back(t.draw(renderer, ro, t.reader.frames() - 1));
+    const DrawableTrajectory t(file, o.color == "floc");
+    panels.push_back(t.draw(renderer, ro, t.reader.frames() - 1, {o.view == "panel", false}));
     if (o.labels.empty()) labels.push_back(t.scene.name);
   }
   render::write_png(o.out, render::contact_sheet(panels, labels, o.columns));
