@@ -5,8 +5,8 @@
 //   ./build/bench/run_case scenes/fig3a.toml --strain 50 [--set key=value ...] [--threads N]
 //   ./build/bench/run_case scenes/fig3a.toml --state tests/data/fig3a_floc_state.h5 --strain 2
 //
-// --state starts from the last frame of a trajectory (its own scene then sets the model) and
-// shears a further --strain; otherwise the scene's fibers are placed from run.seed and sheared
+// --state starts from the last frame of a trajectory (its own scene, with the --set overrides,
+// then sets the model) and shears a further --strain; otherwise the scene's fibers are placed from run.seed and sheared
 // from strain 0 to --strain (default: the scene's run.strain).
 #include <sys/resource.h>
 
@@ -76,7 +76,8 @@ int main(int argc, char** argv) {
       scene = flocsim::load_scene(scene_path, overrides);
     } else {
       const auto reader = flocsim::TrajectoryReader::open(state_path);
-      scene = flocsim::parse_scene(reader.scene_text(), state_path + ":/parameters/scene");
+      scene = flocsim::parse_scene(reader.scene_text(), state_path + ":/parameters/scene",
+                                    overrides);
       start = reader.read_state(reader.frames() - 1);
     }
   } catch (const std::exception& e) {
@@ -93,9 +94,10 @@ int main(int argc, char** argv) {
 
   Simulation sim(P, std::move(start), threads);
   fmt::print("run_case {}: {} fibers x {} segments, box {:.4g} b, dt {}, strain {:.4g} -> {:.4g} "
-             "({} steps), {} thread{}\n",
+             "({} steps), {} thread{}, {} solver\n",
              scene.name, P.N_fib, P.N_seg, P.box_side, P.spec.dt, sim.state().strain,
-             sim.state().strain + span, steps, threads, threads > 1 ? "s" : "");
+             sim.state().strain + span, steps, threads, threads > 1 ? "s" : "",
+             P.spec.solver == flocsim::ClusterSolver::reduced ? "reduced" : "rows");
   if (state_path.empty()) fmt::print("  placement     {:.2f} s\n", place_seconds);
   std::fflush(stdout);
 

@@ -37,6 +37,27 @@ inline Vec6 apply_mobility(const SegmentMobility& M, const Vec6& f) {
   return V;
 }
 
+// The kept contact-space pattern of one cluster (reduced_solver.h), kept with the
+// cluster's ClusterFactorization and solved as it is: conjugate gradients on a factor kept
+// through the epoch where the budget allows, refactorising otherwise.
+struct ContactSpaceFactorization {
+  struct Pattern {
+    std::vector<std::int64_t> key;  // fiber pair of every contact row, in order
+    Eigen::SparseMatrix<double> W;  // W + C, lower triangle, in row order
+    std::vector<int> value_of_term;  // value slot of each product of the fiber sweep
+    std::vector<int> value_of_diagonal;
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
+    int iteration_budget = -1;      // as ClusterFactorization's
+    bool factored = false;          // ldlt holds the factor of a W of this epoch
+    Eigen::VectorXd last_solution;  // contact multipliers of the last solve of this epoch
+    bool used = true;
+  };
+  std::vector<std::unique_ptr<Pattern>> patterns;
+  long factorizations = 0, cg_iterations = 0;
+  // Drops the numeric state and the patterns not used in the epoch that ends.
+  void start_epoch();
+};
+
 // The sparse LDL^T of one cluster, kept from step to step by the caller (Simulation keeps one
 // per cluster, so what a cluster's solve reuses does not depend on which thread solves it).
 //
@@ -78,6 +99,7 @@ struct ClusterFactorization {
   long last_evaluation = 0;  // owner's evaluation counter at the last use
   // Counted by the solves since the owner last zeroed them (Simulation: every evaluation).
   long factorizations = 0, cg_iterations = 0;
+  ContactSpaceFactorization contact_space;  // the same cluster solved by ReducedClusterSolver
 
   // Drops the numeric state and the patterns unused in the epoch that ends.
   void start_epoch();
