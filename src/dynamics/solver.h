@@ -15,6 +15,14 @@
 // form a cluster solved together by a sparse LDL^T. Solving per cluster keeps the cost linear in
 // the number of fibers when clusters are small and makes each cluster's result independent of
 // the others (and therefore of the thread count).
+//
+// run.solver = "reduced" solves the same clusters of ball-jointed fibers by ReducedClusterSolver
+// (reduced_solver.h): the joints eliminated into 3 + 3 N_seg unknowns per fiber, the bending rows
+// folded into a dense per-fiber matrix A_f, and only the contact rows left, in contact space:
+//
+//     (J_c T A^-1 T^T J_c^T + C) lambda_c = target_c - J_c V_0,
+//
+// with the same results to round-off. This header's solver stays the default.
 #pragma once
 
 #include <cstdint>
