@@ -94,10 +94,9 @@ int main(int argc, char** argv) {
 
   Simulation sim(P, std::move(start), threads);
   fmt::print("run_case {}: {} fibers x {} segments, box {:.4g} b, dt {}, strain {:.4g} -> {:.4g} "
-             "({} steps), {} thread{}, {} solver\n",
+             "({} steps), {} thread{}\n",
              scene.name, P.N_fib, P.N_seg, P.box_side, P.spec.dt, sim.state().strain,
-             sim.state().strain + span, steps, threads, threads > 1 ? "s" : "",
-             P.spec.solver == flocsim::ClusterSolver::reduced ? "reduced" : "rows");
+             sim.state().strain + span, steps, threads, threads > 1 ? "s" : "");
   if (state_path.empty()) fmt::print("  placement     {:.2f} s\n", place_seconds);
   std::fflush(stdout);
 

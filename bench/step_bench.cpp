@@ -5,14 +5,12 @@
 #include <map>
 #include <memory>
 #include <string>
-#include <tuple>
 #include <utility>
 
 #include <Eigen/IterativeLinearSolvers>
 #include <benchmark/benchmark.h>
 
 #include "dynamics/initial_configuration.h"
-#include "dynamics/reduced_solver.h"
 #include "dynamics/simulation.h"
 #include "io/h5md.h"
 #include "io/scene.h"
@@ -241,69 +239,6 @@ void BM_ClusterSolveCG(benchmark::State& bm) {
   bm.counters["rows"] = static_cast<double>(s.b.size());
 }
 BENCHMARK(BM_ClusterSolveCG)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
-
-
-// The saved floc's whole system (tests/data/fig3a_floc_state.h5: all rows of one evaluation,
-// the 93-fiber floc and the small clusters, solved together), one numeric factorisation per
-// solve with the pattern kept, by each formulation: Arg(0) RowSystemSolver (every joint, bending
-// and contact row, 3220 rows), Arg(1) ReducedClusterSolver (18 unknowns per fiber in dense
-// blocks, the contact rows in contact space). Counters: rows of the sparse factor, nonzeros of
-// its L, multiply-adds of its factorisation (sum of squared column counts).
-void BM_FlocSolveFormulation(benchmark::State& bm) {
-  static const auto floc = saved_state("tests/data/fig3a_floc_state.h5");
-  static const auto system = [] {
-    Simulation sim(floc.first, floc.second, 1);
-    sim.evaluate();
-    std::vector<SegmentMobility> M;
-    for (const Quat& q : sim.state().q) M.push_back(segment_mobility(floc.first, axis(q)));
-    return std::make_tuple(sim.rows(), M, sim.velocities());
-  }();
-  const Params& P = floc.first;
-  const auto& [rows, M, V_start] = system;
-  const int rpj = rows_per_joint(P);
-  const int joint_rows = rpj * (P.N_seg - 1) * P.N_fib;
-  std::vector<int> all(rows.size()), contact_rows, fibers(P.N_fib);
-  for (std::size_t k = 0; k < rows.size(); ++k) all[k] = static_cast<int>(k);
-  for (std::size_t k = static_cast<std::size_t>(joint_rows); k < rows.size(); ++k)
-    contact_rows.push_back(static_cast<int>(k));
-  for (int f = 0; f < P.N_fib; ++f) fibers[f] = f;
-  const bool reduced = bm.range(0) != 0;
-  RowSystemSolver row_solver;
-  row_solver.set_iterative(false);
-  ReducedClusterSolver reduced_solver;
-  ClusterFactorization kept;
-  std::vector<double> lambda(rows.size());
-  std::vector<Vec6> V;
-  for (auto _ : bm) {
-    V = V_start;
-    const bool ok = reduced ? reduced_solver.solve(rows, fibers, P.N_seg, rpj, contact_rows, M, V,
-                                                   lambda, &kept.contact_space)
-                            : row_solver.solve(rows, all, M, V, lambda, -1, &kept);
-    if (!ok) bm.SkipWithError("singular");
-    benchmark::DoNotOptimize(lambda.data());
-  }
-  if (reduced) {
-    const ContactSpaceCounts& c = reduced_solver.counts();
-    bm.counters["rows"] = c.contact_rows;
-    bm.counters["L_nnz"] = static_cast<double>(c.L_nonzeros);
-    bm.counters["factor_madds"] = c.factor_flops;
-    bm.counters["dense_madds"] = c.dense_flops;
-    bm.counters["A_nnz"] = static_cast<double>(c.W_nonzeros);
-  } else {
-    const auto& pattern = *kept.patterns.front();
-    const auto& L = pattern.ldlt.matrixL().nestedExpression();
-    double madds = 0.0;
-    for (Eigen::Index j = 0; j < L.outerSize(); ++j) {
-      const double count = L.outerIndexPtr()[j + 1] - L.outerIndexPtr()[j];
-      madds += count * count;
-    }
-    bm.counters["rows"] = static_cast<double>(all.size());
-    bm.counters["L_nnz"] = static_cast<double>(L.nonZeros());
-    bm.counters["factor_madds"] = madds;
-    bm.counters["A_nnz"] = static_cast<double>(pattern.A.nonZeros());
-  }
-}
-BENCHMARK(BM_FlocSolveFormulation)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace flocsim

@@ -24,15 +24,11 @@ void SegmentLoads::reset(int segments) {
 
 Simulation::Simulation(const Params& P, State initial, int threads)
     : P_(P), s_(std::move(initial)), threads_(std::max(1, threads)) {
-  reduced_ = P_.spec.solver == ClusterSolver::reduced;
   if (s_.segments_per_fiber != P_.N_seg)
     throw std::invalid_argument(fmt::format("state has {} segments per fiber, parameters {}",
                                             s_.segments_per_fiber, P_.N_seg));
   pool_ = std::make_unique<WorkerPool>(threads_);
-  for (int t = 0; t < threads_; ++t) {
-    solvers_.push_back(std::make_unique<RowSystemSolver>());
-    reduced_solvers_.push_back(std::make_unique<ReducedClusterSolver>());
-  }
+  for (int t = 0; t < threads_; ++t) solvers_.push_back(std::make_unique<RowSystemSolver>());
   resolve_seconds_.assign(threads_, 0.0);
   finder_ = std::make_unique<NeighborSearch>(P_, *pool_);
   contacts_of_fiber_.resize(s_.fibers());
@@ -69,12 +65,6 @@ StageTimes Simulation::stage_times() const {
     t.sparse.factorization += solver->times().factorization;
     t.sparse.iteration += solver->times().iteration;
   }
-  for (const auto& solver : reduced_solvers_) {
-    t.sparse.pattern += solver->times().pattern;
-    t.sparse.assembly += solver->times().assembly;
-    t.sparse.factorization += solver->times().factorization;
-    t.sparse.iteration += solver->times().iteration;
-  }
   for (double seconds : resolve_seconds_) t.coulomb_resolves += seconds;
   return t;
 }
@@ -82,7 +72,6 @@ StageTimes Simulation::stage_times() const {
 void Simulation::reset_stage_times() {
   times_ = {};
   for (auto& solver : solvers_) solver->reset_times();
-  for (auto& solver : reduced_solvers_) solver->reset_times();
   resolve_seconds_.assign(threads_, 0.0);
 }
 
@@ -251,7 +240,6 @@ void Simulation::solve_constraints() {
       cache[k] = &factorization_of_cluster_[clusters[k][0]];
       cache[k]->last_evaluation = evaluations_;
       cache[k]->factorizations = cache[k]->cg_iterations = 0;  // counted for this evaluation
-      cache[k]->contact_space.factorizations = cache[k]->contact_space.cg_iterations = 0;
     }
   std::erase_if(factorization_of_cluster_,
                 [&](const auto& entry) { return entry.second.last_evaluation != evaluations_; });
@@ -269,10 +257,8 @@ void Simulation::solve_constraints() {
     diag_.coulomb_iterations += iterations[k];
     diag_.solver_failures += failures[k];
     if (cache[k]) {
-      diag_.factorizations += static_cast<int>(cache[k]->factorizations +
-                                               cache[k]->contact_space.factorizations);
-      diag_.cg_iterations += static_cast<int>(cache[k]->cg_iterations +
-                                              cache[k]->contact_space.cg_iterations);
+      diag_.factorizations += static_cast<int>(cache[k]->factorizations);
+      diag_.cg_iterations += static_cast<int>(cache[k]->cg_iterations);
     }
     if (clusters[k].size() > 1) {
       ++diag_.clusters;
@@ -318,9 +304,7 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
   });
 
   const double mu_stat = P_.spec.mu_stat, mu_kin = P_.spec.mu_kin;
-  std::vector<int> row_ids, contact_row_ids;
-  // Pin rows are not joint-closure rows: such clusters stay on the row solver.
-  const bool use_reduced = reduced_ && P_.spec.joint == JointType::ball;
+  std::vector<int> row_ids;
   Clock::time_point first_pass_end;  // re-solves are timed from here (StageTimes)
   for (int direction_passes = 0;;) {
     if (interrupt_requested()) return true;  // solve_constraints throws once all have stopped
@@ -335,16 +319,8 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
       }
     }
     const bool chain = row_ids.size() == static_cast<std::size_t>(rows_per_fiber);
-    if (use_reduced && !chain) {
-      contact_row_ids.assign(row_ids.begin() + static_cast<std::ptrdiff_t>(fibers.size()) * rows_per_fiber,
-                             row_ids.end());
-      if (!reduced_solvers_[thread]->solve(rows_, fibers, P_.N_seg, rpj, contact_row_ids, M_, V_,
-                                           lambda_, cache ? &cache->contact_space : nullptr,
-                                           iterations > 0))
-        return false;
-    } else if (!solver.solve(rows_, row_ids, M_, V_, lambda_, chain ? 2 * rpj - 1 : -1, cache)) {
+    if (!solver.solve(rows_, row_ids, M_, V_, lambda_, chain ? 2 * rpj - 1 : -1, cache))
       return false;
-    }
 
     // Normal floor: a contact whose implicit normal force ends the step below normal_floor_
     // (tensile, without attraction) drops its row for the step and carries the floor as a known

@@ -15,7 +15,6 @@
 #include "dynamics/constraints.h"
 #include "dynamics/contacts.h"
 #include "dynamics/hydrodynamics.h"
-#include "dynamics/reduced_solver.h"
 #include "dynamics/solver.h"
 #include "dynamics/worker_pool.h"
 #include "model/params.h"
@@ -119,11 +118,7 @@ class Simulation {
   // measuring; results then differ at the iteration's tolerance, RowSystemSolver).
   void set_iterative_cluster_solves(bool on) {
     for (auto& solver : solvers_) solver->set_iterative(on);
-    for (auto& solver : reduced_solvers_) solver->set_iterative(on);
   }
-  // On: clusters of ball-jointed fibers are solved in reduced coordinates and contact space
-  // (ReducedClusterSolver): the same equations, the same results to round-off.
-  void set_reduced_cluster_solves(bool on) { reduced_ = on; }
 
  private:
   void find_contacts();
@@ -170,8 +165,6 @@ class Simulation {
   StageTimes times_;
   std::unique_ptr<WorkerPool> pool_;
   std::vector<std::unique_ptr<RowSystemSolver>> solvers_;  // one per thread
-  std::vector<std::unique_ptr<ReducedClusterSolver>> reduced_solvers_;  // one per thread
-  bool reduced_ = false;
   std::vector<double> resolve_seconds_;                    // per thread: StageTimes
 
   std::map<int, ClusterFactorization> factorization_of_cluster_;  // by the cluster's first fiber

@@ -110,7 +110,6 @@ int RowSystemSolver::iteration_budget(const Pattern& sym, int n) {
 }
 
 void ClusterFactorization::start_epoch() {
-  contact_space.start_epoch();
   std::erase_if(patterns, [](const std::unique_ptr<Pattern>& p) { return !p->used; });
   for (auto& p : patterns) {
     p->factored = false;

@@ -15,14 +15,6 @@
 // form a cluster solved together by a sparse LDL^T. Solving per cluster keeps the cost linear in
 // the number of fibers when clusters are small and makes each cluster's result independent of
 // the others (and therefore of the thread count).
-//
-// run.solver = "reduced" solves the same clusters of ball-jointed fibers by ReducedClusterSolver
-// (reduced_solver.h): the joints eliminated into 3 + 3 N_seg unknowns per fiber, the bending rows
-// folded into a dense per-fiber matrix A_f, and only the contact rows left, in contact space:
-//
-//     (J_c T A^-1 T^T J_c^T + C) lambda_c = target_c - J_c V_0,
-//
-// with the same results to round-off. This header's solver stays the default.
 #pragma once
 
 #include <cstdint>
@@ -44,27 +36,6 @@ inline Vec6 apply_mobility(const SegmentMobility& M, const Vec6& f) {
   V.tail<3>() = M.C_inv * f.tail<3>();
   return V;
 }
-
-// The kept contact-space pattern of one cluster (reduced_solver.h), kept with the
-// cluster's ClusterFactorization and solved as it is: conjugate gradients on a factor kept
-// through the epoch where the budget allows, refactorising otherwise.
-struct ContactSpaceFactorization {
-  struct Pattern {
-    std::vector<std::int64_t> key;  // fiber pair of every contact row, in order
-    Eigen::SparseMatrix<double> W;  // W + C, lower triangle, in row order
-    std::vector<int> value_of_term;  // value slot of each product of the fiber sweep
-    std::vector<int> value_of_diagonal;
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
-    int iteration_budget = -1;      // as ClusterFactorization's
-    bool factored = false;          // ldlt holds the factor of a W of this epoch
-    Eigen::VectorXd last_solution;  // contact multipliers of the last solve of this epoch
-    bool used = true;
-  };
-  std::vector<std::unique_ptr<Pattern>> patterns;
-  long factorizations = 0, cg_iterations = 0;
-  // Drops the numeric state and the patterns not used in the epoch that ends.
-  void start_epoch();
-};
 
 // The sparse LDL^T of one cluster, kept from step to step by the caller (Simulation keeps one
 // per cluster, so what a cluster's solve reuses does not depend on which thread solves it).
@@ -107,7 +78,6 @@ struct ClusterFactorization {
   long last_evaluation = 0;  // owner's evaluation counter at the last use
   // Counted by the solves since the owner last zeroed them (Simulation: every evaluation).
   long factorizations = 0, cg_iterations = 0;
-  ContactSpaceFactorization contact_space;  // the same cluster solved by ReducedClusterSolver
 
   // Drops the numeric state and the patterns unused in the epoch that ends.
   void start_epoch();

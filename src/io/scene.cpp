@@ -394,13 +394,6 @@ const std::vector<KeyDef>& schema() {
         "\"explicit\" (the paper's explicit torques: gammadot dt must shrink as 1/S_eff).",
         [](auto& s) -> auto& { return s.model.bending; },
         Choices<Bending>{{"implicit", Bending::implicit}, {"explicit", Bending::explicit_}}));
-    k.push_back(choice_key(
-        "run", "solver",
-        "\"rows\" (every joint and contact row in one sparse LDL^T per cluster) or \"reduced\" "
-        "(reduced coordinates per fiber, contacts in contact space; ball joints; README "
-        "\"Numerical choices\").",
-        [](auto& s) -> auto& { return s.model.solver; },
-        Choices<ClusterSolver>{{"rows", ClusterSolver::rows}, {"reduced", ClusterSolver::reduced}}));
     {
       KeyDef seed{"run", "seed", "Seed of the random initial configuration.", {}, {}};
       seed.read = [](Scene& s, const toml::node& v, const KeyContext& at) {

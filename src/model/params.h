@@ -15,9 +15,6 @@ enum class Integrator { euler, heun };
 // How the joint torques enter a step: explicitly (the paper), or linearly implicitly as compliant
 // rows of the solver, which removes the time-step limit that stiffness sets (DESIGN §4.7).
 enum class Bending { implicit, explicit_ };
-// How a cluster's linear system is solved (dynamics/solver.h, dynamics/reduced_solver.h): the
-// same equations either way, the same results to round-off.
-enum class ClusterSolver { rows, reduced };
 
 // What a user chooses. Defaults are the paper's Fig. 3(a) values where it gives them.
 struct ModelSpec {
@@ -51,7 +48,6 @@ struct ModelSpec {
   double strain = 10.0;           // total strain gamma
   Integrator integrator = Integrator::euler;
   Bending bending = Bending::implicit;
-  ClusterSolver solver = ClusterSolver::rows;
   double drift_beta = 0.2;        // fraction of a constraint violation removed per step
   double shear_rate = 1.0;        // ambient shear rate / gammadot: 1 = simple shear, 0 = quiescent
   std::uint64_t seed = 1;
