@@ -209,65 +209,65 @@ int run_command(const RunOptions& o) {
     return fmt::format("flocsim run {}{} -o {} --resume", o.scene, sets, out);
   };
   try {
-  while (sim.state().step < total_steps) {
-    sim.step();
-    const std::int64_t step = sim.state().step;
-    if (step % 10 == 0 || step == total_steps) {
-      if (const auto bad = check_state(P, sim.state(), sim.diagnostics())) {
-        if (tty) fmt::print(stderr, "\n");
-        fmt::print(stderr,
-                   "flocsim: instability at step {} (strain {:.6g}): fiber {}, segment {}: {}. "
-                   "The last good checkpoint is kept in {}; try a smaller run.dt.\n",
-                   bad->step, sim.state().strain, sim.state().fiber_of(bad->segment), bad->segment,
-                   bad->quantity, out);
-        return kExitRunFailure;
+    while (sim.state().step < total_steps) {
+      sim.step();
+      const std::int64_t step = sim.state().step;
+      if (step % 10 == 0 || step == total_steps) {
+        if (const auto bad = check_state(P, sim.state(), sim.diagnostics())) {
+          if (tty) fmt::print(stderr, "\n");
+          fmt::print(stderr,
+                     "flocsim: instability at step {} (strain {:.6g}): fiber {}, segment {}: {}. "
+                     "The last good checkpoint is kept in {}; try a smaller run.dt.\n",
+                     bad->step, sim.state().strain, sim.state().fiber_of(bad->segment), bad->segment,
+                     bad->quantity, out);
+          return kExitRunFailure;
+        }
       }
-    }
-    const bool frame = step % frame_steps == 0 || step == total_steps;
-    const bool checkpoint = step % checkpoint_steps == 0 || step == total_steps;
-    if (frame || checkpoint) {
-      const auto t0 = clock::now();
-      if (frame) {
-        sim.evaluate();
-        const FrameObservables obs = observe(sim);
-        n_c = obs.contacts_per_fiber;
-        writer->append_frame(sim.state(), sim.box(), obs);
+      const bool frame = step % frame_steps == 0 || step == total_steps;
+      const bool checkpoint = step % checkpoint_steps == 0 || step == total_steps;
+      if (frame || checkpoint) {
+        const auto t0 = clock::now();
+        if (frame) {
+          sim.evaluate();
+          const FrameObservables obs = observe(sim);
+          n_c = obs.contacts_per_fiber;
+          writer->append_frame(sim.state(), sim.box(), obs);
+        }
+        if (checkpoint) {
+          writer->write_checkpoint(sim.state());
+          sim.forget_factorizations();
+        }
+        seconds_writing += std::chrono::duration<double>(clock::now() - t0).count();
       }
-      if (checkpoint) {
+      // Stop at the next boundary of the solver's factorisation epochs (at most a few steps on),
+      // where the cluster solves restart as a resumed run's do.
+      const int sig = g_signal.load();
+      if (sig && step % ClusterFactorization::kEpochSteps == 0) {
         writer->write_checkpoint(sim.state());
-        sim.forget_factorizations();
+        if (tty) fmt::print(stderr, "\n");
+        fmt::print(stderr, "flocsim: interrupted at strain {:.6g}; checkpoint written to {}. "
+                           "Continue with: {}\n",
+                   sim.state().strain, out, resume_hint());
+        return 128 + sig;
       }
-      seconds_writing += std::chrono::duration<double>(clock::now() - t0).count();
-    }
-    // Stop at the next boundary of the solver's factorisation epochs (at most a few steps on),
-    // where the cluster solves restart as a resumed run's do.
-    const int sig = g_signal.load();
-    if (sig && step % ClusterFactorization::kEpochSteps == 0) {
-      writer->write_checkpoint(sim.state());
-      if (tty) fmt::print(stderr, "\n");
-      fmt::print(stderr, "flocsim: interrupted at strain {:.6g}; checkpoint written to {}. "
-                         "Continue with: {}\n",
-                 sim.state().strain, out, resume_hint());
-      return 128 + sig;
-    }
-    if (!o.quiet) {
-      const auto now = clock::now();
-      const double elapsed = std::chrono::duration<double>(now - t_start).count();
-      const double rate = static_cast<double>(step - first_step) / std::max(elapsed, 1e-9);
-      const double remaining = static_cast<double>(total_steps - step) / rate;
-      const int percent = static_cast<int>(100 * step / total_steps);
-      auto n_c_text = [&] { return n_c ? fmt::format("{:.2f}", *n_c) : std::string("-"); };
-      if (tty && std::chrono::duration<double>(now - t_print).count() > 0.5) {
-        t_print = now;
-        fmt::print(stderr, "\r  strain {:8.3f} / {}  {:5.1f}%  {:7.0f} steps/s  ETA {:>7}  <n_c> {}   ",
-                   sim.state().strain, P.spec.strain, 100.0 * static_cast<double>(step) / static_cast<double>(total_steps), rate, eta(remaining), n_c_text());
-      } else if (!tty && percent / 5 != last_logged_percent / 5) {
-        last_logged_percent = percent;
-        fmt::print(stderr, "  strain {:.4g} / {} ({}%), {:.0f} steps/s, ETA {}, <n_c> {}\n",
-                   sim.state().strain, P.spec.strain, percent, rate, eta(remaining), n_c_text());
+      if (!o.quiet) {
+        const auto now = clock::now();
+        const double elapsed = std::chrono::duration<double>(now - t_start).count();
+        const double rate = static_cast<double>(step - first_step) / std::max(elapsed, 1e-9);
+        const double remaining = static_cast<double>(total_steps - step) / rate;
+        const int percent = static_cast<int>(100 * step / total_steps);
+        auto n_c_text = [&] { return n_c ? fmt::format("{:.2f}", *n_c) : std::string("-"); };
+        if (tty && std::chrono::duration<double>(now - t_print).count() > 0.5) {
+          t_print = now;
+          fmt::print(stderr, "\r  strain {:8.3f} / {}  {:5.1f}%  {:7.0f} steps/s  ETA {:>7}  <n_c> {}   ",
+                     sim.state().strain, P.spec.strain, 100.0 * static_cast<double>(step) / static_cast<double>(total_steps), rate, eta(remaining), n_c_text());
+        } else if (!tty && percent / 5 != last_logged_percent / 5) {
+          last_logged_percent = percent;
+          fmt::print(stderr, "  strain {:.4g} / {} ({}%), {:.0f} steps/s, ETA {}, <n_c> {}\n",
+                     sim.state().strain, P.spec.strain, percent, rate, eta(remaining), n_c_text());
+        }
       }
     }
-  }
   } catch (const StepInterrupted&) {
     // A signal during a long step: the step is abandoned, the state it started from was not
     // checkpointed (a resumed run must restart at an epoch boundary to repeat this one), so the
