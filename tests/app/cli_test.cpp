@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include "cli_fixture.h"
 #include "io/h5md.h"
 
 namespace flocsim {
@@ -21,7 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kBinary = std::string(FLOCSIM_BINARY_DIR) + "/flocsim";
+const std::string& kBinary = test::kFlocsimBinary;
 
 // A small, fast scene: 8 fibers of the paper's kind, sheared to strain 0.4.
 const char* kSmallScene = R"(name = "small"
@@ -49,18 +50,11 @@ struct Result {
   std::string out, err;
 };
 
-class Cli : public ::testing::Test {
+class Cli : public test::CliFolderTest {
  protected:
   void SetUp() override {
-    dir_ = fs::path(FLOCSIM_BINARY_DIR) / "cli_test" /
-           ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    CliFolderTest::SetUp();
     write("small.toml", kSmallScene);
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  void write(const std::string& name, const std::string& text) const {
-    std::ofstream(path(name)) << text;
   }
 
   // Runs flocsim with `args`; if `kill_after_line` is set, sends `sig` once stderr has printed a
@@ -105,7 +99,6 @@ class Cli : public ::testing::Test {
     return r;
   }
 
-  fs::path dir_;
 };
 
 // Positions and orientations of the last frame, bit for bit.

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 
+#include "cli_fixture.h"
 #include "io/h5md.h"
 
 namespace flocsim {
@@ -39,20 +40,16 @@ from_strain = 0.2
 snapshots = "none"
 )";
 
-class FlocViewsCli : public ::testing::Test {
+class FlocViewsCli : public test::CliFolderTest {
  protected:
   void SetUp() override {
-    dir_ = fs::path(FLOCSIM_BINARY_DIR) / "floc_views_cli_test" /
-           ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    std::ofstream(path("small.toml")) << kSmallScene;
+    CliFolderTest::SetUp();
+    write("small.toml", kSmallScene);
   }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
   // Runs flocsim in the test folder; stdout goes to `out`.
   int flocsim(const std::string& args, std::string* out = nullptr) const {
-    const std::string command = "cd '" + dir_.string() + "' && '" + FLOCSIM_BINARY_DIR +
-                                "/flocsim' " + args + " > out.txt 2> err.txt";
+    const std::string command = "cd '" + dir_.string() + "' && '" + test::kFlocsimBinary + "' " +
+                                args + " > out.txt 2> err.txt";
     const int status = std::system(command.c_str());
     if (out) {
       std::stringstream text;
@@ -69,7 +66,6 @@ class FlocViewsCli : public ::testing::Test {
     auto be = [&](int at) { return (header[at] << 24) | (header[at + 1] << 16) | (header[at + 2] << 8) | header[at + 3]; };
     return {be(16), be(20)};
   }
-  fs::path dir_;
 };
 
 TEST_F(FlocViewsCli, TrackedEventsInJsonAndInTheFile) {

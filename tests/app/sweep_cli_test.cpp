@@ -14,12 +14,14 @@
 
 #include <gtest/gtest.h>
 
+#include "cli_fixture.h"
+
 namespace flocsim {
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kBinary = std::string(FLOCSIM_BINARY_DIR) + "/flocsim";
+const std::string& kBinary = test::kFlocsimBinary;
 
 // A small scene (8 fibers to strain 0.02), so that the one test that runs it is quick.
 const char* kScene = R"(name = "small"
@@ -43,18 +45,11 @@ struct Result {
   std::string output;  // stdout and stderr
 };
 
-class SweepCli : public ::testing::Test {
+class SweepCli : public test::CliFolderTest {
  protected:
   void SetUp() override {
-    dir_ = fs::path(FLOCSIM_BINARY_DIR) / "sweep_cli_test" /
-           ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    CliFolderTest::SetUp();
     write("scene.toml", kScene);
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  void write(const std::string& name, const std::string& text) const {
-    std::ofstream(path(name)) << text;
   }
   // A sweep file on scene.toml with the given body.
   void write_sweep(const std::string& body) const {
@@ -97,7 +92,6 @@ class SweepCli : public ::testing::Test {
     return lines;
   }
 
-  fs::path dir_;
 };
 
 TEST_F(SweepCli, UnknownSceneKeyIsRefusedNamingKeyAndValue) {
