@@ -368,6 +368,7 @@ TEST_F(DamagedCheckpoint, StepTheRunCannotHaveTakenIsRefusedOnResume) {
 
 TEST(SingleFiber, RunSucceedsAndTheAnalysisNamesWhatIsUndefined) {
   const fs::path dir = test_dir() / "single";
+  fs::remove_all(dir);  // run refuses to overwrite the trajectory of an earlier test run
   fs::create_directories(dir);
   std::ofstream(dir / "one.toml") << R"(name = "one"
 [suspension]
