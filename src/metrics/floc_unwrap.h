@@ -1,8 +1,8 @@
 // Whole flocs for drawing: each floc's fibers moved by Lees–Edwards lattice vectors so that the
 // floc is contiguous across the box faces instead of cut into pieces at opposite faces.
 //
-// Method (as metrics/percolation.h): walk each floc's contact graph from its first fiber,
-// carrying every fiber's unwrapped centre of mass (the previous fiber's plus the minimum-image
+// Method: the walk of metrics/percolation.h carries every fiber's centre of mass along its
+// floc's contacts from the floc's first fiber (the previous fiber's plus the minimum-image
 // vector of the contact). The difference between a fiber's unwrapped and stored centre is a
 // lattice vector (mx L + nz delta, my L, nz L), rounded to its integers so that it is exact.
 // Then the whole floc moves by one more lattice vector that brings its centroid into the box, so

@@ -39,7 +39,8 @@ FlocPercolation floc_percolation(const State& s, const LeesEdwardsBox& box,
   out.floc_of_fiber = flocs.floc_of_fiber;
   out.sizes = flocs.sizes;
   out.spans.assign(flocs.sizes.size(), {false, false, false});
-  std::vector<Vec3> unwrapped(nf);
+  std::vector<Vec3>& unwrapped = out.unwrapped;
+  unwrapped = com;
   std::vector<char> seen(nf, 0);
   const double side = box.side;
   for (int start = 0; start < nf; ++start) {

@@ -25,6 +25,9 @@ struct FlocPercolation {
   std::vector<int> floc_of_fiber;          // as find_flocs(); -1: touches no other fiber
   std::vector<int> sizes;                  // fibers per floc, by id (largest first)
   std::vector<std::array<bool, 3>> spans;  // per floc: connected to its image along x, y, z
+  // Per fiber: its centre of mass as the walk reached it from its floc's first fiber (the image
+  // of the first path; the stored centre for fibers in no floc) [b].
+  std::vector<Vec3> unwrapped;
   bool largest_spans() const { return !spans.empty() && (spans[0][0] || spans[0][1] || spans[0][2]); }
 };
 
