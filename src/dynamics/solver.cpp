@@ -15,7 +15,49 @@ void lap(Clock::time_point& t, double& total) {
   total += std::chrono::duration<double>(now - t).count();
   t = now;
 }
+
+// Sum over an index range of value[p] x[index[p]] in four partial sums. A sparse triangular
+// sweep done as one running sum per row or column is a dependent chain of floating-point adds
+// (latency-bound, one entry per add latency); four chains run side by side.
+double sparse_dot(const double* value, const int* index, int begin, int end, const double* x) {
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  int p = begin;
+  for (; p + 4 <= end; p += 4) {
+    s0 += value[p] * x[index[p]];
+    s1 += value[p + 1] * x[index[p + 1]];
+    s2 += value[p + 2] * x[index[p + 2]];
+    s3 += value[p + 3] * x[index[p + 3]];
+  }
+  for (; p < end; ++p) s0 += value[p] * x[index[p]];
+  return (s0 + s1) + (s2 + s3);
+}
 }  // namespace
+
+void ClusterFactorization::Pattern::keep_rows_of_factor() {
+  L_by_row = ldlt.matrixL().nestedExpression();  // compressed rows: the transpose's columns
+  L_by_row.makeCompressed();
+}
+
+// x <- (L D L^T)^-1 x (natural order: no permutation). The sweeps are Eigen's solve done as
+// gathers instead of its scatter in the forward sweep: in a floc the columns of L come in dense
+// fiber cliques, so the scatter updates the same entries from column after column, each update
+// waiting for the store of the one before. Both sweeps are dot products here, by rows of L
+// (L_by_row) forward and by its columns backward. The sums are ordered differently from Eigen's,
+// so the result differs at round-off; it depends only on the factor, never on the thread.
+void ClusterFactorization::Pattern::solve_in_place(Eigen::VectorXd& x) const {
+  const auto& L = ldlt.matrixL().nestedExpression();
+  const auto& D = ldlt.vectorD();
+  const int n = static_cast<int>(x.size());
+  double* xv = x.data();
+  const int* row_start = L_by_row.outerIndexPtr();
+  for (int i = 0; i < n; ++i)  // L y = x
+    xv[i] -= sparse_dot(L_by_row.valuePtr(), L_by_row.innerIndexPtr(), row_start[i],
+                        row_start[i + 1], xv);
+  for (int j = 0; j < n; ++j) xv[j] /= D[j];
+  const int* col_start = L.outerIndexPtr();
+  for (int j = n - 1; j >= 0; --j)  // L^T x = y
+    xv[j] -= sparse_dot(L.valuePtr(), L.innerIndexPtr(), col_start[j], col_start[j + 1], xv);
+}
 
 void RowSystemSolver::build_incidence(const std::vector<ConstraintRow>& rows,
                                       const std::vector<int>& row_ids, int segment_count) {
@@ -292,10 +334,12 @@ bool RowSystemSolver::solve_sparse(const std::vector<ConstraintRow>& rows,
 
   bool solved = false;
   if (iterate_ && sym.factored && sym.iteration_budget >= kMinIterationBudget) {
-    if (sym.last_solution.size() == n)
+    if (sym.last_solution.size() == n) {
       solution_ = sym.last_solution;
-    else
-      solution_ = sym.ldlt.solve(permuted_rhs_);
+    } else {
+      solution_ = permuted_rhs_;
+      sym.solve_in_place(solution_);
+    }
     solved = refine(sym, cache);
     lap(clock, times_.iteration);
   }
@@ -305,8 +349,10 @@ bool RowSystemSolver::solve_sparse(const std::vector<ConstraintRow>& rows,
     lap(clock, times_.factorization);
     sym.factored = sym.ldlt.info() == Eigen::Success;
     if (!sym.factored) return false;
+    sym.keep_rows_of_factor();
     if (sym.iteration_budget < 0) sym.iteration_budget = iteration_budget(sym, n);
-    solution_ = sym.ldlt.solve(permuted_rhs_);
+    solution_ = permuted_rhs_;
+    sym.solve_in_place(solution_);
     lap(clock, times_.iteration);
   }
   sym.last_solution = solution_;
@@ -323,7 +369,8 @@ bool RowSystemSolver::refine(Pattern& sym, ClusterFactorization& cache) {
   const auto A = sym.A.selfadjointView<Eigen::Upper>();
   const double tolerance = kRelativeResidual * b_norm;
   residual_ = permuted_rhs_ - A * solution_;
-  preconditioned_ = sym.ldlt.solve(residual_);
+  preconditioned_ = residual_;
+  sym.solve_in_place(preconditioned_);
   direction_ = preconditioned_;
   double rz = residual_.dot(preconditioned_);
   for (int it = 0;; ++it) {
@@ -336,7 +383,8 @@ bool RowSystemSolver::refine(Pattern& sym, ClusterFactorization& cache) {
     const double alpha = rz / curvature;
     solution_ += alpha * direction_;
     residual_ -= alpha * A_direction_;
-    preconditioned_ = sym.ldlt.solve(residual_);
+    preconditioned_ = residual_;
+    sym.solve_in_place(preconditioned_);
     const double rz_next = residual_.dot(preconditioned_);
     direction_ = preconditioned_ + (rz_next / rz) * direction_;
     rz = rz_next;

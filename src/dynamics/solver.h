@@ -69,10 +69,16 @@ struct ClusterFactorization {
     Eigen::SparseMatrix<double> A;         // J M J^T + compliances, permuted, upper triangle
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>>
         ldlt;
+    Eigen::SparseMatrix<double, Eigen::RowMajor> L_by_row;  // ldlt's L by rows, for solve_in_place
     int iteration_budget = -1;      // conjugate-gradient iterations a solve may take (-1: unknown)
     bool factored = false;          // ldlt holds the factor of an A of this epoch
     Eigen::VectorXd last_solution;  // permuted multipliers of the last solve of this epoch
     bool used = true;               // in this epoch
+
+    // After ldlt.factorize(): copies L by rows. solve_in_place needs it.
+    void keep_rows_of_factor();
+    // x <- A^-1 x with the kept factor.
+    void solve_in_place(Eigen::VectorXd& x) const;
   };
   std::vector<std::unique_ptr<Pattern>> patterns;
   long last_evaluation = 0;  // owner's evaluation counter at the last use
