@@ -38,6 +38,7 @@ double peak_rss_mib() {
 struct Totals {
   double contacts = 0, stuck = 0, coulomb = 0, factorizations = 0, cg = 0, floor_binds = 0;
   double max_approach = 0;  // [b]
+  double substepped = 0;    // steps taken in substeps (run.max_approach)
   int largest_cluster = 0;
   void add(const flocsim::StepDiagnostics& d) {
     contacts += d.contacts;
@@ -46,6 +47,7 @@ struct Totals {
     factorizations += d.factorizations;
     cg += d.cg_iterations;
     floor_binds += d.normal_floor_binds;
+    if (d.substeps > 1) substepped += 1;
     largest_cluster = std::max(largest_cluster, d.largest_cluster);
     max_approach = std::max(max_approach, d.max_approach_per_step);
   }
@@ -79,6 +81,10 @@ int main(int argc, char** argv) {
       scene = flocsim::parse_scene(reader.scene_text(), state_path + ":/parameters/scene",
                                     overrides);
       start = reader.read_state(reader.frames() - 1);
+      // The engine forms strain = step dt: with another run.dt the step count is rebased so
+      // that the sheared box stays where the trajectory left it (rounded to a whole step).
+      start.step = std::llround(start.strain / scene.model.dt);
+      start.strain = static_cast<double>(start.step) * scene.model.dt;
     }
   } catch (const std::exception& e) {
     fmt::print(stderr, "run_case: {}\n", e.what());
@@ -134,8 +140,9 @@ int main(int argc, char** argv) {
              "largest cluster {} fibers\n",
              totals.contacts / n, totals.stuck / n, totals.coulomb / n, totals.factorizations / n,
              totals.cg / n, totals.floor_binds / n, totals.largest_cluster);
-  fmt::print("  contacts      worst approach in one step {:.3g} b = {:.3g} h_c\n", totals.max_approach,
-             totals.max_approach / P.h_c);
+  fmt::print("  contacts      worst approach in one (sub)step {:.3g} b = {:.3g} h_c; {:g} of {:g} steps "
+             "taken in substeps\n",
+             totals.max_approach, totals.max_approach / P.h_c, totals.substepped, n);
   fmt::print("  peak memory   {:.1f} MiB (resident)\n", peak_rss_mib());
   return 0;
 }

@@ -23,7 +23,7 @@ void SegmentLoads::reset(int segments) {
 }
 
 Simulation::Simulation(const Params& P, State initial, int threads)
-    : P_(P), s_(std::move(initial)), threads_(std::max(1, threads)) {
+    : P_(P), s_(std::move(initial)), threads_(std::max(1, threads)), step_dt_(P.spec.dt) {
   if (s_.segments_per_fiber != P_.N_seg)
     throw std::invalid_argument(fmt::format("state has {} segments per fiber, parameters {}",
                                             s_.segments_per_fiber, P_.N_seg));
@@ -78,11 +78,50 @@ void Simulation::reset_stage_times() {
 void Simulation::step() {
   if (s_.step % ClusterFactorization::kEpochSteps == 0)
     for (auto& entry : factorization_of_cluster_) entry.second.start_epoch();
+  const double dt = P_.spec.dt;
+  step_dt_ = dt;
   evaluate();
+  // A step whose solved velocities would close some pair by more than max_approach h_c is
+  // taken as n equal substeps instead, each solved afresh: contacts are found at the start of
+  // a (sub)step only, so a pair must not cross much of the contact range within one.
+  const double limit = P_.spec.max_approach * P_.h_c;
+  int substeps = 1;
+  if (limit > 0.0 && diag_.max_approach_per_step > limit)
+    substeps = static_cast<int>(std::min<double>(
+        kMaxSubsteps, std::ceil(diag_.max_approach_per_step / limit)));
+  if (substeps == 1) {
+    integrate(dt, static_cast<double>(s_.step + 1) * dt);
+  } else {
+    substep_start_ = s_;
+    step_dt_ = dt / substeps;
+    double worst_approach = 0.0;
+    try {
+      for (int j = 0; j < substeps; ++j) {
+        evaluate();
+        worst_approach = std::max(worst_approach, diag_.max_approach_per_step);
+        const double strain_after =
+            j + 1 == substeps ? static_cast<double>(s_.step + 1) * dt
+                              : (static_cast<double>(s_.step) +
+                                 static_cast<double>(j + 1) / substeps) * dt;
+        integrate(step_dt_, strain_after);
+      }
+    } catch (const StepInterrupted&) {
+      s_ = substep_start_;
+      step_dt_ = dt;
+      throw;
+    }
+    diag_.max_approach_per_step = worst_approach;
+    step_dt_ = dt;
+  }
+  diag_.substeps = substeps;
+  ++s_.step;
+}
+
+void Simulation::integrate(double dt, double strain_after) {
   const auto t0 = Clock::now();
   switch (P_.spec.integrator) {
-    case Integrator::euler: integrate_euler(P_.spec.dt); break;
-    case Integrator::heun: integrate_heun(P_.spec.dt); break;
+    case Integrator::euler: integrate_euler(dt, strain_after); break;
+    case Integrator::heun: integrate_heun(dt, strain_after); break;
   }
   wrap();
   times_.integrate += seconds_since(t0);
@@ -166,7 +205,7 @@ bool Simulation::couples(int c) const {
 
 void Simulation::solve_constraints() {
   const int n = s_.segments();
-  const double dt = P_.spec.dt;
+  const double dt = step_dt_;
   pool_->for_each(n, 64, [&](int i, int) {
     const Vec3 p = axis(s_.q[i]);
     M_[i] = segment_mobility(P_, p);
@@ -388,7 +427,7 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
 // the Euler-updated centre of mass. Explicit steps open the joints at O(dt^2 |w|^2 l) per step,
 // which in stuck clusters (|w| ~ 30 gammadot) the drift correction alone holds only at ~1e-4 l;
 // the rebuild moves each centre by that O(dt^2) amount and closes every joint to round-off.
-void Simulation::integrate_euler(double dt) {
+void Simulation::integrate_euler(double dt, double strain_after) {
   for (int i = 0; i < s_.segments(); ++i) {
     s_.r[i] += dt * V_[i].head<3>();
     const Vec3 w = V_[i].tail<3>();
@@ -404,8 +443,7 @@ void Simulation::integrate_euler(double dt) {
       diag_.max_rotation_segment = i;
     }
   }
-  ++s_.step;
-  s_.strain = static_cast<double>(s_.step) * dt;  // not accumulated: frame strains stay exact
+  s_.strain = strain_after;  // not accumulated: frame strains stay exact
 }
 
 void Simulation::close_joints(int fiber) {
@@ -433,10 +471,10 @@ void Simulation::close_joints(int fiber) {
 
 // Heun (explicit trapezoidal rule): V1 at x, V2 at x + dt V1, then x + dt (V1 + V2)/2.
 // Each stage is a full constrained solve, so the joint rows hold at both.
-void Simulation::integrate_heun(double dt) {
+void Simulation::integrate_heun(double dt, double strain_after) {
   stage_start_ = s_;
   V_stage_ = V_;
-  integrate_euler(dt);
+  integrate_euler(dt, strain_after);
   try {
     evaluate();
   } catch (const StepInterrupted&) {
@@ -445,7 +483,7 @@ void Simulation::integrate_heun(double dt) {
   }
   s_ = stage_start_;
   for (int i = 0; i < s_.segments(); ++i) V_[i] = 0.5 * (V_stage_[i] + V_[i]);
-  integrate_euler(dt);
+  integrate_euler(dt, strain_after);
 }
 
 void Simulation::wrap() { wrap_fibers(box(), s_); }

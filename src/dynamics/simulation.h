@@ -48,6 +48,7 @@ struct StepDiagnostics {
   // Largest closing of a contact's gap over the step, -dt n.du [b] (0 if none closes): the step
   // is detection-safe while it stays well below the contact range h_c.
   double max_approach_per_step = 0.0;
+  int substeps = 1;  // the step was taken as this many substeps (run.max_approach)
   double max_joint_correction = 0.0;   // largest move that closed the joints after the step [b]
   int max_correction_segment = -1;     // ... of this segment
 };
@@ -125,8 +126,10 @@ class Simulation {
   void add_contact_forces();
   void add_bending();
   void solve_constraints();
-  void integrate_euler(double dt);
-  void integrate_heun(double dt);
+  // Advance the state by dt to the box of strain_after (the step counter is step()'s).
+  void integrate(double dt, double strain_after);
+  void integrate_euler(double dt, double strain_after);
+  void integrate_heun(double dt, double strain_after);
   void close_joints(int fiber);
   void wrap();
 
@@ -139,6 +142,7 @@ class Simulation {
   Params P_;
   State s_;
   int threads_;
+  double step_dt_;  // gammadot dt of the (sub)step being solved: run.dt, or a substep of it
   int joint_rows_ = 0;  // rows_[0, joint_rows_) are joints; the rest stuck-contact pairs
   std::vector<ConstraintRow> rows_;
   std::vector<double> lambda_;
@@ -147,6 +151,8 @@ class Simulation {
   std::vector<Vec3> chain_;     // close_joints scratch
   std::vector<Vec3> bending_torque_;  // add_bending scratch
   State stage_start_;           // Heun: state at the start of the step
+  State substep_start_;         // state at the start of a step taken in substeps
+  static constexpr int kMaxSubsteps = 16;
   std::vector<Vec6> V_stage_;   // Heun: velocities of the first stage
   std::vector<Contact> contacts_;
   std::vector<std::vector<int>> contacts_of_fiber_;

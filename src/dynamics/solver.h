@@ -122,10 +122,14 @@ class RowSystemSolver {
   // strain 4 has little fill (budget 1) and is refactorised every time.
   static constexpr int kMinIterationBudget = 8;
   static constexpr int kMaxIterations = 15;
-  // Relative residual |b - A lambda| / |b|. At 1e-10 the floc's stick-slip decisions drift from
-  // those of the direct solve within 300 steps; at 1e-12 they stay identical and the positions
-  // agree with the direct solve's to 2e-10 b after 300 steps.
-  static constexpr double kRelativeResidual = 1e-12;
+  // Relative residual |b - A lambda| / |b|. A residual of 1e-8 moves a segment by ~1e-8 of its
+  // step, far below the time-stepping error (1e-2 b over a strain of 0.2, bench/README.md), and
+  // costs 0.6 of the iterations and factorisations of 1e-12 on the 2 L floc. It decides a stick
+  // or slip differently from the direct solve only for a contact within 1e-8 of the Coulomb
+  // limit, so the trajectory leaves the direct solve's within a few hundred steps, as any
+  // chaotic trajectory does from a round-off difference: the statistics are the check
+  // (bench/README.md, "Acceptance").
+  static constexpr double kRelativeResidual = 1e-8;
 
   // The same system, (J M J^T + compliances) lambda = target - J V (lower triangle), without
   // solving it: for measuring other solvers against this one (bench/).

@@ -926,6 +926,7 @@ std::vector<NamedValue> parameter_attributes(const Params& p) {
       {"shear_rate", s.shear_rate,
        "ambient shear rate / gammadot (run.flow: 1 shear, 0 quiescent)"},
       {"drift_beta", s.drift_beta, "constraint drift correction per step"},
+      {"max_approach", s.max_approach, "largest gap closing per step / h_c (substeps beyond)"},
       {"seed", static_cast<I>(s.seed), "random seed of the initial configuration"},
       // Derived quantities (Params).
       {"fibers", I{p.N_fib}, "N_fib"},

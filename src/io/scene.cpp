@@ -427,6 +427,12 @@ const std::vector<KeyDef>& schema() {
         "run", "drift_beta",
         "Fraction of a constraint violation removed per step (drift correction).",
         [](auto& s) -> auto& { return s.model.drift_beta; }));
+    k.push_back(number_key(
+        "run", "max_approach",
+        "Largest closing of a contact gap in one step, as a fraction of h_c: a step whose "
+        "solved velocities would close a pair by more is taken as n equal substeps (at most "
+        "16); 0 = never.",
+        [](auto& s) -> auto& { return s.model.max_approach; }));
 
     {
       KeyDef from{"analysis",

@@ -88,6 +88,8 @@ Params make_params(const ModelSpec& s) {
                                  kMaxRunSteps, s.dt, kMaxRunSteps * s.dt));
   require(std::isfinite(s.drift_beta) && s.drift_beta >= 0.0 && s.drift_beta <= 1.0,
           "run.drift_beta", s.drift_beta, "a number in [0, 1]");
+  require(std::isfinite(s.max_approach) && s.max_approach >= 0.0 && s.max_approach <= 1.0,
+          "run.max_approach", s.max_approach, "a number in [0, 1] (0: never substep)");
 
   require(s.shear_rate == 0.0 || s.shear_rate == 1.0, "run.flow", s.shear_rate,
           "\"shear\" (1) or \"quiescent\" (0)");

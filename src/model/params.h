@@ -49,6 +49,9 @@ struct ModelSpec {
   Integrator integrator = Integrator::euler;
   Bending bending = Bending::implicit;
   double drift_beta = 0.2;        // fraction of a constraint violation removed per step
+  // Largest closing of a contact gap in one step, as a fraction of h_c: a step that would close
+  // a pair by more is taken in substeps (Simulation::step). 0: never.
+  double max_approach = 0.5;
   double shear_rate = 1.0;        // ambient shear rate / gammadot: 1 = simple shear, 0 = quiescent
   std::uint64_t seed = 1;
 };

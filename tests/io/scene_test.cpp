@@ -93,6 +93,7 @@ TEST(Scene, DefaultSceneTextListsEveryKeyAndParsesToTheDefaults) {
                           "integrator",
                           "seed",
                           "drift_beta",
+                          "max_approach",
                           "from_strain",
                           "bin_width",
                           "g_threshold",

@@ -1,0 +1,90 @@
+// Substeps on demand (Simulation::step, run.max_approach): a step whose solved velocities would
+// close a contact gap by more than max_approach h_c is taken as n equal substeps.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "dynamics/simulation.h"
+#include "model/fiber_geometry.h"
+
+namespace flocsim {
+namespace {
+
+ModelSpec rod_pair_spec(double dt, double max_approach) {
+  ModelSpec spec;
+  spec.segments = 1;
+  spec.aspect_ratio = 30.0;
+  spec.fibers = 2;
+  spec.box = 3.0;
+  spec.mu_stat = 20.0;
+  spec.repulsion = 1.0;  // weak: the shear, not the repulsion, sets how fast the gap closes
+  spec.dt = dt;
+  spec.max_approach = max_approach;
+  return spec;
+}
+
+// Two crossed rods: a along the vorticity axis y, b along the extensional axis (1, 0, 1)/sqrt(2)
+// with its centre beside a's along the compressional axis n = (1, 0, -1)/sqrt(2), surface gap
+// h0 < h_c. The closest points are the two centres, and the shear drives them together at
+// n.du = -(2 + h0)/2 b gammadot, little slowed by the weak repulsion.
+State approaching_rods(const Params& P, double h0) {
+  State s;
+  s.segments_per_fiber = 1;
+  const Vec3 c(0.5 * P.box_side, 0.5 * P.box_side, 0.5 * P.box_side);
+  const Quat along_y = Quat::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitY());
+  const Quat along_extension = Quat::FromTwoVectors(Vec3::UnitZ(), Vec3(1.0, 0.0, 1.0).normalized());
+  append_equilibrium_fiber(P, c, along_y, s);
+  append_equilibrium_fiber(P, c + (2.0 + h0) * Vec3(1.0, 0.0, -1.0).normalized(), along_extension,
+                           s);
+  return s;
+}
+
+TEST(Substeps, AStepOverTheLimitIsTheSameAsItsSubstepsTakenAsSteps) {
+  // At gammadot dt = 0.1 the pair closes ~0.1 b in a step, 0.3 h_c; a limit of 0.05 h_c splits it.
+  const double dt = 0.1, h0 = 0.3;
+  const Params P = make_params(rod_pair_spec(dt, 0.05));
+  Simulation split(P, approaching_rods(P, h0));
+  split.step();
+  const int n = split.diagnostics().substeps;
+  ASSERT_GT(n, 1);
+  EXPECT_EQ(split.state().step, 1);
+  EXPECT_EQ(split.state().strain, dt);  // exact: strain = step dt after the last substep
+  // Independent: n plain steps of dt/n with substeps off. The same solves in the same order, so
+  // only the strains at which the box is evaluated differ ((0 + j/n) dt against j (dt/n)), by
+  // round-off; 1e-12 b leaves room for that and nothing else.
+  const Params P_small = make_params(rod_pair_spec(dt / n, 0.0));
+  Simulation plain(P_small, approaching_rods(P_small, h0));
+  for (int j = 0; j < n; ++j) {
+    plain.step();
+    EXPECT_EQ(plain.diagnostics().substeps, 1);
+  }
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_LE((split.state().r[i] - plain.state().r[i]).norm(), 1e-12) << "segment " << i;
+    EXPECT_LE(split.state().q[i].angularDistance(plain.state().q[i]), 1e-12) << "segment " << i;
+  }
+  // What the substeps bought: each closes the gap by at most ~ the limit (the velocities of a
+  // substep are solved at its start, so 1.5x of the limit leaves room for that change only).
+  EXPECT_LE(split.diagnostics().max_approach_per_step, 1.5 * 0.05 * P.h_c);
+}
+
+TEST(Substeps, OffOrUnderTheLimitAStepIsOneStep) {
+  const double dt = 0.1, h0 = 0.3;
+  for (double max_approach : {0.0, 1.0}) {
+    const Params P = make_params(rod_pair_spec(dt, max_approach));
+    Simulation sim(P, approaching_rods(P, h0));
+    sim.step();
+    EXPECT_EQ(sim.diagnostics().substeps, 1) << "max_approach " << max_approach;
+    // The pair did close by more than the 0.05 h_c of the test above: the limit was what split it.
+    EXPECT_GT(sim.diagnostics().max_approach_per_step, 0.05 * P.h_c);
+  }
+}
+
+TEST(Substeps, TheLimitIsValidated) {
+  for (double bad : {-0.1, 1.5, std::nan("")}) {
+    ModelSpec spec = rod_pair_spec(0.1, bad);
+    EXPECT_THROW(make_params(spec), ParamError) << bad;
+  }
+}
+
+}  // namespace
+}  // namespace flocsim
