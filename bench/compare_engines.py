@@ -8,7 +8,7 @@ A difference is "within the spread" when it is at most twice the combined standa
 <n_c> of the two sets must also agree within 3 %.
 
   /usr/bin/python3 bench/compare_engines.py --a old/fig3a_s*.h5 --b new/fig3a_s*.h5 \\
-      --window 20:200 --window 1000:1500 [--markdown]
+      --window 20:200 --window 1000:1500
 
 Quantities per window: <n_c> (segment contacts per fiber; its per-run error from blocking, which
 corrects for the autocorrelation of the frames), stuck and sliding fractions of the contacts,

@@ -80,41 +80,46 @@ void Simulation::step() {
     for (auto& entry : factorization_of_cluster_) entry.second.start_epoch();
   const double dt = P_.spec.dt;
   step_dt_ = dt;
-  evaluate();
-  // A step whose solved velocities would close some pair by more than max_approach h_c is
-  // taken as n equal substeps instead, each solved afresh: contacts are found at the start of
-  // a (sub)step only, so a pair must not cross much of the contact range within one.
-  const double limit = P_.spec.max_approach * P_.h_c;
-  int substeps = 1;
-  if (limit > 0.0 && diag_.max_approach_per_step > limit)
-    substeps = static_cast<int>(std::min<double>(
-        kMaxSubsteps, std::ceil(diag_.max_approach_per_step / limit)));
-  if (substeps == 1) {
-    integrate(dt, static_cast<double>(s_.step + 1) * dt);
-  } else {
-    substep_start_ = s_;
-    step_dt_ = dt / substeps;
-    double worst_approach = 0.0;
-    try {
-      for (int j = 0; j < substeps; ++j) {
-        evaluate();
-        worst_approach = std::max(worst_approach, diag_.max_approach_per_step);
-        const double strain_after =
-            j + 1 == substeps ? static_cast<double>(s_.step + 1) * dt
-                              : (static_cast<double>(s_.step) +
-                                 static_cast<double>(j + 1) / substeps) * dt;
-        integrate(step_dt_, strain_after);
-      }
-    } catch (const StepInterrupted&) {
-      s_ = substep_start_;
-      step_dt_ = dt;
-      throw;
-    }
-    diag_.max_approach_per_step = worst_approach;
+  taken_substeps_ = 0;
+  worst_taken_approach_ = 0.0;
+  split_ = false;
+  try {
+    evaluate();
+    advance(dt, s_.strain, static_cast<double>(s_.step + 1) * dt, 0);
+  } catch (const StepInterrupted&) {
+    if (split_) s_ = substep_start_;  // some substeps were taken
     step_dt_ = dt;
+    throw;
   }
-  diag_.substeps = substeps;
+  step_dt_ = dt;
+  diag_.substeps = taken_substeps_;
+  diag_.max_approach_per_step = worst_taken_approach_;
   ++s_.step;
+}
+
+// Contacts are found at the start of a (sub)step only, so a pair must not cross much of the
+// contact range within one: a (sub)step whose solved velocities would close some gap by more
+// than max_approach h_c is taken as n equal substeps instead, each found and solved afresh and
+// checked in the same way (to kMaxSubstepDepth levels).
+void Simulation::advance(double dt, double strain_before, double strain_after, int depth) {
+  const double limit = P_.spec.max_approach * P_.h_c;
+  const double approach = diag_.max_approach_per_step;
+  if (!(limit > 0.0 && approach > limit && depth < kMaxSubstepDepth)) {
+    ++taken_substeps_;
+    worst_taken_approach_ = std::max(worst_taken_approach_, approach);
+    integrate(dt, strain_after);
+    return;
+  }
+  const int n = static_cast<int>(std::min<double>(kMaxSubsteps, std::ceil(approach / limit)));
+  if (!split_) substep_start_ = s_;  // nothing integrated yet
+  split_ = true;
+  for (int j = 0; j < n; ++j) {
+    step_dt_ = dt / n;
+    evaluate();
+    const double end = j + 1 == n ? strain_after
+                                  : strain_before + (strain_after - strain_before) * (j + 1) / n;
+    advance(dt / n, s_.strain, end, depth + 1);
+  }
 }
 
 void Simulation::integrate(double dt, double strain_after) {

@@ -48,7 +48,7 @@ struct StepDiagnostics {
   // Largest closing of a contact's gap over the step, -dt n.du [b] (0 if none closes): the step
   // is detection-safe while it stays well below the contact range h_c.
   double max_approach_per_step = 0.0;
-  int substeps = 1;  // the step was taken as this many substeps (run.max_approach)
+  int substeps = 1;  // the step was taken as this many (sub)steps (run.max_approach)
   double max_joint_correction = 0.0;   // largest move that closed the joints after the step [b]
   int max_correction_segment = -1;     // ... of this segment
 };
@@ -128,6 +128,7 @@ class Simulation {
   void solve_constraints();
   // Advance the state by dt to the box of strain_after (the step counter is step()'s).
   void integrate(double dt, double strain_after);
+  void advance(double dt, double strain_before, double strain_after, int depth);
   void integrate_euler(double dt, double strain_after);
   void integrate_heun(double dt, double strain_after);
   void close_joints(int fiber);
@@ -152,7 +153,11 @@ class Simulation {
   std::vector<Vec3> bending_torque_;  // add_bending scratch
   State stage_start_;           // Heun: state at the start of the step
   State substep_start_;         // state at the start of a step taken in substeps
-  static constexpr int kMaxSubsteps = 16;
+  bool split_ = false;          // this step is being taken in substeps
+  static constexpr int kMaxSubsteps = 16;      // substeps a (sub)step is split into, at most
+  static constexpr int kMaxSubstepDepth = 2;   // levels of splitting: at most 256 per step
+  int taken_substeps_ = 0;                     // (sub)steps integrated in this step
+  double worst_taken_approach_ = 0.0;          // their largest approach [b]
   std::vector<Vec6> V_stage_;   // Heun: velocities of the first stage
   std::vector<Contact> contacts_;
   std::vector<std::vector<int>> contacts_of_fiber_;
