@@ -56,9 +56,13 @@ run_one() {
               --set run.strain="$strain" --set run.frame_every=1 --set render.snapshots=none
               "${sets[@]+"${sets[@]}"}")
   if [[ -e $file.done ]]; then return 0; fi
-  local start=$SECONDS
-  if [[ -e $file ]]; then "$bin" "${args[@]}" --resume >>"$log" 2>&1
-  else "$bin" "${args[@]}" >>"$log" 2>&1; fi
+  local start=$SECONDS rc=0
+  if [[ -e $file ]]; then "$bin" "${args[@]}" --resume >>"$log" 2>&1 || rc=$?
+  else "$bin" "${args[@]}" >>"$log" 2>&1 || rc=$?; fi
+  if [[ $rc -ne 0 ]]; then
+    echo "$engine $scene seed $seed: stopped (exit $rc), see $log" | tee -a "$out/wall.txt"
+    return 255  # xargs stops starting runs; rerunning the command resumes
+  fi
   echo "$engine $scene seed $seed: $((SECONDS - start)) s wall" | tee -a "$out/wall.txt"
   touch "$file.done"
 }
