@@ -158,6 +158,31 @@ TEST_F(Cli, KilledRunStillOpensAndResumesToTheSameBits) {
             TrajectoryReader::open(path("whole.h5")).frames());
 }
 
+TEST_F(Cli, StepsTakenInSubstepsRepeatAcrossThreadCountsAndAResume) {
+  // 24 fibers at gammadot dt = 0.01 with a limit of 0.02 h_c: many steps are split
+  // (run.max_approach). Whether a step is split depends only on the state and the solves, so
+  // threads and a resume change nothing.
+  const std::vector<std::string> dense = {"--set", "suspension.fibers=24", "--set", "run.dt=0.01"};
+  auto with = [](std::vector<std::string> a, const std::vector<std::string>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+  };
+  const std::vector<std::string> split = with(dense, {"--set", "run.max_approach=0.02"});
+  ASSERT_EQ(run(with({"run", "small.toml", "-o", "one.h5", "-q", "--threads", "1"}, split)).status, 0);
+  ASSERT_EQ(run(with({"run", "small.toml", "-o", "two.h5", "-q", "--threads", "2"}, split)).status, 0);
+  ASSERT_EQ(run(with({"run", "small.toml", "-o", "never.h5", "-q", "--set", "run.max_approach=0"},
+                     dense)).status,
+            0);
+  EXPECT_EQ(last_frame_bits(path("one.h5")), last_frame_bits(path("two.h5")));
+  EXPECT_NE(last_frame_bits(path("one.h5")), last_frame_bits(path("never.h5")))
+      << "no step was split: the test checks nothing";
+  const Result killed = run(with({"run", "small.toml", "-o", "cut.h5"}, split), "(50%)", SIGKILL);
+  ASSERT_EQ(killed.status, 128 + SIGKILL) << killed.err;
+  const Result resumed = run(with({"run", "small.toml", "-o", "cut.h5", "-q", "--resume"}, split));
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_EQ(last_frame_bits(path("cut.h5")), last_frame_bits(path("one.h5")));
+}
+
 TEST_F(Cli, InterruptWritesACheckpointAndResumeFinishes) {
   ASSERT_EQ(run({"run", "small.toml", "-o", "whole.h5", "-q"}).status, 0);
   const Result stopped = run({"run", "small.toml", "-o", "cut.h5"}, "(30%)", SIGINT);
