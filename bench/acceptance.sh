@@ -13,7 +13,8 @@
 #     --window A:B     strain window of the comparison (repeatable; default 20:S)
 #
 # Rerunning the same command resumes: finished runs are kept, interrupted ones continue from
-# their last checkpoint (flocsim run --resume).
+# their last checkpoint (flocsim run --resume). A run the engine stops (exit 3, an instability)
+# is marked failed, reported, and left out of the windows it does not reach.
 set -euo pipefail
 
 usage() { sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
@@ -55,11 +56,16 @@ run_one() {
   local args=(run "$here/scenes/$scene.toml" -o "$file" --quiet --set run.seed="$seed"
               --set run.strain="$strain" --set run.frame_every=1 --set render.snapshots=none
               "${sets[@]+"${sets[@]}"}")
-  if [[ -e $file.done ]]; then return 0; fi
+  if [[ -e $file.done || -e $file.failed ]]; then return 0; fi
   local start=$SECONDS rc=0
   if [[ -e $file ]]; then "$bin" "${args[@]}" --resume >>"$log" 2>&1 || rc=$?
   else "$bin" "${args[@]}" >>"$log" 2>&1 || rc=$?; fi
-  if [[ $rc -ne 0 ]]; then
+  if [[ $rc -eq 3 ]]; then  # the engine stopped the run (instability): part of the comparison
+    echo "$engine $scene seed $seed: failed (exit 3) after $((SECONDS - start)) s, see $log" |
+      tee -a "$out/wall.txt"
+    touch "$file.failed"
+    return 0
+  elif [[ $rc -ne 0 ]]; then
     echo "$engine $scene seed $seed: stopped (exit $rc), see $log" | tee -a "$out/wall.txt"
     return 255  # xargs stops starting runs; rerunning the command resumes
   fi

@@ -81,6 +81,8 @@ def run_statistics(path, window):
     s0, s1 = window
     with h5py.File(path, "r") as f:
         t, n_c = observable(f, "contacts_per_fiber")
+        if len(t) >= 2 and t[-1] < s1 - (t[-1] - t[-2]) - 1e-9:
+            return None  # the run stopped before the window's end (an instability, exit 3)
         sel = np.nonzero((t >= s0 - 1e-9) & (t <= s1 + 1e-9))[0]
         if len(sel) < 2:
             raise SystemExit(f"{path}: fewer than 2 frames in strain {s0}-{s1} (run reaches {t[-1]:.4g})")
@@ -137,8 +139,18 @@ def main():
                 raise ValueError
         except ValueError:
             raise SystemExit(f"--window {text!r}: expected FROM:TO with FROM < TO")
-        a = [run_statistics(p, window) for p in args.a]
-        b = [run_statistics(p, window) for p in args.b]
+        a, b = [], []
+        for runs, paths in ((a, args.a), (b, args.b)):
+            for p in paths:
+                stats = run_statistics(p, window)
+                if stats is None:
+                    print(f"{p}: ends before strain {window[1]:g}, left out of this window")
+                else:
+                    runs.append(stats)
+        if len(a) < 2 or len(b) < 2:
+            print(f"strain {window[0]:g}-{window[1]:g}: fewer than 2 complete runs in a set")
+            all_agree = False
+            continue
         print(f"\nstrain {window[0]:g}-{window[1]:g}: {len(a)} runs of {args.label_a}, "
               f"{len(b)} of {args.label_b}")
         print(f"| quantity | {args.label_a} | {args.label_b} | difference / combined SE | agrees |")
