@@ -48,6 +48,10 @@ inline ConstraintRow dead_row(int seg_a, int seg_b) {
   row.compliance = 1.0;
   return row;
 }
+inline bool is_dead(const ConstraintRow& row) {
+  return row.compliance == 1.0 && row.relative_compliance == 0.0 && row.J_a.isZero(0.0) &&
+         row.J_b.isZero(0.0);
+}
 
 // Rows of one fiber's joints, in joint order (rows_per_joint(P) rows each: the 3 position rows,
 // the pin row, then the implicit bending rows).

@@ -332,8 +332,9 @@ bool RowSystemSolver::solve_sparse(const std::vector<ConstraintRow>& rows,
   for (int k = 0; k < n; ++k) permuted_rhs_[sym.new_of_row[k]] = rhs_[k];
   lap(clock, times_.assembly);
 
-  bool solved = false;
-  if (iterate_ && sym.factored && sym.iteration_budget >= kMinIterationBudget) {
+  bool solved = solve_released(sym, rows, row_ids, cache);
+  if (solved) lap(clock, times_.iteration);
+  if (!solved && iterate_ && sym.factored && sym.iteration_budget >= kMinIterationBudget) {
     if (sym.last_solution.size() == n) {
       solution_ = sym.last_solution;
     } else {
@@ -351,6 +352,11 @@ bool RowSystemSolver::solve_sparse(const std::vector<ConstraintRow>& rows,
     if (!sym.factored) return false;
     sym.keep_rows_of_factor();
     if (sym.iteration_budget < 0) sym.iteration_budget = iteration_budget(sym, n);
+    sym.factor_evaluation = cache.last_evaluation;
+    sym.live_when_factored.assign(n, 1);
+    for (int k = 0; k < n; ++k)
+      if (is_dead(rows[row_ids[k]])) sym.live_when_factored[sym.new_of_row[k]] = 0;
+    sym.released.clear();
     solution_ = permuted_rhs_;
     sym.solve_in_place(solution_);
     lap(clock, times_.iteration);
@@ -358,6 +364,69 @@ bool RowSystemSolver::solve_sparse(const std::vector<ConstraintRow>& rows,
   sym.last_solution = solution_;
   for (int k = 0; k < n; ++k) rhs_[k] = solution_[sym.new_of_row[k]];
   return true;
+}
+
+// A Coulomb (or normal-floor) re-solve changes the cluster's matrix only by turning the rows R
+// of the released contacts into dead rows: their multipliers become 0 and the others solve
+// A_SS lambda_S = b_S, where A is the matrix this evaluation factorised. With y = A^-1 b
+// (b_R = 0) and the columns Z = A^-1 E_R,
+//     lambda = y - Z mu,   mu = (Z_RR)^-1 y_R,
+// has lambda_R = 0 and (A lambda)_S = b_S exactly: |R| + 1 solves with the kept factor and an
+// |R| x |R| system instead of a numeric factorisation. Applied while the columns cost less than a
+// factorisation (release_budget) and checked against the assembled matrix: a residual over
+// kRelativeResidual (near-redundant rows make Z_RR ill-conditioned) refactorises instead.
+bool RowSystemSolver::solve_released(Pattern& sym, const std::vector<ConstraintRow>& rows,
+                                     const std::vector<int>& row_ids,
+                                     ClusterFactorization& cache) {
+  const int n = static_cast<int>(row_ids.size());
+  if (!sym.factored || sym.factor_evaluation != cache.last_evaluation) return false;
+  std::vector<int> newly;
+  for (int k = 0; k < n; ++k) {
+    const int p = sym.new_of_row[k];
+    const bool dead = is_dead(rows[row_ids[k]]);
+    if (!dead && !sym.live_when_factored[p]) return false;  // a row came alive: not a release
+    if (dead && sym.live_when_factored[p] &&
+        std::find(sym.released.begin(), sym.released.end(), p) == sym.released.end())
+      newly.push_back(p);
+  }
+  if (sym.release_budget < 0) {
+    const auto& L = sym.ldlt.matrixL().nestedExpression();
+    double factor = 0.0;
+    for (int j = 0; j < n; ++j) {
+      const double c = L.outerIndexPtr()[j + 1] - L.outerIndexPtr()[j];
+      factor += c * c;
+    }
+    sym.release_budget = static_cast<int>(factor / (2.0 * static_cast<double>(L.nonZeros()) + n));
+  }
+  const int m = static_cast<int>(sym.released.size() + newly.size());
+  if (m > sym.release_budget) return false;
+  std::sort(newly.begin(), newly.end());
+  sym.released_columns.conservativeResize(n, m);
+  for (std::size_t j = 0; j < newly.size(); ++j) {
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
+    e[newly[j]] = 1.0;
+    sym.solve_in_place(e);
+    sym.released_columns.col(static_cast<Eigen::Index>(sym.released.size() + j)) = e;
+  }
+  sym.released.insert(sym.released.end(), newly.begin(), newly.end());
+
+  solution_ = permuted_rhs_;
+  for (int p : sym.released) solution_[p] = 0.0;
+  sym.solve_in_place(solution_);
+  if (m > 0) {
+    Eigen::MatrixXd Z_RR(m, m);
+    Eigen::VectorXd y_R(m);
+    for (int i = 0; i < m; ++i) {
+      y_R[i] = solution_[sym.released[i]];
+      for (int j = 0; j < m; ++j) Z_RR(i, j) = sym.released_columns(sym.released[i], j);
+    }
+    const Eigen::VectorXd mu = Z_RR.ldlt().solve(y_R);
+    solution_.noalias() -= sym.released_columns * mu;
+    for (int p : sym.released) solution_[p] = 0.0;
+  }
+  const double b_norm = permuted_rhs_.norm();
+  residual_ = permuted_rhs_ - sym.A.selfadjointView<Eigen::Upper>() * solution_;
+  return residual_.norm() <= kRelativeResidual * b_norm;
 }
 
 bool RowSystemSolver::refine(Pattern& sym, ClusterFactorization& cache) {

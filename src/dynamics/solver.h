@@ -74,6 +74,13 @@ struct ClusterFactorization {
     bool factored = false;          // ldlt holds the factor of an A of this epoch
     Eigen::VectorXd last_solution;  // permuted multipliers of the last solve of this epoch
     bool used = true;               // in this epoch
+    // Rows released since the factorisation (see RowSystemSolver::solve_released), valid while
+    // factor_evaluation is the owner's current evaluation.
+    long factor_evaluation = -1;         // ClusterFactorization::last_evaluation when factored
+    std::vector<char> live_when_factored;  // per permuted row: not a dead row then
+    std::vector<int> released;             // permuted rows live then and dead now
+    Eigen::MatrixXd released_columns;      // A^-1 e_r of each released row r (A: the factored)
+    int release_budget = -1;  // released rows worth their solves against a factorisation
 
     // After ldlt.factorize(): copies L by rows. solve_in_place needs it.
     void keep_rows_of_factor();
@@ -159,6 +166,10 @@ class RowSystemSolver {
                        const std::vector<int>& row_ids);
   bool solve_sparse(const std::vector<ConstraintRow>& rows, const std::vector<int>& row_ids,
                     ClusterFactorization& cache);
+  // The same evaluation's factor after some of its rows were released (dead rows now): exact
+  // through the inverse's columns of the released rows; false where not applicable.
+  bool solve_released(Pattern& pattern, const std::vector<ConstraintRow>& rows,
+                      const std::vector<int>& row_ids, ClusterFactorization& cache);
   // Preconditioned conjugate gradients on pattern.A, from solution_; true if converged.
   bool refine(Pattern& pattern, ClusterFactorization& cache);
   static int iteration_budget(const Pattern& pattern, int n);

@@ -131,8 +131,42 @@ TEST(ClusterSolve, ConjugateGradientsOnAKeptFactorMatchesTheDirectSolve) {
   EXPECT_EQ(kept.factorizations, 1) << "solved by refactorising instead of iterating";
   EXPECT_GT(kept.cg_iterations, 0);
   EXPECT_LE(kept.cg_iterations, kept.patterns[0]->iteration_budget);
-  // Stopped at a relative residual of 1e-12: 1e-9 leaves room for a condition number of 1e3.
-  EXPECT_LT(max_relative_difference(iterative, direct), 1e-9);
+  // Stopped at a relative residual of kRelativeResidual (1e-8): 1e-5 leaves room for a
+  // condition number of 1e3.
+  EXPECT_LT(max_relative_difference(iterative, direct), 1e3 * RowSystemSolver::kRelativeResidual);
+}
+
+// A Coulomb re-solve within one evaluation turns the released contacts' rows into dead rows;
+// the evaluation's own factor then solves it exactly through the inverse's columns of those rows
+// (RowSystemSolver::solve_released), without refactorising.
+TEST(ClusterSolve, ReleasedRowsAreSolvedWithTheSameEvaluationsFactor) {
+  SyntheticCluster c = make_cluster(150, kContacts, 1);
+  RowSystemSolver solver;
+  ClusterFactorization kept;
+  kept.last_evaluation = 7;
+  (void)solve(solver, c, kept);
+  ASSERT_EQ(kept.factorizations, 1);
+  // Two passes of releases, as the Coulomb law makes them: 3 contact rows, then 2 more.
+  const int first_contact = 3 * 149;
+  for (const std::vector<int>& released : {std::vector<int>{5, 77, 210}, std::vector<int>{6, 150}}) {
+    for (int k : released) c.rows[first_contact + k] = dead_row(c.rows[first_contact + k].seg_a,
+                                                                c.rows[first_contact + k].seg_b);
+    const std::vector<double> updated = solve(solver, c, kept);
+    ClusterFactorization fresh;
+    const std::vector<double> direct = solve(solver, c, fresh);
+    EXPECT_EQ(kept.factorizations, 1) << "refactorised instead of updating";
+    for (int k : released) EXPECT_EQ(updated[first_contact + k], 0.0);
+    // Both are direct solves of the same system, one through a rank-|R| correction: they differ
+    // by round-off amplified by the condition of Z_RR; 1e-9 leaves room for 1e5 of it.
+    EXPECT_LT(max_relative_difference(updated, direct), 1e-9);
+  }
+  // The next evaluation's matrix is a new one: the correction does not apply to it.
+  kept.last_evaluation = 8;
+  perturb(c, 1.0, 3);
+  const std::vector<double> next = solve(solver, c, kept);
+  ClusterFactorization fresh;
+  EXPECT_LT(max_relative_difference(next, solve(solver, c, fresh)), 1e-9);
+  EXPECT_EQ(kept.factorizations, 2);
 }
 
 TEST(ClusterSolve, AFactorTooStaleToConvergeIsReplaced) {
