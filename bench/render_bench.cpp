@@ -1,6 +1,7 @@
 // Renderer throughput (DESIGN §8): frames per second for 1000 fibers x 5 segments at 1024x1024,
 // 4x MSAA, on llvmpipe. Mesa reads its thread count once per process, so each run measures one
-// count: render_bench --render_threads=N (default 1); see bench/README-render.md.
+// count: render_bench --render_threads=N (default 1); see bench/README.md. --write_png=DIR writes
+// one picture per case instead of timing (to compare two builds' pictures pixel by pixel).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -11,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "render/png.h"
 #include "render/renderer.h"
 
 namespace {
@@ -21,6 +23,7 @@ using flocsim::render::RenderOptions;
 using flocsim::render::View;
 
 int render_threads = 1;
+std::string write_png_dir;  // non-empty: write the pictures there and time nothing
 
 // Straight fibers of length L = 150 b (5 segments, l = 15, b = 1) with uniform random centres in
 // a cube of side 1.5 L and uniform random orientations, from a fixed seed.
@@ -57,6 +60,15 @@ void BM_RenderFrame(benchmark::State& state) {
   options.view = static_cast<View>(state.range(0));
   options.samples = int(state.range(1));
   options.periodic_images = state.range(2) != 0;
+  if (!write_png_dir.empty()) {
+    flocsim::render::write_png(write_png_dir + "/view" + std::to_string(state.range(0)) +
+                                   "_samples" + std::to_string(state.range(1)) + "_images" +
+                                   std::to_string(state.range(2)) + ".png",
+                               renderer.render(frame, options));
+    for (auto _ : state) {
+    }
+    return;
+  }
   benchmark::DoNotOptimize(renderer.render(frame, options));  // warm-up: shader compilation
   // Process CPU time covers llvmpipe's rasteriser threads too, which the "CPU" column (this
   // thread only) misses; on a shared machine it is the steadier figure.
@@ -86,6 +98,8 @@ int main(int argc, char** argv) {
   for (int i = 0; i < argc; ++i) {
     if (std::strncmp(argv[i], "--render_threads=", 17) == 0)
       render_threads = std::atoi(argv[i] + 17);
+    else if (std::strncmp(argv[i], "--write_png=", 12) == 0)
+      write_png_dir = argv[i] + 12;
     else
       rest.push_back(argv[i]);
   }

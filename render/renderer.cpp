@@ -6,12 +6,15 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <map>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <tuple>
 
 #include "render/caption.h"
+#include "render/proxy.h"
 #include "render/shader.h"
 
 namespace flocsim::render {
@@ -22,8 +25,22 @@ const Eigen::Vector3f box_edge_color{0.15f, 0.15f, 0.15f};
 const Eigen::Vector3f light_in_eye_space = Eigen::Vector3f(-0.35f, 0.6f, 0.72f).normalized();
 constexpr int max_samples_in_shader = 8;  // size of capsule.frag's sample_offsets
 
-// The proxy quad of capsule.vert as a triangle strip: (along the axis, across) in {-1, 1}^2.
+// The proxy quad of capsule.vert as a triangle strip: (along the axis, across) in {-1, 1}^2. Its
+// first two vertices are the ends of a proxy line.
 constexpr float quad_strip[8] = {-1, -1, 1, -1, -1, 1, 1, 1};
+constexpr int floats_per_instance = 16;
+
+#ifndef GL_PACK_INVERT_MESA
+#define GL_PACK_INVERT_MESA 0x8758  // GL_MESA_pack_invert: glReadPixels writes the top row first
+#endif
+
+// Proxy lines are clipped to the viewport as segments, which would cut the corners of a wide
+// line whose end lies outside the picture; their draws use a viewport this much larger on every
+// side [px] (more than half the widest line), so that the cuts fall outside the picture.
+constexpr int line_guard = 256;
+constexpr float widest_line = 250.0f;  // [px]; llvmpipe draws lines up to 255 px wide
+// Proxy lines of widths within this factor share one draw, at the largest of their widths.
+constexpr double line_width_step = 1.1;
 
 void check_gl(const char* stage) {
   const GLenum error = glGetError();
@@ -51,11 +68,83 @@ WindowRays window_rays(const Camera& camera, int width, int height) {
           (far_point(0, 1) - origin).cast<float>()};
 }
 
+// One instanced draw: instances [first, first + count), as proxy lines of one width or as quads.
+struct Batch {
+  bool clip_to_box = false;
+  bool line = false;
+  float line_width = 0.0f;  // [px]
+  GLuint first = 0;
+  GLsizei count = 0;
+};
+
+// Sorts the capsules into draws; `line_ends` receives the window-space ends of each capsule's
+// proxy line (unused for quads), in the new order. Without `lines`, the order is kept: whole
+// capsules, then the periodic images, all as quads. With it (multisampled pictures), each of the
+// two groups starts with its capsules that have a proxy line, sorted by the line's width into
+// draws of widths within line_width_step, then the rest as quads. A run of touching capsules of
+// one colour (a fiber, or a fiber's image) moves as one, at its widest line, so that the
+// capsules sharing a joint keep their order and the depth ties there resolve as before.
+std::vector<Batch> order_draws(std::vector<Capsule>& capsules, std::vector<ProxyLine>& line_ends,
+                               const Camera& camera, int width, int height, bool lines) {
+  std::vector<Batch> batches;
+  std::vector<Capsule> ordered;
+  ordered.reserve(capsules.size());
+  line_ends.clear();
+  line_ends.reserve(capsules.size());
+  for (const bool clip_to_box : {false, true}) {
+    std::vector<std::size_t> group;
+    for (std::size_t i = 0; i < capsules.size(); ++i)
+      if (capsules[i].clip_to_box == clip_to_box) group.push_back(i);
+    if (group.empty()) continue;
+    struct Run {
+      std::size_t begin, end;  // positions in `group`
+      bool has_lines;          // every capsule of the run has a proxy line
+      float line_width;        // the widest of them [px]
+      int width_class;         // -1: drawn as quads
+    };
+    std::vector<Run> runs;
+    std::vector<std::optional<ProxyLine>> proxies(group.size());
+    for (std::size_t k = 0; k < group.size(); ++k) {
+      const Capsule& c = capsules[group[k]];
+      if (lines) proxies[k] = proxy_line(c, camera, width, height);
+      const Capsule* previous = k > 0 ? &capsules[group[k - 1]] : nullptr;
+      if (!previous || c.color != previous->color || (c.a - previous->b).norm() > c.radius)
+        runs.push_back({k, k, lines, 1.0f, -1});
+      Run& run = runs.back();
+      run.end = k + 1;
+      run.has_lines = run.has_lines && proxies[k] && proxies[k]->width <= widest_line;
+      if (run.has_lines) run.line_width = std::max(run.line_width, proxies[k]->width);
+    }
+    for (Run& run : runs)
+      if (run.has_lines)
+        run.width_class =
+            int(std::ceil(std::log(double(run.line_width)) / std::log(line_width_step)));
+    std::stable_sort(runs.begin(), runs.end(), [](const Run& p, const Run& q) {
+      return p.has_lines != q.has_lines ? p.has_lines : p.width_class < q.width_class;
+    });
+    for (std::size_t r = 0; r < runs.size(); ++r) {
+      const Run& run = runs[r];
+      if (r == 0 || run.width_class != runs[r - 1].width_class)
+        batches.push_back({clip_to_box, run.has_lines, 1.0f, GLuint(ordered.size()), 0});
+      Batch& batch = batches.back();
+      if (run.has_lines) batch.line_width = std::max(batch.line_width, run.line_width);
+      for (std::size_t k = run.begin; k < run.end; ++k) {
+        ordered.push_back(capsules[group[k]]);
+        line_ends.push_back(proxies[k].value_or(ProxyLine{}));
+        ++batch.count;
+      }
+    }
+  }
+  capsules = std::move(ordered);
+  return batches;
+}
+
 }  // namespace
 
 struct Renderer::Gl {
-  // capsule.frag variants, built on first use: (clip to box, orthographic, samples) -> program.
-  std::map<std::tuple<bool, bool, int>, GLuint> programs;
+  // capsule.frag variants, built on first use: (clip to box, orthographic, samples, proxy lines)
+  // -> program.
+  std::map<std::tuple<bool, bool, int, bool>, GLuint> programs;
   GLuint vertex_array = 0;
   GLuint quad_buffer = 0;
   GLuint instance_buffer = 0;
@@ -67,13 +156,13 @@ struct Renderer::Gl {
   std::vector<float> sample_offsets;  // (x, y) in the pixel, per sample
   std::unique_ptr<Font> font;         // loaded on the first caption
 
-  GLuint program(bool clip_to_box, bool orthographic) {
-    GLuint& name = programs[{clip_to_box, orthographic, samples}];
+  GLuint program(bool clip_to_box, bool orthographic, bool line) {
+    GLuint& name = programs[{clip_to_box, orthographic, samples, line}];
     if (name == 0)
-      name = build_program(
-          "capsule.vert", "capsule.frag",
-          fmt::format("#define CLIP_TO_BOX {}\n#define ORTHOGRAPHIC {}\n#define SAMPLE_COUNT {}\n",
-                      int(clip_to_box), int(orthographic), samples));
+      name = build_program("capsule.vert", "capsule.frag",
+                           fmt::format("#define CLIP_TO_BOX {}\n#define ORTHOGRAPHIC {}\n#define "
+                                       "SAMPLE_COUNT {}\n#define PROXY_LINE {}\n",
+                                       int(clip_to_box), int(orthographic), samples, int(line)));
     return name;
   }
 
@@ -123,12 +212,16 @@ struct Renderer::Gl {
     width = w, height = h, requested_samples = sample_count;
   }
 
-  void upload(const std::vector<Capsule>& capsules) {
+  void upload(const std::vector<Capsule>& capsules, const std::vector<ProxyLine>& line_ends) {
     std::vector<float> instances;
-    instances.reserve(capsules.size() * 12);
-    for (const Capsule& c : capsules) {
-      const float data[12] = {c.a.x(), c.a.y(), c.a.z(),     c.radius,    c.b.x(),     c.b.y(),
-                              c.b.z(), 0.0f,    c.color.x(), c.color.y(), c.color.z(), 0.0f};
+    instances.reserve(capsules.size() * floats_per_instance);
+    for (std::size_t i = 0; i < capsules.size(); ++i) {
+      const Capsule& c = capsules[i];
+      const ProxyLine& l = line_ends[i];
+      const float data[floats_per_instance] = {
+          c.a.x(),       c.a.y(),       c.a.z(),     c.radius,    c.b.x(),     c.b.y(),
+          c.b.z(),       0.0f,          c.color.x(), c.color.y(), c.color.z(), 0.0f,
+          l.start.x(),   l.start.y(),   l.end.x(),   l.end.y()};
       instances.insert(instances.end(), std::begin(data), std::end(data));
     }
     glBindBuffer(GL_ARRAY_BUFFER, instance_buffer);
@@ -144,10 +237,9 @@ struct Renderer::Gl {
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   }
 
-  // Instances [first, first + count) with the whole or the clipped program.
-  void draw(const Camera& camera, const Eigen::Vector3f& box_max, bool clip_to_box, GLuint first,
-            GLsizei count) {
-    if (count == 0) return;
+  // One batch of instances with the whole or the clipped program.
+  void draw(const Camera& camera, const Eigen::Vector3f& box_max, const Batch& batch) {
+    if (batch.count == 0) return;
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glDisable(GL_CULL_FACE);  // quads face the camera either way round
@@ -160,7 +252,7 @@ struct Renderer::Gl {
     const Eigen::Matrix4f view_projection = camera.projection * camera.view;
     const Eigen::Vector3f light = camera.view.block<3, 3>(0, 0).transpose() * light_in_eye_space;
     const WindowRays rays = window_rays(camera, width, height);
-    const GLuint p = program(clip_to_box, camera.orthographic);
+    const GLuint p = program(batch.clip_to_box, camera.orthographic, batch.line);
     glUseProgram(p);
     glUniformMatrix4fv(glGetUniformLocation(p, "view_projection"), 1, GL_FALSE,
                        view_projection.data());
@@ -177,7 +269,32 @@ struct Renderer::Gl {
     glUniform3fv(glGetUniformLocation(p, "light_direction"), 1, light.data());
     glUniform2fv(glGetUniformLocation(p, "sample_offsets"), samples, sample_offsets.data());
     glBindVertexArray(vertex_array);
-    glDrawArraysInstancedBaseInstance(GL_TRIANGLE_STRIP, 0, 4, count, first);
+    if (batch.line) {
+      // Window [px] -> normalised device coordinates of the enlarged viewport.
+      const float guarded_width = float(width + 2 * line_guard);
+      const float guarded_height = float(height + 2 * line_guard);
+      glViewport(-line_guard, -line_guard, width + 2 * line_guard, height + 2 * line_guard);
+      glUniform4f(glGetUniformLocation(p, "window_to_ndc"), 2.0f / guarded_width,
+                  2.0f / guarded_height, 2.0f * float(line_guard) / guarded_width - 1.0f,
+                  2.0f * float(line_guard) / guarded_height - 1.0f);
+      glLineWidth(batch.line_width);
+      glDrawArraysInstancedBaseInstance(GL_LINES, 0, 2, batch.count, batch.first);
+    } else {
+      glViewport(0, 0, width, height);
+      glDrawArraysInstancedBaseInstance(GL_TRIANGLE_STRIP, 0, 4, batch.count, batch.first);
+    }
+  }
+
+  // Whether proxy lines can be used: multisampled (lines are then rectangles), and room for the
+  // guard band around the picture.
+  bool lines_allowed() const {
+    if (samples <= 1) return false;
+    GLint max_viewport[2] = {0, 0};
+    glGetIntegerv(GL_MAX_VIEWPORT_DIMS, max_viewport);
+    GLfloat line_widths[2] = {1.0f, 1.0f};
+    glGetFloatv(GL_ALIASED_LINE_WIDTH_RANGE, line_widths);
+    return width + 2 * line_guard <= max_viewport[0] &&
+           height + 2 * line_guard <= max_viewport[1] && line_widths[1] >= widest_line;
   }
 
   // Resolves the samples (blit) and reads the picture back, top row first.
@@ -189,14 +306,12 @@ struct Renderer::Gl {
     }
     glBindFramebuffer(GL_READ_FRAMEBUFFER, resolve_framebuffer);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    std::vector<std::uint8_t> bottom_up(std::size_t(width) * std::size_t(height) * 4);
-    glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, bottom_up.data());
-    check_gl("rendering");
-    // OpenGL rows run bottom-up.
+    // OpenGL rows run bottom-up; GL_MESA_pack_invert reads them top row first.
+    glPixelStorei(GL_PACK_INVERT_MESA, GL_TRUE);
     Image image(width, height);
-    const std::size_t row = std::size_t(width) * 4;
-    for (int y = 0; y < height; ++y)
-      std::copy_n(bottom_up.data() + std::size_t(height - 1 - y) * row, row, image.pixel(0, y));
+    glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
+    glPixelStorei(GL_PACK_INVERT_MESA, GL_FALSE);
+    check_gl("rendering");
     return image;
   }
 };
@@ -211,14 +326,14 @@ Renderer::Renderer(int threads) : context_(threads), gl_(std::make_unique<Gl>())
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
 
-  // Per capsule, 12 floats: (a, radius), (b, unused), (rgb, unused).
+  // Per capsule, 16 floats: (a, radius), (b, unused), (rgb, unused), proxy line ends [window px].
   glGenBuffers(1, &gl_->instance_buffer);
   glBindBuffer(GL_ARRAY_BUFFER, gl_->instance_buffer);
-  constexpr GLsizei stride = 12 * sizeof(float);
-  for (GLuint attribute = 1; attribute <= 3; ++attribute) {
+  constexpr GLsizei stride = floats_per_instance * sizeof(float);
+  for (GLuint attribute = 1; attribute <= 4; ++attribute) {
     glEnableVertexAttribArray(attribute);
     glVertexAttribPointer(
-        attribute, attribute == 1 ? 4 : 3, GL_FLOAT, GL_FALSE, stride,
+        attribute, attribute == 1 || attribute == 4 ? 4 : 3, GL_FLOAT, GL_FALSE, stride,
         reinterpret_cast<const void*>(std::size_t(attribute - 1) * 4 * sizeof(float)));
     glVertexAttribDivisor(attribute, 1);
   }
@@ -262,18 +377,14 @@ Image Renderer::render(const Frame& frame, const RenderOptions& options) {
         box_edge_capsules(frame.box_edges, edge_radius, box_edge_color);
     capsules.insert(capsules.end(), edges.begin(), edges.end());
   }
-  // Whole capsules first, then the periodic images: one instanced draw per program.
-  const auto first_clipped = std::stable_partition(capsules.begin(), capsules.end(),
-                                                   [](const Capsule& c) { return !c.clip_to_box; });
-  const auto whole_count = GLsizei(first_clipped - capsules.begin());
-  const auto clipped_count = GLsizei(capsules.end() - first_clipped);
-
   gl_->make_targets(options.width, options.height, options.samples);
-  gl_->upload(capsules);
+  std::vector<ProxyLine> line_ends;
+  const std::vector<Batch> batches = order_draws(capsules, line_ends, camera, options.width,
+                                                 options.height, gl_->lines_allowed());
+  gl_->upload(capsules, line_ends);
   gl_->clear();
   const Eigen::Vector3f box_max = frame.box_edges.cast<float>();
-  gl_->draw(camera, box_max, false, 0, whole_count);
-  gl_->draw(camera, box_max, true, GLuint(whole_count), clipped_count);
+  for (const Batch& batch : batches) gl_->draw(camera, box_max, batch);
   Image image = gl_->read_image();
 
   if (!options.caption.empty()) {

@@ -2,12 +2,15 @@
 // One instance per capsule, drawn as a quad that covers its silhouette; capsule.frag ray-casts
 // the capsule in the pixels the quad covers. The quad lies in the plane through the capsule
 // centre facing the camera; its depth is irrelevant since capsule.frag writes gl_FragDepth.
-// ORTHOGRAPHIC (defined by the renderer) selects parallel rays along view_direction.
+// ORTHOGRAPHIC (defined by the renderer) selects parallel rays along view_direction. PROXY_LINE 1:
+// the proxy is instead a wide line between two window positions that the renderer computed
+// (render/proxy.cpp), drawn in a viewport enlarged by a guard band.
 
 layout(location = 0) in vec2 corner;        // quad corner in {-1, 1}^2: (along axis, across)
 layout(location = 1) in vec4 end_a_radius;  // cylinder axis start [b], radius [b]
 layout(location = 2) in vec3 end_b;         // cylinder axis end [b]
 layout(location = 3) in vec3 color;         // linear RGB
+layout(location = 4) in vec4 line_ends;     // PROXY_LINE: the line's ends [window px]
 
 uniform mat4 view_projection;
 uniform vec3 eye;             // [b], perspective cameras
@@ -15,6 +18,7 @@ uniform vec3 view_direction;  // unit, orthographic cameras
 // A twentieth of a pixel [b] (perspective: per unit distance from the eye), added to the quad so
 // that fixed-point rasterisation never trims a silhouette sample.
 uniform float pixel_pad;
+uniform vec4 window_to_ndc;  // PROXY_LINE: ndc = window position * xy + zw
 
 flat out vec3 capsule_a;
 flat out vec3 capsule_b;
@@ -24,6 +28,14 @@ flat out vec3 capsule_color;
 void main() {
   vec3 a = end_a_radius.xyz, b = end_b;
   float r = end_a_radius.w;
+  capsule_a = a;
+  capsule_b = b;
+  capsule_radius = r;
+  capsule_color = color;
+#if PROXY_LINE
+  vec2 end = corner.x < 0.0 ? line_ends.xy : line_ends.zw;
+  gl_Position = vec4(end * window_to_ndc.xy + window_to_ndc.zw, 0.0, 1.0);
+#else
   vec3 centre = 0.5 * (a + b);
 #if ORTHOGRAPHIC
   // The silhouette is the stadium of radius r around the axis projected along the view.
@@ -59,8 +71,5 @@ void main() {
   vec3 world_position = 0.5 * (a_in_plane + b_in_plane) + corner.x * (half_length + reach) * s +
                         corner.y * reach * t;
   gl_Position = view_projection * vec4(world_position, 1.0);
-  capsule_a = a;
-  capsule_b = b;
-  capsule_radius = r;
-  capsule_color = color;
+#endif
 }

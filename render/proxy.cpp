@@ -1,0 +1,99 @@
+#include "render/proxy.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace flocsim::render {
+
+std::optional<ProxyLine> proxy_line(const Capsule& capsule, const Camera& camera, int width,
+                                    int height) {
+  // The quad of capsule.vert (see there for the bound), in double precision: a rectangle in the
+  // plane through the capsule centre facing the camera that contains the capsule's projection
+  // onto that plane. Its picture in the window is a quadrilateral containing the silhouette.
+  const Eigen::Vector3d a = capsule.a.cast<double>(), b = capsule.b.cast<double>();
+  const double r = capsule.radius;
+  const Eigen::Vector3d centre = 0.5 * (a + b);
+  Eigen::Vector3d n, a_in_plane, b_in_plane;
+  double reach = 0.0;
+  if (camera.orthographic) {
+    n = camera.forward.cast<double>().normalized();
+    a_in_plane = a - (a - centre).dot(n) * n;
+    b_in_plane = b - (b - centre).dot(n) * n;
+    reach = r;
+  } else {
+    const Eigen::Vector3d eye = camera.eye.cast<double>();
+    const double distance = (centre - eye).norm();
+    if (!(distance > 4.0 * r)) return std::nullopt;
+    n = (centre - eye) / distance;
+    const Eigen::Vector3d to_a = a - eye, to_b = b - eye;
+    const double depth_a = to_a.dot(n), depth_b = to_b.dot(n);
+    if (!(depth_a > 2.0 * r && depth_b > 2.0 * r)) return std::nullopt;
+    a_in_plane = eye + to_a * (distance / depth_a);
+    b_in_plane = eye + to_b * (distance / depth_b);
+    const Eigen::Vector3d ba = b - a;
+    const double baba = ba.squaredNorm();
+    const double nearest = baba > 0.0 ? std::clamp((eye - a).dot(ba) / baba, 0.0, 1.0) : 0.0;
+    const double rho_min = (a + nearest * ba - eye).norm();
+    if (!(r < 0.9 * rho_min)) return std::nullopt;
+    const double alpha = std::asin(r / rho_min);
+    const double theta_max =
+        std::acos(std::min(std::min(to_a.normalized().dot(n), to_b.normalized().dot(n)), 1.0));
+    if (!(theta_max + alpha < 1.3)) return std::nullopt;  // the bound grows without limit
+    const double c = std::cos(theta_max + alpha);
+    reach = 1.02 * distance * std::tan(alpha) / (c * c);
+  }
+  const Eigen::Vector3d along = b_in_plane - a_in_plane;
+  const double half_length = 0.5 * along.norm();
+  const Eigen::Vector3d helper =
+      std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d s =
+      half_length > 1.0e-6 * r ? Eigen::Vector3d(along / (2.0 * half_length))
+                               : Eigen::Vector3d(n.cross(helper).normalized());
+  const Eigen::Vector3d t = n.cross(s);
+  const Eigen::Vector3d middle = 0.5 * (a_in_plane + b_in_plane);
+
+  const Eigen::Matrix4d view_projection =
+      camera.projection.cast<double>() * camera.view.cast<double>();
+  auto to_window = [&](const Eigen::Vector3d& p, Eigen::Vector2d& q) {
+    const Eigen::Vector4d clip = view_projection * p.homogeneous();
+    if (!(clip.w() > 1.0e-6 * std::abs(clip.z()) && clip.w() > 0.0)) return false;
+    q = Eigen::Vector2d((clip.x() / clip.w() + 1.0) * 0.5 * width,
+                        (clip.y() / clip.w() + 1.0) * 0.5 * height);
+    return true;
+  };
+  std::array<Eigen::Vector2d, 4> corners;
+  int k = 0;
+  for (const double along_sign : {-1.0, 1.0})
+    for (const double across_sign : {-1.0, 1.0})
+      if (!to_window(middle + along_sign * (half_length + reach) * s + across_sign * reach * t,
+                     corners[std::size_t(k++)]))
+        return std::nullopt;
+  Eigen::Vector2d ends[2];
+  if (!to_window(a_in_plane, ends[0]) || !to_window(b_in_plane, ends[1])) return std::nullopt;
+
+  // The smallest rectangle along the projected axis that holds the four corners, grown by half a
+  // pixel on every side: llvmpipe bins a line into 64 px tiles by the pixel centres its
+  // rectangle covers, while a multisampled pixel is drawn where any sample (up to 3/8 px from
+  // the centre) is covered, so a tighter line loses the rows of such pixels at tile seams.
+  Eigen::Vector2d u = ends[1] - ends[0];
+  u = u.norm() > 1.0e-9 ? Eigen::Vector2d(u.normalized()) : Eigen::Vector2d::UnitX();
+  const Eigen::Vector2d v(-u.y(), u.x());
+  const Eigen::Vector2d origin = 0.5 * (ends[0] + ends[1]);
+  double s_min = INFINITY, s_max = -INFINITY, t_min = INFINITY, t_max = -INFINITY;
+  for (const Eigen::Vector2d& corner : corners) {
+    s_min = std::min(s_min, (corner - origin).dot(u));
+    s_max = std::max(s_max, (corner - origin).dot(u));
+    t_min = std::min(t_min, (corner - origin).dot(v));
+    t_max = std::max(t_max, (corner - origin).dot(v));
+  }
+  constexpr double margin = 0.5;  // [px]
+  const Eigen::Vector2d centre_line = origin + 0.5 * (t_min + t_max) * v;
+  ProxyLine line;
+  line.start = (centre_line + (s_min - margin) * u).cast<float>();
+  line.end = (centre_line + (s_max + margin) * u).cast<float>();
+  line.width = float(t_max - t_min + 2.0 * margin);
+  return line;
+}
+
+}  // namespace flocsim::render

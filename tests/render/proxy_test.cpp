@@ -1,0 +1,102 @@
+// Proxy lines hold the capsule's silhouette with their half-pixel margin to spare, are not much
+// wider than the silhouette, and are refused for capsules that reach the eye plane.
+#include "render/proxy.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace flocsim::render {
+namespace {
+
+constexpr int image_size = 512;
+
+Eigen::Vector2d to_window(const Camera& camera, const Eigen::Vector3d& x) {
+  const Eigen::Vector4d clip = camera.projection.cast<double>() * camera.view.cast<double>() *
+                               x.homogeneous();
+  return {0.5 * (clip.x() / clip.w() + 1.0) * image_size,
+          0.5 * (clip.y() / clip.w() + 1.0) * image_size};
+}
+
+// Position of window point q in the line's frame: along its axis from `start`, across from it.
+Eigen::Vector2d in_line_frame(const ProxyLine& line, const Eigen::Vector2d& q) {
+  const Eigen::Vector2d start = line.start.cast<double>(), end = line.end.cast<double>();
+  const Eigen::Vector2d u = (end - start).normalized();
+  return {(q - start).dot(u), (q - start).dot(Eigen::Vector2d(-u.y(), u.x()))};
+}
+
+// Random capsules (half-length 15, radius 1..3) in a box of side 225, seen by every view; points
+// on each capsule's surface, projected, must lie inside its line with the margin of 1/2 px left
+// (less 1e-3 px of rounding), and the line no wider than the projected points' spread plus the
+// two margins and 10%.
+TEST(ProxyLine, HoldsTheSilhouetteWithTheMargin) {
+  const Eigen::Vector3d edges = Eigen::Vector3d::Constant(225);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::normal_distribution<double> normal;
+  auto random_unit = [&] {
+    return Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+  };
+  for (const View view : {View::iso, View::flow_gradient, View::flow_vorticity}) {
+    const Camera camera = fit_camera(view, edges,
+                                     Eigen::AlignedBox3f(Eigen::Vector3f::Constant(-10),
+                                                         Eigen::Vector3f::Constant(235)),
+                                     image_size, image_size);
+    int checked = 0;
+    for (int n = 0; n < 200; ++n) {
+      const Eigen::Vector3d centre(225 * uniform(rng), 225 * uniform(rng), 225 * uniform(rng));
+      const Eigen::Vector3d p = random_unit();
+      const double radius = 1.0 + 2.0 * uniform(rng);
+      const Capsule capsule{(centre - 15.0 * p).cast<float>(), (centre + 15.0 * p).cast<float>(),
+                            float(radius), Eigen::Vector3f::Ones(), false};
+      const std::optional<ProxyLine> line = proxy_line(capsule, camera, image_size, image_size);
+      ASSERT_TRUE(line.has_value()) << "a capsule inside the box, far from the eye";
+      const double length = (line->end - line->start).cast<double>().norm();
+      double t_min = INFINITY, t_max = -INFINITY;
+      for (int k = 0; k < 400; ++k) {
+        const Eigen::Vector3d on_axis = centre + 15.0 * (2.0 * uniform(rng) - 1.0) * p;
+        // Half the points on the end spheres, half on the cylinder.
+        Eigen::Vector3d x;
+        if (k % 2 == 0) {
+          const Eigen::Vector3d end = k % 4 == 0 ? Eigen::Vector3d(centre - 15.0 * p)
+                                                 : Eigen::Vector3d(centre + 15.0 * p);
+          x = end + radius * random_unit();
+        } else {
+          const Eigen::Vector3d d = random_unit();
+          x = on_axis + radius * (d - d.dot(p) * p).normalized();
+        }
+        const Eigen::Vector2d st = in_line_frame(*line, to_window(camera, x));
+        EXPECT_GE(st.x(), 0.5 - 1e-3);
+        EXPECT_LE(st.x(), length - 0.5 + 1e-3);
+        EXPECT_LE(std::abs(st.y()), 0.5 * line->width - 0.5 + 1e-3);
+        t_min = std::min(t_min, st.y());
+        t_max = std::max(t_max, st.y());
+      }
+      EXPECT_LE(line->width, 1.1 * (t_max - t_min) + 1.0 + 0.5);
+      ++checked;
+    }
+    EXPECT_EQ(checked, 200);
+  }
+}
+
+TEST(ProxyLine, RefusedWhereTheCapsuleReachesTheEyePlane) {
+  const Eigen::Vector3d edges = Eigen::Vector3d::Constant(100);
+  const Camera camera = fit_camera(View::iso, edges,
+                                   Eigen::AlignedBox3f(Eigen::Vector3f::Zero(),
+                                                       Eigen::Vector3f::Constant(100)),
+                                   image_size, image_size);
+  ASSERT_FALSE(camera.orthographic);
+  const Eigen::Vector3f across = camera.forward.unitOrthogonal();
+  // Across the eye, in its plane: one end on each side.
+  const Capsule through_eye{camera.eye - 20.0f * across, camera.eye + 20.0f * across, 1.0f,
+                            Eigen::Vector3f::Ones(), false};
+  EXPECT_FALSE(proxy_line(through_eye, camera, image_size, image_size).has_value());
+  // The same capsule moved 50 along the view is an ordinary one.
+  const Capsule ahead{through_eye.a + 50.0f * camera.forward, through_eye.b + 50.0f * camera.forward,
+                      1.0f, Eigen::Vector3f::Ones(), false};
+  EXPECT_TRUE(proxy_line(ahead, camera, image_size, image_size).has_value());
+}
+
+}  // namespace
+}  // namespace flocsim::render
