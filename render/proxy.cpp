@@ -5,6 +5,108 @@
 #include <cmath>
 
 namespace flocsim::render {
+namespace {
+
+// c0 + cx x + cy y + cxx x^2 + cxy x y + cyy y^2.
+struct Quadratic {
+  double c0 = 0, cx = 0, cy = 0, cxx = 0, cxy = 0, cyy = 0;
+  Quadratic operator+(const Quadratic& q) const {
+    return {c0 + q.c0, cx + q.cx, cy + q.cy, cxx + q.cxx, cxy + q.cxy, cyy + q.cyy};
+  }
+  Quadratic operator*(double k) const {
+    return {k * c0, k * cx, k * cy, k * cxx, k * cxy, k * cyy};
+  }
+};
+
+// v0 + x vx + y vy.
+template <int n>
+struct Affine {
+  Eigen::Matrix<double, n, 1> v0, vx, vy;
+};
+using Affine3 = Affine<3>;
+
+template <int n>
+Quadratic dot(const Affine<n>& p, const Affine<n>& q) {
+  return {p.v0.dot(q.v0), p.vx.dot(q.v0) + p.v0.dot(q.vx), p.vy.dot(q.v0) + p.v0.dot(q.vy),
+          p.vx.dot(q.vx), p.vx.dot(q.vy) + p.vy.dot(q.vx), p.vy.dot(q.vy)};
+}
+Affine3 cross(const Eigen::Vector3d& c, const Affine3& p) {
+  return {c.cross(p.v0), c.cross(p.vx), c.cross(p.vy)};
+}
+Affine3 cross(const Affine3& p, const Eigen::Vector3d& c) {
+  return {p.v0.cross(c), p.vx.cross(c), p.vy.cross(c)};
+}
+Affine3 operator+(const Affine3& p, const Affine3& q) {
+  return {p.v0 + q.v0, p.vx + q.vx, p.vy + q.vy};
+}
+Affine<1> dot(const Affine3& p, const Eigen::Vector3d& c) {
+  return {Eigen::Matrix<double, 1, 1>(p.v0.dot(c)), Eigen::Matrix<double, 1, 1>(p.vx.dot(c)),
+          Eigen::Matrix<double, 1, 1>(p.vy.dot(c))};
+}
+
+}  // namespace
+
+WindowRays window_rays(const Camera& camera, int width, int height) {
+  const Eigen::Matrix4d inverse_view_projection =
+      (camera.projection.cast<double>() * camera.view.cast<double>()).inverse();
+  auto far_point = [&](double qx, double qy) {
+    const Eigen::Vector4d h =
+        inverse_view_projection *
+        Eigen::Vector4d(2.0 * qx / width - 1.0, 2.0 * qy / height - 1.0, 1.0, 1.0);
+    return Eigen::Vector3d(h.head<3>() / h.w());
+  };
+  const Eigen::Vector3d origin = far_point(0, 0);
+  return {origin, far_point(1, 0) - origin, far_point(0, 1) - origin};
+}
+
+CoverageQuadratics coverage_quadratics(const Capsule& capsule, const Camera& camera,
+                                       const WindowRays& rays, const Eigen::Vector2d& origin) {
+  const Eigen::Vector3d a = capsule.a.cast<double>(), b = capsule.b.cast<double>();
+  const Eigen::Vector3d ba = b - a;
+  const double r2 = double(capsule.radius) * double(capsule.radius);
+  const Eigen::Vector3d far_at_origin =
+      rays.far_origin + origin.x() * rays.far_dx + origin.y() * rays.far_dy;
+  // The ray through origin + (x, y): O + t D, one of O and D constant.
+  Affine3 direction, a_from_origin;  // D, a - O
+  if (camera.orthographic) {
+    const Eigen::Vector3d n = camera.forward.cast<double>().normalized();
+    direction = {n, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+    a_from_origin = {a - far_at_origin, -rays.far_dx, -rays.far_dy};
+  } else {
+    const Eigen::Vector3d eye = camera.eye.cast<double>();
+    direction = {far_at_origin - eye, rays.far_dx, rays.far_dy};
+    a_from_origin = {a - eye, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  }
+  // U = (a - O) x D and V = (b - a) x D; one factor of each product is constant.
+  const Affine3 u =
+      camera.orthographic ? cross(a_from_origin, direction.v0) : cross(a_from_origin.v0, direction);
+  const Affine3 v = cross(ba, direction);
+  const Quadratic dd = dot(direction, direction), uv = dot(u, v), vv = dot(v, v);
+  const Quadratic end_a = dd * r2 + dot(u, u) * -1.0;
+  const Affine3 u_b = u + v;
+  const Quadratic end_b = dd * r2 + dot(u_b, u_b) * -1.0;
+  // The gap between the ray and the axis line, times |V|: the triple product (a - O) . (D x (b -
+  // a)), written with its constant factors together. A zero-length axis is its spheres alone, and
+  // so, to 1e-6 of its length in the picture, is an axis along parallel rays, where V = 0 would
+  // make the cylinder's quadratic vanish everywhere.
+  Quadratic cylinder{-1.0, 0, 0, 0, 0, 0};
+  const bool along_the_rays =
+      camera.orthographic && ba.cross(direction.v0).squaredNorm() <= 1e-12 * ba.squaredNorm();
+  if (ba.squaredNorm() > 0.0 && !along_the_rays) {
+    const Affine<1> line_gap = camera.orthographic
+                                   ? dot(a_from_origin, ba.cross(direction.v0) * -1.0)
+                                   : dot(direction, ba.cross(a_from_origin.v0));
+    cylinder = vv * r2 + dot(line_gap, line_gap) * -1.0;
+  }
+  const Quadratic axial_a = uv * -1.0, axial_b = uv + vv;
+  CoverageQuadratics result;
+  result.origin = origin.cast<float>();
+  std::size_t k = 0;
+  for (const Quadratic& q : {end_a, end_b, cylinder, axial_a, axial_b})
+    for (const double c : {q.c0, q.cx, q.cy, q.cxx, q.cxy, q.cyy})
+      result.coefficients[k++] = float(c);
+  return result;
+}
 
 std::optional<ProxyLine> proxy_line(const Capsule& capsule, const Camera& camera, int width,
                                     int height) {
@@ -47,9 +149,9 @@ std::optional<ProxyLine> proxy_line(const Capsule& capsule, const Camera& camera
   const double half_length = 0.5 * along.norm();
   const Eigen::Vector3d helper =
       std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-  const Eigen::Vector3d s =
-      half_length > 1.0e-6 * r ? Eigen::Vector3d(along / (2.0 * half_length))
-                               : Eigen::Vector3d(n.cross(helper).normalized());
+  const Eigen::Vector3d s = half_length > 1.0e-6 * r
+                                ? Eigen::Vector3d(along / (2.0 * half_length))
+                                : Eigen::Vector3d(n.cross(helper).normalized());
   const Eigen::Vector3d t = n.cross(s);
   const Eigen::Vector3d middle = 0.5 * (a_in_plane + b_in_plane);
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <optional>
 
 #include "render/camera.h"
@@ -23,5 +24,29 @@ struct ProxyLine {
 // of capsule.vert.
 std::optional<ProxyLine> proxy_line(const Capsule& capsule, const Camera& camera, int width,
                                     int height);
+
+// The rays through the window: the far-plane point under window position q [px] is
+// far_origin + q.x far_dx + q.y far_dy (affine in q for perspective and orthographic cameras).
+struct WindowRays {
+  Eigen::Vector3d far_origin, far_dx, far_dy;
+};
+WindowRays window_rays(const Camera& camera, int width, int height);
+
+// The capsule's silhouette as five quadratics in the window position q [px], each
+// f(q) = c0 + cx x + cy y + cxx x^2 + cxy x y + cyy y^2 with (x, y) = q - origin: the ray through
+// q passes within the radius of the axis segment (capsule.frag's per-sample coverage) exactly
+// where end_a >= 0 or end_b >= 0 or (cylinder >= 0 and axial_a >= 0 and axial_b >= 0). With
+// squared distances d^2(s) = |U + s V|^2 / |D|^2 from the ray (origin O, direction D) to the axis
+// point a + s (b - a), U = (a - O) x D and V = (b - a) x D:
+//   end_a = r^2 |D|^2 - |U|^2 and end_b = r^2 |D|^2 - |U + V|^2 (the end spheres),
+//   cylinder = r^2 |V|^2 - (D . ((b - a) x (a - O)))^2 (the infinite cylinder),
+//   axial_a = -U.V and axial_b = U.V + V.V (the ray's nearest axis point lies between the ends).
+// Coefficients in the order c0, cx, cy, cxx, cxy, cyy, per quadratic in that order.
+struct CoverageQuadratics {
+  Eigen::Vector2f origin = Eigen::Vector2f::Zero();  // [window px]
+  std::array<float, 30> coefficients{};
+};
+CoverageQuadratics coverage_quadratics(const Capsule& capsule, const Camera& camera,
+                                       const WindowRays& rays, const Eigen::Vector2d& origin);
 
 }  // namespace flocsim::render

@@ -28,7 +28,7 @@ constexpr int max_samples_in_shader = 8;  // size of capsule.frag's sample_offse
 // The proxy quad of capsule.vert as a triangle strip: (along the axis, across) in {-1, 1}^2. Its
 // first two vertices are the ends of a proxy line.
 constexpr float quad_strip[8] = {-1, -1, 1, -1, -1, 1, 1, 1};
-constexpr int floats_per_instance = 16;
+constexpr int floats_per_instance = 48;
 
 #ifndef GL_PACK_INVERT_MESA
 #define GL_PACK_INVERT_MESA 0x8758  // GL_MESA_pack_invert: glReadPixels writes the top row first
@@ -46,26 +46,6 @@ void check_gl(const char* stage) {
   const GLenum error = glGetError();
   if (error != GL_NO_ERROR)
     throw std::runtime_error(fmt::format("OpenGL error 0x{:04x} during {}", error, stage));
-}
-
-// The ray set-up shared by every capsule: the far-plane point under window position q [px] is
-// far_origin + q.x far_dx + q.y far_dy (affine in q for perspective and orthographic cameras).
-struct WindowRays {
-  Eigen::Vector3f far_origin, far_dx, far_dy;
-};
-
-WindowRays window_rays(const Camera& camera, int width, int height) {
-  const Eigen::Matrix4d inverse_view_projection =
-      (camera.projection.cast<double>() * camera.view.cast<double>()).inverse();
-  auto far_point = [&](double qx, double qy) {
-    const Eigen::Vector4d h =
-        inverse_view_projection *
-        Eigen::Vector4d(2.0 * qx / width - 1.0, 2.0 * qy / height - 1.0, 1.0, 1.0);
-    return Eigen::Vector3d(h.head<3>() / h.w());
-  };
-  const Eigen::Vector3d origin = far_point(0, 0);
-  return {origin.cast<float>(), (far_point(1, 0) - origin).cast<float>(),
-          (far_point(0, 1) - origin).cast<float>()};
 }
 
 // One instanced draw: instances [first, first + count), as proxy lines of one width or as quads.
@@ -212,17 +192,38 @@ struct Renderer::Gl {
     width = w, height = h, requested_samples = sample_count;
   }
 
-  void upload(const std::vector<Capsule>& capsules, const std::vector<ProxyLine>& line_ends) {
+  // With `quadratics` (multisampled pictures), each whole capsule's CoverageQuadratics about the
+  // middle of its proxy line, or about its centre's window position where it has none.
+  void upload(const std::vector<Capsule>& capsules, const std::vector<ProxyLine>& line_ends,
+              const Camera& camera, bool quadratics) {
     std::vector<float> instances;
     instances.reserve(capsules.size() * floats_per_instance);
+    const WindowRays rays = window_rays(camera, width, height);
+    const Eigen::Matrix4d view_projection =
+        camera.projection.cast<double>() * camera.view.cast<double>();
     for (std::size_t i = 0; i < capsules.size(); ++i) {
       const Capsule& c = capsules[i];
       const ProxyLine& l = line_ends[i];
-      const float data[floats_per_instance] = {
-          c.a.x(),       c.a.y(),       c.a.z(),     c.radius,    c.b.x(),     c.b.y(),
-          c.b.z(),       0.0f,          c.color.x(), c.color.y(), c.color.z(), 0.0f,
-          l.start.x(),   l.start.y(),   l.end.x(),   l.end.y()};
+      CoverageQuadratics coverage;
+      if (quadratics && !c.clip_to_box) {
+        Eigen::Vector2d origin = 0.5 * (l.start + l.end).cast<double>();
+        if (l.width == 0.0f) {
+          const Eigen::Vector4d clip =
+              view_projection * (0.5 * (c.a + c.b)).cast<double>().homogeneous();
+          origin = clip.w() > 0.0 ? Eigen::Vector2d((clip.x() / clip.w() + 1.0) * 0.5 * width,
+                                                    (clip.y() / clip.w() + 1.0) * 0.5 * height)
+                                  : Eigen::Vector2d::Zero();
+        }
+        coverage = coverage_quadratics(c, camera, rays, origin);
+      }
+      const float data[16] = {c.a.x(),     c.a.y(),     c.a.z(),     c.radius,
+                              c.b.x(),     c.b.y(),     c.b.z(),     0.0f,
+                              c.color.x(), c.color.y(), c.color.z(), 0.0f,
+                              l.start.x(), l.start.y(), l.end.x(),   l.end.y()};
       instances.insert(instances.end(), std::begin(data), std::end(data));
+      instances.push_back(coverage.origin.x());
+      instances.push_back(coverage.origin.y());
+      instances.insert(instances.end(), coverage.coefficients.begin(), coverage.coefficients.end());
     }
     glBindBuffer(GL_ARRAY_BUFFER, instance_buffer);
     glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(instances.size() * sizeof(float)), instances.data(),
@@ -242,7 +243,7 @@ struct Renderer::Gl {
     if (batch.count == 0) return;
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
-    glDisable(GL_CULL_FACE);  // quads face the camera either way round
+    glDisable(GL_CULL_FACE);   // quads face the camera either way round
     glEnable(GL_DEPTH_CLAMP);  // proxies are never cut by the near and far planes
     // Per-sample coverage comes from the fragment shader's own rays (gl_SampleMask): the shader
     // runs once per pixel, not per sample.
@@ -251,7 +252,11 @@ struct Renderer::Gl {
 
     const Eigen::Matrix4f view_projection = camera.projection * camera.view;
     const Eigen::Vector3f light = camera.view.block<3, 3>(0, 0).transpose() * light_in_eye_space;
-    const WindowRays rays = window_rays(camera, width, height);
+    const WindowRays rays_in_double = window_rays(camera, width, height);
+    const struct {
+      Eigen::Vector3f far_origin, far_dx, far_dy;
+    } rays{rays_in_double.far_origin.cast<float>(), rays_in_double.far_dx.cast<float>(),
+           rays_in_double.far_dy.cast<float>()};
     const GLuint p = program(batch.clip_to_box, camera.orthographic, batch.line);
     glUseProgram(p);
     glUniformMatrix4fv(glGetUniformLocation(p, "view_projection"), 1, GL_FALSE,
@@ -260,9 +265,9 @@ struct Renderer::Gl {
     glUniform3fv(glGetUniformLocation(p, "far_dx"), 1, rays.far_dx.data());
     glUniform3fv(glGetUniformLocation(p, "far_dy"), 1, rays.far_dy.data());
     glUniform3fv(glGetUniformLocation(p, "eye"), 1, camera.eye.data());
-    const float pixel_pad = 0.05f * (camera.orthographic
-                                         ? camera.pixel_size
-                                         : camera.pixel_size / (camera.eye - 0.5f * box_max).norm());
+    const float pixel_pad =
+        0.05f * (camera.orthographic ? camera.pixel_size
+                                     : camera.pixel_size / (camera.eye - 0.5f * box_max).norm());
     glUniform1f(glGetUniformLocation(p, "pixel_pad"), pixel_pad);
     glUniform3fv(glGetUniformLocation(p, "view_direction"), 1, camera.forward.data());
     glUniform3fv(glGetUniformLocation(p, "box_max"), 1, box_max.data());
@@ -326,14 +331,15 @@ Renderer::Renderer(int threads) : context_(threads), gl_(std::make_unique<Gl>())
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
 
-  // Per capsule, 16 floats: (a, radius), (b, unused), (rgb, unused), proxy line ends [window px].
+  // Per capsule, 48 floats: (a, radius), (b, unused), (rgb, unused), proxy line ends [window px],
+  // CoverageQuadratics (origin, then the 30 coefficients).
   glGenBuffers(1, &gl_->instance_buffer);
   glBindBuffer(GL_ARRAY_BUFFER, gl_->instance_buffer);
   constexpr GLsizei stride = floats_per_instance * sizeof(float);
-  for (GLuint attribute = 1; attribute <= 4; ++attribute) {
+  for (GLuint attribute = 1; attribute <= 12; ++attribute) {
     glEnableVertexAttribArray(attribute);
     glVertexAttribPointer(
-        attribute, attribute == 1 || attribute == 4 ? 4 : 3, GL_FLOAT, GL_FALSE, stride,
+        attribute, attribute == 2 || attribute == 3 ? 3 : 4, GL_FLOAT, GL_FALSE, stride,
         reinterpret_cast<const void*>(std::size_t(attribute - 1) * 4 * sizeof(float)));
     glVertexAttribDivisor(attribute, 1);
   }
@@ -379,9 +385,9 @@ Image Renderer::render(const Frame& frame, const RenderOptions& options) {
   }
   gl_->make_targets(options.width, options.height, options.samples);
   std::vector<ProxyLine> line_ends;
-  const std::vector<Batch> batches = order_draws(capsules, line_ends, camera, options.width,
-                                                 options.height, gl_->lines_allowed());
-  gl_->upload(capsules, line_ends);
+  const std::vector<Batch> batches =
+      order_draws(capsules, line_ends, camera, options.width, options.height, gl_->lines_allowed());
+  gl_->upload(capsules, line_ends, camera, gl_->samples > 1);
   gl_->clear();
   const Eigen::Vector3f box_max = frame.box_edges.cast<float>();
   for (const Batch& batch : batches) gl_->draw(camera, box_max, batch);

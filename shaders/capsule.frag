@@ -13,6 +13,10 @@
 //   ORTHOGRAPHIC  1 for parallel rays along view_direction, 0 for rays from the eye;
 //   SAMPLE_COUNT  MSAA samples per pixel (1: the pixel centre).
 //
+// With several samples and no cut, the coverage test is instead five quadratics in the window
+// position that the renderer computed per capsule (render/proxy.h, CoverageQuadratics): the
+// same set, at a fraction of the cost of casting a ray per sample.
+//
 // The capsule is convex, so a ray meets it in one interval [t_in, t_out]: the union of the
 // intervals of its finite cylinder and of its two end spheres. A cut shows the solid section
 // where a box face passes through the capsule.
@@ -21,6 +25,7 @@ flat in vec3 capsule_a;
 flat in vec3 capsule_b;
 flat in float capsule_radius;
 flat in vec3 capsule_color;
+flat in vec4 coverage[8];  // CoverageQuadratics: origin, then 5 x (c0, cx, cy, cxx, cxy, cyy)
 
 uniform mat4 view_projection;
 // The far-plane point under window position q [px] is far_origin + q.x far_dx + q.y far_dy.
@@ -92,6 +97,29 @@ bool covers(vec2 pixel) {
   vec3 origin, direction;
   window_ray(pixel, origin, direction);
   return axis_distance_squared(origin, normalize(direction)) <= capsule_radius * capsule_radius;
+}
+
+// Quadratic k of the coverage set at window offset d [px] from its origin.
+float coverage_quadratic(int k, vec2 d) {
+  float c[32] = float[32](coverage[0].x, coverage[0].y, coverage[0].z, coverage[0].w,
+                          coverage[1].x, coverage[1].y, coverage[1].z, coverage[1].w,
+                          coverage[2].x, coverage[2].y, coverage[2].z, coverage[2].w,
+                          coverage[3].x, coverage[3].y, coverage[3].z, coverage[3].w,
+                          coverage[4].x, coverage[4].y, coverage[4].z, coverage[4].w,
+                          coverage[5].x, coverage[5].y, coverage[5].z, coverage[5].w,
+                          coverage[6].x, coverage[6].y, coverage[6].z, coverage[6].w,
+                          coverage[7].x, coverage[7].y, coverage[7].z, coverage[7].w);
+  int i = 2 + 6 * k;
+  return c[i] + d.x * (c[i + 1] + d.x * c[i + 3] + d.y * c[i + 4]) +
+         d.y * (c[i + 2] + d.y * c[i + 5]);
+}
+
+// covers() from the quadratics: a sphere, or the cylinder between the ends.
+bool covers_quadratic(vec2 pixel) {
+  vec2 d = pixel - coverage[0].xy;
+  return coverage_quadratic(0, d) >= 0.0 || coverage_quadratic(1, d) >= 0.0 ||
+         (coverage_quadratic(2, d) >= 0.0 && coverage_quadratic(3, d) >= 0.0 &&
+          coverage_quadratic(4, d) >= 0.0);
 }
 
 vec2 sphere_interval(Ray ray, vec3 centre) {
@@ -212,10 +240,10 @@ void main() {
   }
 #else
   vec2 shading_pixel = pixel_corner + 0.5;
-  bool centre_covered = SAMPLE_COUNT == 1 || covers(shading_pixel);
+  bool centre_covered = SAMPLE_COUNT == 1 || covers_quadratic(shading_pixel);
   for (int s = 0; s < SAMPLE_COUNT; ++s) {
     vec2 sample_pixel = pixel_corner + sample_offsets[s];
-    bool covered = covers(sample_pixel);
+    bool covered = SAMPLE_COUNT == 1 ? covers(sample_pixel) : covers_quadratic(sample_pixel);
     if (covered && mask == 0 && !centre_covered) shading_pixel = sample_pixel;
     mask |= covered ? 1 << s : 0;
   }

@@ -1,5 +1,6 @@
 // Proxy lines hold the capsule's silhouette with their half-pixel margin to spare, are not much
-// wider than the silhouette, and are refused for capsules that reach the eye plane.
+// wider than the silhouette, and are refused for capsules that reach the eye plane. The coverage
+// quadratics give the silhouette that a ray-to-axis distance gives.
 #include "render/proxy.h"
 
 #include <gtest/gtest.h>
@@ -13,8 +14,8 @@ namespace {
 constexpr int image_size = 512;
 
 Eigen::Vector2d to_window(const Camera& camera, const Eigen::Vector3d& x) {
-  const Eigen::Vector4d clip = camera.projection.cast<double>() * camera.view.cast<double>() *
-                               x.homogeneous();
+  const Eigen::Vector4d clip =
+      camera.projection.cast<double>() * camera.view.cast<double>() * x.homogeneous();
   return {0.5 * (clip.x() / clip.w() + 1.0) * image_size,
           0.5 * (clip.y() / clip.w() + 1.0) * image_size};
 }
@@ -39,10 +40,10 @@ TEST(ProxyLine, HoldsTheSilhouetteWithTheMargin) {
     return Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
   };
   for (const View view : {View::iso, View::flow_gradient, View::flow_vorticity}) {
-    const Camera camera = fit_camera(view, edges,
-                                     Eigen::AlignedBox3f(Eigen::Vector3f::Constant(-10),
-                                                         Eigen::Vector3f::Constant(235)),
-                                     image_size, image_size);
+    const Camera camera = fit_camera(
+        view, edges,
+        Eigen::AlignedBox3f(Eigen::Vector3f::Constant(-10), Eigen::Vector3f::Constant(235)),
+        image_size, image_size);
     int checked = 0;
     for (int n = 0; n < 200; ++n) {
       const Eigen::Vector3d centre(225 * uniform(rng), 225 * uniform(rng), 225 * uniform(rng));
@@ -59,8 +60,8 @@ TEST(ProxyLine, HoldsTheSilhouetteWithTheMargin) {
         // Half the points on the end spheres, half on the cylinder.
         Eigen::Vector3d x;
         if (k % 2 == 0) {
-          const Eigen::Vector3d end = k % 4 == 0 ? Eigen::Vector3d(centre - 15.0 * p)
-                                                 : Eigen::Vector3d(centre + 15.0 * p);
+          const Eigen::Vector3d end =
+              k % 4 == 0 ? Eigen::Vector3d(centre - 15.0 * p) : Eigen::Vector3d(centre + 15.0 * p);
           x = end + radius * random_unit();
         } else {
           const Eigen::Vector3d d = random_unit();
@@ -82,10 +83,10 @@ TEST(ProxyLine, HoldsTheSilhouetteWithTheMargin) {
 
 TEST(ProxyLine, RefusedWhereTheCapsuleReachesTheEyePlane) {
   const Eigen::Vector3d edges = Eigen::Vector3d::Constant(100);
-  const Camera camera = fit_camera(View::iso, edges,
-                                   Eigen::AlignedBox3f(Eigen::Vector3f::Zero(),
-                                                       Eigen::Vector3f::Constant(100)),
-                                   image_size, image_size);
+  const Camera camera =
+      fit_camera(View::iso, edges,
+                 Eigen::AlignedBox3f(Eigen::Vector3f::Zero(), Eigen::Vector3f::Constant(100)),
+                 image_size, image_size);
   ASSERT_FALSE(camera.orthographic);
   const Eigen::Vector3f across = camera.forward.unitOrthogonal();
   // Across the eye, in its plane: one end on each side.
@@ -93,9 +94,90 @@ TEST(ProxyLine, RefusedWhereTheCapsuleReachesTheEyePlane) {
                             Eigen::Vector3f::Ones(), false};
   EXPECT_FALSE(proxy_line(through_eye, camera, image_size, image_size).has_value());
   // The same capsule moved 50 along the view is an ordinary one.
-  const Capsule ahead{through_eye.a + 50.0f * camera.forward, through_eye.b + 50.0f * camera.forward,
-                      1.0f, Eigen::Vector3f::Ones(), false};
+  const Capsule ahead{through_eye.a + 50.0f * camera.forward,
+                      through_eye.b + 50.0f * camera.forward, 1.0f, Eigen::Vector3f::Ones(), false};
   EXPECT_TRUE(proxy_line(ahead, camera, image_size, image_size).has_value());
+}
+
+// Distance [b] between the ray through window position q and the segment [a, b], in double
+// precision, from first principles: the nearest axis point by ternary search (d^2 is convex in
+// the axis parameter).
+double ray_to_axis(const Camera& camera, const WindowRays& rays, const Eigen::Vector2d& q,
+                   const Capsule& c) {
+  const Eigen::Vector3d far = rays.far_origin + q.x() * rays.far_dx + q.y() * rays.far_dy;
+  const Eigen::Vector3d origin = camera.orthographic ? far : camera.eye.cast<double>();
+  const Eigen::Vector3d direction = camera.orthographic ? camera.forward.cast<double>().normalized()
+                                                        : (far - origin).normalized();
+  auto distance = [&](double s) {
+    const Eigen::Vector3d x = c.a.cast<double>() + s * (c.b - c.a).cast<double>() - origin;
+    return (x - x.dot(direction) * direction).norm();
+  };
+  double lo = 0.0, hi = 1.0;
+  for (int i = 0; i < 200; ++i) {
+    const double m1 = lo + (hi - lo) / 3.0, m2 = hi - (hi - lo) / 3.0;
+    if (distance(m1) < distance(m2))
+      hi = m2;
+    else
+      lo = m1;
+  }
+  return distance(0.5 * (lo + hi));
+}
+
+// capsule.frag's covers_quadratic, in double precision from the float coefficients.
+bool covered_by_quadratics(const CoverageQuadratics& k, const Eigen::Vector2d& q) {
+  const Eigen::Vector2d d = q - k.origin.cast<double>();
+  auto f = [&](int i) {
+    const float* c = &k.coefficients[std::size_t(6 * i)];
+    return c[0] + d.x() * (c[1] + d.x() * c[3] + d.y() * c[4]) + d.y() * (c[2] + d.y() * c[5]);
+  };
+  return f(0) >= 0 || f(1) >= 0 || (f(2) >= 0 && f(3) >= 0 && f(4) >= 0);
+}
+
+// Random capsules (some seen nearly end-on, one exactly, one of zero length) and random window
+// points around each: wherever the ray passes farther than 1e-4 radii from the capsule's
+// surface, the quadratics must say covered exactly when the distance is below the radius. Float
+// coefficients put the boundary within about 1e-6 radii of the true one (the shader's own
+// ray-casting is no closer), so 1e-4 leaves a factor of 100.
+TEST(CoverageQuadratics, MatchTheRayToAxisDistance) {
+  const Eigen::Vector3d edges = Eigen::Vector3d::Constant(225);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::normal_distribution<double> normal;
+  for (const View view : {View::iso, View::flow_gradient}) {
+    const Camera camera = fit_camera(
+        view, edges, Eigen::AlignedBox3f(Eigen::Vector3f::Zero(), Eigen::Vector3f::Constant(225)),
+        image_size, image_size);
+    const WindowRays rays = window_rays(camera, image_size, image_size);
+    int covered = 0, uncovered = 0;
+    for (int n = 0; n < 60; ++n) {
+      const Eigen::Vector3d centre(225 * uniform(rng), 225 * uniform(rng), 225 * uniform(rng));
+      Eigen::Vector3d p = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+      if (n % 10 == 1) p = (0.01 * p - camera.forward.cast<double>()).normalized();  // nearly
+      if (n == 3) p = camera.forward.cast<double>();  // exactly end-on (a box edge, orthographic)
+      const double half_length = n == 2 ? 0.0 : 15.0;
+      const Capsule capsule{(centre - half_length * p).cast<float>(),
+                            (centre + half_length * p).cast<float>(), 2.0f, Eigen::Vector3f::Ones(),
+                            false};
+      const Eigen::Vector4d clip =
+          camera.projection.cast<double>() * camera.view.cast<double>() * centre.homogeneous();
+      const Eigen::Vector2d middle((clip.x() / clip.w() + 1.0) * 0.5 * image_size,
+                                   (clip.y() / clip.w() + 1.0) * 0.5 * image_size);
+      const CoverageQuadratics k = coverage_quadratics(capsule, camera, rays, middle);
+      for (int i = 0; i < 400; ++i) {
+        const Eigen::Vector2d q = middle + Eigen::Vector2d(80.0 * (2.0 * uniform(rng) - 1.0),
+                                                           80.0 * (2.0 * uniform(rng) - 1.0)) *
+                                               (i % 2 == 0 ? 1.0 : 0.1);
+        const double d = ray_to_axis(camera, rays, q, capsule);
+        if (std::abs(d - 2.0) < 2e-4) continue;
+        EXPECT_EQ(covered_by_quadratics(k, q), d < 2.0)
+            << "view " << int(view) << ", capsule " << n << ", distance " << d;
+        ++(d < 2.0 ? covered : uncovered);
+      }
+    }
+    // Both answers were asked for often.
+    EXPECT_GT(covered, 1000);
+    EXPECT_GT(uncovered, 1000);
+  }
 }
 
 }  // namespace
