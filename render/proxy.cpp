@@ -59,8 +59,12 @@ WindowRays window_rays(const Camera& camera, int width, int height) {
   return {origin, far_point(1, 0) - origin, far_point(0, 1) - origin};
 }
 
-CoverageQuadratics coverage_quadratics(const Capsule& capsule, const Camera& camera,
-                                       const WindowRays& rays, const Eigen::Vector2d& origin) {
+namespace {
+
+// CoverageQuadratics in double precision: end_a, end_b, cylinder, axial_a, axial_b.
+std::array<Quadratic, 5> silhouette_quadratics(const Capsule& capsule, const Camera& camera,
+                                               const WindowRays& rays,
+                                               const Eigen::Vector2d& origin) {
   const Eigen::Vector3d a = capsule.a.cast<double>(), b = capsule.b.cast<double>();
   const Eigen::Vector3d ba = b - a;
   const double r2 = double(capsule.radius) * double(capsule.radius);
@@ -99,97 +103,73 @@ CoverageQuadratics coverage_quadratics(const Capsule& capsule, const Camera& cam
     cylinder = vv * r2 + dot(line_gap, line_gap) * -1.0;
   }
   const Quadratic axial_a = uv * -1.0, axial_b = uv + vv;
+  return {end_a, end_b, cylinder, axial_a, axial_b};
+}
+
+}  // namespace
+
+CoverageQuadratics coverage_quadratics(const Capsule& capsule, const Camera& camera,
+                                       const WindowRays& rays, const Eigen::Vector2d& origin) {
   CoverageQuadratics result;
   result.origin = origin.cast<float>();
   std::size_t k = 0;
-  for (const Quadratic& q : {end_a, end_b, cylinder, axial_a, axial_b})
+  for (const Quadratic& q : silhouette_quadratics(capsule, camera, rays, origin))
     for (const double c : {q.c0, q.cx, q.cy, q.cxx, q.cxy, q.cyy})
       result.coefficients[k++] = float(c);
   return result;
 }
 
-std::optional<ProxyLine> proxy_line(const Capsule& capsule, const Camera& camera, int width,
-                                    int height) {
-  // The quad of capsule.vert (see there for the bound), in double precision: a rectangle in the
-  // plane through the capsule centre facing the camera that contains the capsule's projection
-  // onto that plane. Its picture in the window is a quadrilateral containing the silhouette.
+std::optional<ProxyLine> proxy_line(const Capsule& capsule, const Camera& camera,
+                                    const WindowRays& rays, int width, int height) {
   const Eigen::Vector3d a = capsule.a.cast<double>(), b = capsule.b.cast<double>();
   const double r = capsule.radius;
-  const Eigen::Vector3d centre = 0.5 * (a + b);
-  Eigen::Vector3d n, a_in_plane, b_in_plane;
-  double reach = 0.0;
-  if (camera.orthographic) {
-    n = camera.forward.cast<double>().normalized();
-    a_in_plane = a - (a - centre).dot(n) * n;
-    b_in_plane = b - (b - centre).dot(n) * n;
-    reach = r;
-  } else {
+  if (!camera.orthographic) {
+    // Both end spheres wholly in front of the eye, so that each one's picture is an ellipse.
+    const Eigen::Vector3d forward = camera.forward.cast<double>().normalized();
     const Eigen::Vector3d eye = camera.eye.cast<double>();
-    const double distance = (centre - eye).norm();
-    if (!(distance > 4.0 * r)) return std::nullopt;
-    n = (centre - eye) / distance;
-    const Eigen::Vector3d to_a = a - eye, to_b = b - eye;
-    const double depth_a = to_a.dot(n), depth_b = to_b.dot(n);
-    if (!(depth_a > 2.0 * r && depth_b > 2.0 * r)) return std::nullopt;
-    a_in_plane = eye + to_a * (distance / depth_a);
-    b_in_plane = eye + to_b * (distance / depth_b);
-    const Eigen::Vector3d ba = b - a;
-    const double baba = ba.squaredNorm();
-    const double nearest = baba > 0.0 ? std::clamp((eye - a).dot(ba) / baba, 0.0, 1.0) : 0.0;
-    const double rho_min = (a + nearest * ba - eye).norm();
-    if (!(r < 0.9 * rho_min)) return std::nullopt;
-    const double alpha = std::asin(r / rho_min);
-    const double theta_max =
-        std::acos(std::min(std::min(to_a.normalized().dot(n), to_b.normalized().dot(n)), 1.0));
-    if (!(theta_max + alpha < 1.3)) return std::nullopt;  // the bound grows without limit
-    const double c = std::cos(theta_max + alpha);
-    reach = 1.02 * distance * std::tan(alpha) / (c * c);
+    if (!((a - eye).dot(forward) > 1.5 * r && (b - eye).dot(forward) > 1.5 * r))
+      return std::nullopt;
   }
-  const Eigen::Vector3d along = b_in_plane - a_in_plane;
-  const double half_length = 0.5 * along.norm();
-  const Eigen::Vector3d helper =
-      std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-  const Eigen::Vector3d s = half_length > 1.0e-6 * r
-                                ? Eigen::Vector3d(along / (2.0 * half_length))
-                                : Eigen::Vector3d(n.cross(helper).normalized());
-  const Eigen::Vector3d t = n.cross(s);
-  const Eigen::Vector3d middle = 0.5 * (a_in_plane + b_in_plane);
-
   const Eigen::Matrix4d view_projection =
       camera.projection.cast<double>() * camera.view.cast<double>();
-  auto to_window = [&](const Eigen::Vector3d& p, Eigen::Vector2d& q) {
-    const Eigen::Vector4d clip = view_projection * p.homogeneous();
-    if (!(clip.w() > 1.0e-6 * std::abs(clip.z()) && clip.w() > 0.0)) return false;
-    q = Eigen::Vector2d((clip.x() / clip.w() + 1.0) * 0.5 * width,
-                        (clip.y() / clip.w() + 1.0) * 0.5 * height);
-    return true;
-  };
-  std::array<Eigen::Vector2d, 4> corners;
-  int k = 0;
-  for (const double along_sign : {-1.0, 1.0})
-    for (const double across_sign : {-1.0, 1.0})
-      if (!to_window(middle + along_sign * (half_length + reach) * s + across_sign * reach * t,
-                     corners[std::size_t(k++)]))
-        return std::nullopt;
-  Eigen::Vector2d ends[2];
-  if (!to_window(a_in_plane, ends[0]) || !to_window(b_in_plane, ends[1])) return std::nullopt;
-
-  // The smallest rectangle along the projected axis that holds the four corners, grown by half a
-  // pixel on every side: llvmpipe bins a line into 64 px tiles by the pixel centres its
-  // rectangle covers, while a multisampled pixel is drawn where any sample (up to 3/8 px from
-  // the centre) is covered, so a tighter line loses the rows of such pixels at tile seams.
-  Eigen::Vector2d u = ends[1] - ends[0];
+  const Eigen::Vector4d clip = view_projection * (0.5 * (a + b)).homogeneous();
+  if (!(clip.w() > 0.0)) return std::nullopt;
+  const Eigen::Vector2d origin((clip.x() / clip.w() + 1.0) * 0.5 * width,
+                               (clip.y() / clip.w() + 1.0) * 0.5 * height);
+  // The silhouette is the convex hull of the end spheres' pictures, the ellipses end_a >= 0 and
+  // end_b >= 0: f(p) = c0 + g.p + p^T M p >= 0 with M negative definite is the ellipse
+  // (p - m)^T (-M) (p - m) <= F about m = -M^-1 g / 2, F = f(m), whose extent along a unit
+  // vector e is e.m +- sqrt(F e^T (-M)^-1 e).
+  const std::array<Quadratic, 5> q = silhouette_quadratics(capsule, camera, rays, origin);
+  Eigen::Vector2d centre[2];
+  Eigen::Matrix2d spread[2];  // F (-M)^-1
+  for (int k = 0; k < 2; ++k) {
+    const Quadratic& f = q[std::size_t(k)];
+    Eigen::Matrix2d m;
+    m << f.cxx, 0.5 * f.cxy, 0.5 * f.cxy, f.cyy;
+    if (!(m(0, 0) < 0.0 && m.determinant() > 0.0)) return std::nullopt;
+    const Eigen::Vector2d g(f.cx, f.cy);
+    centre[k] = -0.5 * m.inverse() * g;
+    const double value = f.c0 + 0.5 * g.dot(centre[k]);
+    if (!(value > 0.0)) return std::nullopt;
+    spread[k] = value * (-m).inverse();
+  }
+  Eigen::Vector2d u = centre[1] - centre[0];
   u = u.norm() > 1.0e-9 ? Eigen::Vector2d(u.normalized()) : Eigen::Vector2d::UnitX();
   const Eigen::Vector2d v(-u.y(), u.x());
-  const Eigen::Vector2d origin = 0.5 * (ends[0] + ends[1]);
   double s_min = INFINITY, s_max = -INFINITY, t_min = INFINITY, t_max = -INFINITY;
-  for (const Eigen::Vector2d& corner : corners) {
-    s_min = std::min(s_min, (corner - origin).dot(u));
-    s_max = std::max(s_max, (corner - origin).dot(u));
-    t_min = std::min(t_min, (corner - origin).dot(v));
-    t_max = std::max(t_max, (corner - origin).dot(v));
+  for (int k = 0; k < 2; ++k) {
+    const double s_half = std::sqrt(u.dot(spread[k] * u)), t_half = std::sqrt(v.dot(spread[k] * v));
+    s_min = std::min(s_min, u.dot(centre[k]) - s_half);
+    s_max = std::max(s_max, u.dot(centre[k]) + s_half);
+    t_min = std::min(t_min, v.dot(centre[k]) - t_half);
+    t_max = std::max(t_max, v.dot(centre[k]) + t_half);
   }
-  constexpr double margin = 0.5;  // [px]
+  // Grown by half a pixel on every side: llvmpipe bins a line into 64 px tiles by the pixel
+  // centres its rectangle covers, while a multisampled pixel is drawn where any sample (up to
+  // 3/8 px from the centre) is covered, so a tighter line loses the rows of such pixels at tile
+  // seams; and by 1/100 px for the float coefficients of the shader's coverage test.
+  constexpr double margin = 0.51;  // [px]
   const Eigen::Vector2d centre_line = origin + 0.5 * (t_min + t_max) * v;
   ProxyLine line;
   line.start = (centre_line + (s_min - margin) * u).cast<float>();

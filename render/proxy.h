@@ -12,19 +12,6 @@
 
 namespace flocsim::render {
 
-// The rectangle of `width` [px] centred on the segment start -> end [window px, y up], so that
-// the ends are its short sides. Contains every window point whose ray meets the capsule.
-struct ProxyLine {
-  Eigen::Vector2f start = Eigen::Vector2f::Zero(), end = Eigen::Vector2f::Zero();  // [window px]
-  float width = 0.0f;                                                              // [px]
-};
-
-// The covering rectangle in a width x height picture, or nothing where the capsule comes so near
-// the eye plane (or the eye) that the bound below does not hold; such capsules keep the quads
-// of capsule.vert.
-std::optional<ProxyLine> proxy_line(const Capsule& capsule, const Camera& camera, int width,
-                                    int height);
-
 // The rays through the window: the far-plane point under window position q [px] is
 // far_origin + q.x far_dx + q.y far_dy (affine in q for perspective and orthographic cameras).
 struct WindowRays {
@@ -48,5 +35,18 @@ struct CoverageQuadratics {
 };
 CoverageQuadratics coverage_quadratics(const Capsule& capsule, const Camera& camera,
                                        const WindowRays& rays, const Eigen::Vector2d& origin);
+
+// The rectangle of `width` [px] centred on the segment start -> end [window px, y up], so that
+// the ends are its short sides. Contains every window point whose ray meets the capsule.
+struct ProxyLine {
+  Eigen::Vector2f start = Eigen::Vector2f::Zero(), end = Eigen::Vector2f::Zero();  // [window px]
+  float width = 0.0f;                                                              // [px]
+};
+
+// The smallest covering rectangle along the picture of the axis, grown by 0.51 px on every
+// side, in a width x height picture; nothing where an end sphere reaches the eye plane (such
+// capsules keep the quads of capsule.vert).
+std::optional<ProxyLine> proxy_line(const Capsule& capsule, const Camera& camera,
+                                    const WindowRays& rays, int width, int height);
 
 }  // namespace flocsim::render

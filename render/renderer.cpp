@@ -67,6 +67,7 @@ struct Batch {
 std::vector<Batch> order_draws(std::vector<Capsule>& capsules, std::vector<ProxyLine>& line_ends,
                                const Camera& camera, int width, int height, bool lines) {
   std::vector<Batch> batches;
+  const WindowRays rays = window_rays(camera, width, height);
   std::vector<Capsule> ordered;
   ordered.reserve(capsules.size());
   line_ends.clear();
@@ -86,7 +87,7 @@ std::vector<Batch> order_draws(std::vector<Capsule>& capsules, std::vector<Proxy
     std::vector<std::optional<ProxyLine>> proxies(group.size());
     for (std::size_t k = 0; k < group.size(); ++k) {
       const Capsule& c = capsules[group[k]];
-      if (lines) proxies[k] = proxy_line(c, camera, width, height);
+      if (lines) proxies[k] = proxy_line(c, camera, rays, width, height);
       const Capsule* previous = k > 0 ? &capsules[group[k - 1]] : nullptr;
       if (!previous || c.color != previous->color || (c.a - previous->b).norm() > c.radius)
         runs.push_back({k, k, lines, 1.0f, -1});

@@ -1,12 +1,14 @@
-// Proxy lines hold the capsule's silhouette with their half-pixel margin to spare, are not much
-// wider than the silhouette, and are refused for capsules that reach the eye plane. The coverage
-// quadratics give the silhouette that a ray-to-axis distance gives.
+// Proxy lines are the silhouette's rectangle grown by their half-pixel margin, and are refused for
+// capsules that reach the eye plane. The coverage quadratics give the silhouette that a ray-to-axis
+// distance gives.
 #include "render/proxy.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <random>
+#include <vector>
 
 namespace flocsim::render {
 namespace {
@@ -27,11 +29,34 @@ Eigen::Vector2d in_line_frame(const ProxyLine& line, const Eigen::Vector2d& q) {
   return {(q - start).dot(u), (q - start).dot(Eigen::Vector2d(-u.y(), u.x()))};
 }
 
-// Random capsules (half-length 15, radius 1..3) in a box of side 225, seen by every view; points
-// on each capsule's surface, projected, must lie inside its line with the margin of 1/2 px left
-// (less 1e-3 px of rounding), and the line no wider than the projected points' spread plus the
-// two margins and 10%.
-TEST(ProxyLine, HoldsTheSilhouetteWithTheMargin) {
+// The circle along which the rays (from the eye, or parallel to `forward`) graze the sphere of
+// radius r about c: its picture is the sphere's outline.
+std::vector<Eigen::Vector3d> outline(const Camera& camera, const Eigen::Vector3d& c, double r) {
+  Eigen::Vector3d axis = camera.forward.cast<double>().normalized(), middle = c;
+  double radius = r;
+  if (!camera.orthographic) {
+    const Eigen::Vector3d to_c = c - camera.eye.cast<double>();
+    const double k = 1.0 - r * r / to_c.squaredNorm();
+    axis = to_c.normalized();
+    middle = camera.eye.cast<double>() + k * to_c;
+    radius = r * std::sqrt(k);
+  }
+  const Eigen::Vector3d e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 720; ++i) {
+    const double phi = 2.0 * std::numbers::pi * i / 720;
+    points.push_back(middle + radius * (std::cos(phi) * e1 + std::sin(phi) * e2));
+  }
+  return points;
+}
+
+// Random capsules (half-length 15, radius 1..3) in a box of side 225, seen by every view. Random
+// points on each capsule's surface and the outlines of its end spheres (the silhouette is the
+// hull of those), projected, must lie inside its line with the margin of 1/2 px left (less
+// 1e-3 px of rounding), and the line must be the smallest such rectangle: no longer or wider
+// than the outlines' extent plus the two margins of 0.51 px and 1e-3 px (what 720 points on a
+// circle fall short of its extent by, at most 1e-5 of its radius).
+TEST(ProxyLine, IsTheSilhouettesRectangleWithTheMargin) {
   const Eigen::Vector3d edges = Eigen::Vector3d::Constant(225);
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
@@ -44,6 +69,7 @@ TEST(ProxyLine, HoldsTheSilhouetteWithTheMargin) {
         view, edges,
         Eigen::AlignedBox3f(Eigen::Vector3f::Constant(-10), Eigen::Vector3f::Constant(235)),
         image_size, image_size);
+    const WindowRays rays = window_rays(camera, image_size, image_size);
     int checked = 0;
     for (int n = 0; n < 200; ++n) {
       const Eigen::Vector3d centre(225 * uniform(rng), 225 * uniform(rng), 225 * uniform(rng));
@@ -51,30 +77,39 @@ TEST(ProxyLine, HoldsTheSilhouetteWithTheMargin) {
       const double radius = 1.0 + 2.0 * uniform(rng);
       const Capsule capsule{(centre - 15.0 * p).cast<float>(), (centre + 15.0 * p).cast<float>(),
                             float(radius), Eigen::Vector3f::Ones(), false};
-      const std::optional<ProxyLine> line = proxy_line(capsule, camera, image_size, image_size);
+      const std::optional<ProxyLine> line =
+          proxy_line(capsule, camera, rays, image_size, image_size);
       ASSERT_TRUE(line.has_value()) << "a capsule inside the box, far from the eye";
       const double length = (line->end - line->start).cast<double>().norm();
-      double t_min = INFINITY, t_max = -INFINITY;
+      std::vector<Eigen::Vector3d> points = outline(camera, capsule.a.cast<double>(), radius);
+      const std::vector<Eigen::Vector3d> outline_b =
+          outline(camera, capsule.b.cast<double>(), radius);
+      points.insert(points.end(), outline_b.begin(), outline_b.end());
+      const std::size_t outline_points = points.size();
       for (int k = 0; k < 400; ++k) {
-        const Eigen::Vector3d on_axis = centre + 15.0 * (2.0 * uniform(rng) - 1.0) * p;
-        // Half the points on the end spheres, half on the cylinder.
-        Eigen::Vector3d x;
+        // Half the random points on the end spheres, half on the cylinder.
+        const Eigen::Vector3d d = random_unit();
         if (k % 2 == 0) {
-          const Eigen::Vector3d end =
-              k % 4 == 0 ? Eigen::Vector3d(centre - 15.0 * p) : Eigen::Vector3d(centre + 15.0 * p);
-          x = end + radius * random_unit();
+          points.push_back((k % 4 == 0 ? capsule.a : capsule.b).cast<double>() + radius * d);
         } else {
-          const Eigen::Vector3d d = random_unit();
-          x = on_axis + radius * (d - d.dot(p) * p).normalized();
+          const Eigen::Vector3d on_axis = centre + 15.0 * (2.0 * uniform(rng) - 1.0) * p;
+          points.push_back(on_axis + radius * (d - d.dot(p) * p).normalized());
         }
-        const Eigen::Vector2d st = in_line_frame(*line, to_window(camera, x));
+      }
+      double s_min = INFINITY, s_max = -INFINITY, t_min = INFINITY, t_max = -INFINITY;
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        const Eigen::Vector2d st = in_line_frame(*line, to_window(camera, points[i]));
         EXPECT_GE(st.x(), 0.5 - 1e-3);
         EXPECT_LE(st.x(), length - 0.5 + 1e-3);
         EXPECT_LE(std::abs(st.y()), 0.5 * line->width - 0.5 + 1e-3);
+        if (i >= outline_points) continue;
+        s_min = std::min(s_min, st.x());
+        s_max = std::max(s_max, st.x());
         t_min = std::min(t_min, st.y());
         t_max = std::max(t_max, st.y());
       }
-      EXPECT_LE(line->width, 1.1 * (t_max - t_min) + 1.0 + 0.5);
+      EXPECT_LE(line->width, t_max - t_min + 1.02 + 1e-3);
+      EXPECT_LE(length, s_max - s_min + 1.02 + 1e-3);
       ++checked;
     }
     EXPECT_EQ(checked, 200);
@@ -92,11 +127,12 @@ TEST(ProxyLine, RefusedWhereTheCapsuleReachesTheEyePlane) {
   // Across the eye, in its plane: one end on each side.
   const Capsule through_eye{camera.eye - 20.0f * across, camera.eye + 20.0f * across, 1.0f,
                             Eigen::Vector3f::Ones(), false};
-  EXPECT_FALSE(proxy_line(through_eye, camera, image_size, image_size).has_value());
+  const WindowRays rays = window_rays(camera, image_size, image_size);
+  EXPECT_FALSE(proxy_line(through_eye, camera, rays, image_size, image_size).has_value());
   // The same capsule moved 50 along the view is an ordinary one.
   const Capsule ahead{through_eye.a + 50.0f * camera.forward,
                       through_eye.b + 50.0f * camera.forward, 1.0f, Eigen::Vector3f::Ones(), false};
-  EXPECT_TRUE(proxy_line(ahead, camera, image_size, image_size).has_value());
+  EXPECT_TRUE(proxy_line(ahead, camera, rays, image_size, image_size).has_value());
 }
 
 // Distance [b] between the ray through window position q and the segment [a, b], in double
