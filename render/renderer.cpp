@@ -246,25 +246,23 @@ struct Renderer::Gl {
     glDepthFunc(GL_LESS);
     glDisable(GL_CULL_FACE);   // quads face the camera either way round
     glEnable(GL_DEPTH_CLAMP);  // proxies are never cut by the near and far planes
-    // Per-sample coverage comes from the fragment shader's own rays (gl_SampleMask): the shader
+    // Per-sample coverage comes from the fragment shader's own test (gl_SampleMask): the shader
     // runs once per pixel, not per sample.
     glDisable(GL_SAMPLE_SHADING);
     if (samples > 1) glEnable(GL_MULTISAMPLE);
 
     const Eigen::Matrix4f view_projection = camera.projection * camera.view;
     const Eigen::Vector3f light = camera.view.block<3, 3>(0, 0).transpose() * light_in_eye_space;
-    const WindowRays rays_in_double = window_rays(camera, width, height);
-    const struct {
-      Eigen::Vector3f far_origin, far_dx, far_dy;
-    } rays{rays_in_double.far_origin.cast<float>(), rays_in_double.far_dx.cast<float>(),
-           rays_in_double.far_dy.cast<float>()};
+    const WindowRays rays = window_rays(camera, width, height);
+    const Eigen::Vector3f far_origin = rays.far_origin.cast<float>();
+    const Eigen::Vector3f far_dx = rays.far_dx.cast<float>(), far_dy = rays.far_dy.cast<float>();
     const GLuint p = program(batch.clip_to_box, camera.orthographic, batch.line);
     glUseProgram(p);
     glUniformMatrix4fv(glGetUniformLocation(p, "view_projection"), 1, GL_FALSE,
                        view_projection.data());
-    glUniform3fv(glGetUniformLocation(p, "far_origin"), 1, rays.far_origin.data());
-    glUniform3fv(glGetUniformLocation(p, "far_dx"), 1, rays.far_dx.data());
-    glUniform3fv(glGetUniformLocation(p, "far_dy"), 1, rays.far_dy.data());
+    glUniform3fv(glGetUniformLocation(p, "far_origin"), 1, far_origin.data());
+    glUniform3fv(glGetUniformLocation(p, "far_dx"), 1, far_dx.data());
+    glUniform3fv(glGetUniformLocation(p, "far_dy"), 1, far_dy.data());
     glUniform3fv(glGetUniformLocation(p, "eye"), 1, camera.eye.data());
     const float pixel_pad =
         0.05f * (camera.orthographic ? camera.pixel_size
