@@ -89,10 +89,10 @@ std::array<Quadratic, 5> silhouette_quadratics(const Capsule& capsule, const Cam
   const Quadratic end_a = dd * r2 + dot(u, u) * -1.0;
   const Affine3 u_b = u + v;
   const Quadratic end_b = dd * r2 + dot(u_b, u_b) * -1.0;
-  // The gap between the ray and the axis line, times |V|: the triple product (a - O) . (D x (b -
-  // a)), written with its constant factors together. A zero-length axis is its spheres alone, and
-  // so, to 1e-6 of its length in the picture, is an axis along parallel rays, where V = 0 would
-  // make the cylinder's quadratic vanish everywhere.
+  // The gap between the ray and the axis line, times |V|: the triple product
+  // (a - O) . (D x (b - a)), written with its constant factors together. A zero-length axis is its
+  // spheres alone, and so, to 1e-6 of its length in the picture, is an axis along parallel rays,
+  // where V = 0 would make the cylinder's quadratic vanish everywhere.
   Quadratic cylinder{-1.0, 0, 0, 0, 0, 0};
   const bool along_the_rays =
       camera.orthographic && ba.cross(direction.v0).squaredNorm() <= 1e-12 * ba.squaredNorm();

@@ -43,9 +43,9 @@ struct ProxyLine {
   float width = 0.0f;                                                              // [px]
 };
 
-// The smallest covering rectangle along the picture of the axis, grown by 0.51 px on every
-// side, in a width x height picture; nothing where an end sphere reaches the eye plane (such
-// capsules keep the quads of capsule.vert).
+// The smallest covering rectangle along the line between the end spheres' pictures, grown by
+// 0.51 px on every side, in a width x height picture; nothing where an end sphere comes within
+// 1.5 radii of the eye plane (such capsules keep the quads of capsule.vert).
 std::optional<ProxyLine> proxy_line(const Capsule& capsule, const Camera& camera,
                                     const WindowRays& rays, int width, int height);
 
