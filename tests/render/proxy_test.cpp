@@ -1,0 +1,220 @@
+// Proxy lines are the silhouette's rectangle grown by their half-pixel margin, and are refused for
+// capsules that reach the eye plane. The coverage quadratics give the silhouette that a ray-to-axis
+// distance gives.
+#include "render/proxy.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <vector>
+
+namespace flocsim::render {
+namespace {
+
+constexpr int image_size = 512;
+
+Eigen::Vector2d to_window(const Camera& camera, const Eigen::Vector3d& x) {
+  const Eigen::Vector4d clip =
+      camera.projection.cast<double>() * camera.view.cast<double>() * x.homogeneous();
+  return {0.5 * (clip.x() / clip.w() + 1.0) * image_size,
+          0.5 * (clip.y() / clip.w() + 1.0) * image_size};
+}
+
+// Position of window point q in the line's frame: along its axis from `start`, across from it.
+Eigen::Vector2d in_line_frame(const ProxyLine& line, const Eigen::Vector2d& q) {
+  const Eigen::Vector2d start = line.start.cast<double>(), end = line.end.cast<double>();
+  const Eigen::Vector2d u = (end - start).normalized();
+  return {(q - start).dot(u), (q - start).dot(Eigen::Vector2d(-u.y(), u.x()))};
+}
+
+// The circle along which the rays (from the eye, or parallel to `forward`) graze the sphere of
+// radius r about c: its picture is the sphere's outline.
+std::vector<Eigen::Vector3d> outline(const Camera& camera, const Eigen::Vector3d& c, double r) {
+  Eigen::Vector3d axis = camera.forward.cast<double>().normalized(), middle = c;
+  double radius = r;
+  if (!camera.orthographic) {
+    const Eigen::Vector3d to_c = c - camera.eye.cast<double>();
+    const double k = 1.0 - r * r / to_c.squaredNorm();
+    axis = to_c.normalized();
+    middle = camera.eye.cast<double>() + k * to_c;
+    radius = r * std::sqrt(k);
+  }
+  const Eigen::Vector3d e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 720; ++i) {
+    const double phi = 2.0 * std::numbers::pi * i / 720;
+    points.push_back(middle + radius * (std::cos(phi) * e1 + std::sin(phi) * e2));
+  }
+  return points;
+}
+
+// Random capsules (half-length 15, radius 1..3) in a box of side 225, seen by every view. Random
+// points on each capsule's surface and the outlines of its end spheres (the silhouette is the
+// hull of those), projected, must lie inside its line with the margin of 1/2 px left (less
+// 1e-3 px of rounding), and the line must be the smallest such rectangle: no longer or wider
+// than the outlines' extent plus the two margins of 0.51 px and 1e-3 px (what 720 points on a
+// circle fall short of its extent by, at most 1e-5 of its radius).
+TEST(ProxyLine, IsTheSilhouettesRectangleWithTheMargin) {
+  const Eigen::Vector3d edges = Eigen::Vector3d::Constant(225);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::normal_distribution<double> normal;
+  auto random_unit = [&] {
+    return Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+  };
+  for (const View view : {View::iso, View::flow_gradient, View::flow_vorticity}) {
+    const Camera camera = fit_camera(
+        view, edges,
+        Eigen::AlignedBox3f(Eigen::Vector3f::Constant(-10), Eigen::Vector3f::Constant(235)),
+        image_size, image_size);
+    const WindowRays rays = window_rays(camera, image_size, image_size);
+    int checked = 0;
+    for (int n = 0; n < 200; ++n) {
+      const Eigen::Vector3d centre(225 * uniform(rng), 225 * uniform(rng), 225 * uniform(rng));
+      const Eigen::Vector3d p = random_unit();
+      const double radius = 1.0 + 2.0 * uniform(rng);
+      const Capsule capsule{(centre - 15.0 * p).cast<float>(), (centre + 15.0 * p).cast<float>(),
+                            float(radius), Eigen::Vector3f::Ones(), false};
+      const std::optional<ProxyLine> line =
+          proxy_line(capsule, camera, rays, image_size, image_size);
+      ASSERT_TRUE(line.has_value()) << "a capsule inside the box, far from the eye";
+      const double length = (line->end - line->start).cast<double>().norm();
+      std::vector<Eigen::Vector3d> points = outline(camera, capsule.a.cast<double>(), radius);
+      const std::vector<Eigen::Vector3d> outline_b =
+          outline(camera, capsule.b.cast<double>(), radius);
+      points.insert(points.end(), outline_b.begin(), outline_b.end());
+      const std::size_t outline_points = points.size();
+      for (int k = 0; k < 400; ++k) {
+        // Half the random points on the end spheres, half on the cylinder.
+        const Eigen::Vector3d d = random_unit();
+        if (k % 2 == 0) {
+          points.push_back((k % 4 == 0 ? capsule.a : capsule.b).cast<double>() + radius * d);
+        } else {
+          const Eigen::Vector3d on_axis = centre + 15.0 * (2.0 * uniform(rng) - 1.0) * p;
+          points.push_back(on_axis + radius * (d - d.dot(p) * p).normalized());
+        }
+      }
+      double s_min = INFINITY, s_max = -INFINITY, t_min = INFINITY, t_max = -INFINITY;
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        const Eigen::Vector2d st = in_line_frame(*line, to_window(camera, points[i]));
+        EXPECT_GE(st.x(), 0.5 - 1e-3);
+        EXPECT_LE(st.x(), length - 0.5 + 1e-3);
+        EXPECT_LE(std::abs(st.y()), 0.5 * line->width - 0.5 + 1e-3);
+        if (i >= outline_points) continue;
+        s_min = std::min(s_min, st.x());
+        s_max = std::max(s_max, st.x());
+        t_min = std::min(t_min, st.y());
+        t_max = std::max(t_max, st.y());
+      }
+      EXPECT_LE(line->width, t_max - t_min + 1.02 + 1e-3);
+      EXPECT_LE(length, s_max - s_min + 1.02 + 1e-3);
+      ++checked;
+    }
+    EXPECT_EQ(checked, 200);
+  }
+}
+
+TEST(ProxyLine, RefusedWhereTheCapsuleReachesTheEyePlane) {
+  const Eigen::Vector3d edges = Eigen::Vector3d::Constant(100);
+  const Camera camera =
+      fit_camera(View::iso, edges,
+                 Eigen::AlignedBox3f(Eigen::Vector3f::Zero(), Eigen::Vector3f::Constant(100)),
+                 image_size, image_size);
+  ASSERT_FALSE(camera.orthographic);
+  const Eigen::Vector3f across = camera.forward.unitOrthogonal();
+  // Across the eye, in its plane: one end on each side.
+  const Capsule through_eye{camera.eye - 20.0f * across, camera.eye + 20.0f * across, 1.0f,
+                            Eigen::Vector3f::Ones(), false};
+  const WindowRays rays = window_rays(camera, image_size, image_size);
+  EXPECT_FALSE(proxy_line(through_eye, camera, rays, image_size, image_size).has_value());
+  // The same capsule moved 50 along the view is an ordinary one.
+  const Capsule ahead{through_eye.a + 50.0f * camera.forward,
+                      through_eye.b + 50.0f * camera.forward, 1.0f, Eigen::Vector3f::Ones(), false};
+  EXPECT_TRUE(proxy_line(ahead, camera, rays, image_size, image_size).has_value());
+}
+
+// Distance [b] between the ray through window position q and the segment [a, b], in double
+// precision, from first principles: the nearest axis point by ternary search (d^2 is convex in
+// the axis parameter).
+double ray_to_axis(const Camera& camera, const WindowRays& rays, const Eigen::Vector2d& q,
+                   const Capsule& c) {
+  const Eigen::Vector3d far = rays.far_origin + q.x() * rays.far_dx + q.y() * rays.far_dy;
+  const Eigen::Vector3d origin = camera.orthographic ? far : camera.eye.cast<double>();
+  const Eigen::Vector3d direction = camera.orthographic ? camera.forward.cast<double>().normalized()
+                                                        : (far - origin).normalized();
+  auto distance = [&](double s) {
+    const Eigen::Vector3d x = c.a.cast<double>() + s * (c.b - c.a).cast<double>() - origin;
+    return (x - x.dot(direction) * direction).norm();
+  };
+  double lo = 0.0, hi = 1.0;
+  for (int i = 0; i < 200; ++i) {
+    const double m1 = lo + (hi - lo) / 3.0, m2 = hi - (hi - lo) / 3.0;
+    if (distance(m1) < distance(m2))
+      hi = m2;
+    else
+      lo = m1;
+  }
+  return distance(0.5 * (lo + hi));
+}
+
+// capsule.frag's covers_quadratic, in double precision from the float coefficients.
+bool covered_by_quadratics(const CoverageQuadratics& k, const Eigen::Vector2d& q) {
+  const Eigen::Vector2d d = q - k.origin.cast<double>();
+  auto f = [&](int i) {
+    const float* c = &k.coefficients[std::size_t(6 * i)];
+    return c[0] + d.x() * (c[1] + d.x() * c[3] + d.y() * c[4]) + d.y() * (c[2] + d.y() * c[5]);
+  };
+  return f(0) >= 0 || f(1) >= 0 || (f(2) >= 0 && f(3) >= 0 && f(4) >= 0);
+}
+
+// Random capsules (some seen nearly end-on, one exactly, one of zero length) and random window
+// points around each: wherever the ray passes farther than 1e-4 radii from the capsule's
+// surface, the quadratics must say covered exactly when the distance is below the radius. Float
+// coefficients put the boundary within about 1e-6 radii of the true one (the shader's own
+// ray-casting is no closer), so 1e-4 leaves a factor of 100.
+TEST(CoverageQuadratics, MatchTheRayToAxisDistance) {
+  const Eigen::Vector3d edges = Eigen::Vector3d::Constant(225);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::normal_distribution<double> normal;
+  for (const View view : {View::iso, View::flow_gradient}) {
+    const Camera camera = fit_camera(
+        view, edges, Eigen::AlignedBox3f(Eigen::Vector3f::Zero(), Eigen::Vector3f::Constant(225)),
+        image_size, image_size);
+    const WindowRays rays = window_rays(camera, image_size, image_size);
+    int covered = 0, uncovered = 0;
+    for (int n = 0; n < 60; ++n) {
+      const Eigen::Vector3d centre(225 * uniform(rng), 225 * uniform(rng), 225 * uniform(rng));
+      Eigen::Vector3d p = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+      if (n % 10 == 1) p = (0.01 * p - camera.forward.cast<double>()).normalized();  // nearly
+      if (n == 3) p = camera.forward.cast<double>();  // exactly end-on (a box edge, orthographic)
+      const double half_length = n == 2 ? 0.0 : 15.0;
+      const Capsule capsule{(centre - half_length * p).cast<float>(),
+                            (centre + half_length * p).cast<float>(), 2.0f, Eigen::Vector3f::Ones(),
+                            false};
+      const Eigen::Vector4d clip =
+          camera.projection.cast<double>() * camera.view.cast<double>() * centre.homogeneous();
+      const Eigen::Vector2d middle((clip.x() / clip.w() + 1.0) * 0.5 * image_size,
+                                   (clip.y() / clip.w() + 1.0) * 0.5 * image_size);
+      const CoverageQuadratics k = coverage_quadratics(capsule, camera, rays, middle);
+      for (int i = 0; i < 400; ++i) {
+        const Eigen::Vector2d q = middle + Eigen::Vector2d(80.0 * (2.0 * uniform(rng) - 1.0),
+                                                           80.0 * (2.0 * uniform(rng) - 1.0)) *
+                                               (i % 2 == 0 ? 1.0 : 0.1);
+        const double d = ray_to_axis(camera, rays, q, capsule);
+        if (std::abs(d - 2.0) < 2e-4) continue;
+        EXPECT_EQ(covered_by_quadratics(k, q), d < 2.0)
+            << "view " << int(view) << ", capsule " << n << ", distance " << d;
+        ++(d < 2.0 ? covered : uncovered);
+      }
+    }
+    // Both answers were asked for often.
+    EXPECT_GT(covered, 1000);
+    EXPECT_GT(uncovered, 1000);
+  }
+}
+
+}  // namespace
+}  // namespace flocsim::render
