@@ -5,7 +5,10 @@
 # strain of ~1, so the engines are compared on statistics over seeds, not on trajectories.
 #
 #   bash bench/acceptance.sh OLD_FLOCSIM NEW_FLOCSIM OUT_DIR [options]
-#     --strain S       strain of every run (default 200)
+#     --strain S       strain of every run (default 200); --strain SCENE=S for one scene
+#     --scenes LIST    scenes of scenes/ to compare (default "fig3a fig3b fig3c")
+#     --order FILE     the runs to make, one "old|new SCENE SEED" per line, in this order
+#                      (default: scene by scene, seed by seed, old and new side by side)
 #     --seeds N        seeds 1..N (default 4)
 #     --old-set K=V    scene override for the old engine's runs (repeatable)
 #     --new-set K=V    scene override for the new engine's runs (repeatable), e.g. run.dt=3e-3
@@ -21,11 +24,16 @@ usage() { sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 [[ $# -ge 3 ]] || usage
 old=$(realpath "$1") new=$(realpath "$2") out=$3
 shift 3
-strain=200 seeds=4 jobs=2
+strain=200 seeds=4 jobs=2 scenes="fig3a fig3b fig3c" order=""
+declare -A scene_strain=()
 old_set=() new_set=() windows=()
 while [[ $# -gt 0 ]]; do
   case $1 in
-    --strain) strain=$2; shift 2 ;;
+    --strain)
+      if [[ $2 == *=* ]]; then scene_strain[${2%%=*}]=${2#*=}; else strain=$2; fi
+      shift 2 ;;
+    --scenes) scenes=$2; shift 2 ;;
+    --order) order=$(realpath "$2"); shift 2 ;;
     --seeds) seeds=$2; shift 2 ;;
     --old-set) old_set+=(--set "$2"); shift 2 ;;
     --new-set) new_set+=(--set "$2"); shift 2 ;;
@@ -34,27 +42,36 @@ while [[ $# -gt 0 ]]; do
     *) echo "acceptance.sh: unknown option $1" >&2; usage ;;
   esac
 done
-[[ ${#windows[@]} -gt 0 ]] || windows=(--window "20:$strain")
+default_windows=${#windows[@]}
 here=$(cd "$(dirname "$0")/.." && pwd)
 mkdir -p "$out/old" "$out/new" "$out/logs"
 
 # One line per run: engine scene seed. The Fig. 3(a) runs (the slowest) first, so that the
 # two at a time finish together.
 jobs_file=$out/jobs.txt
-: >"$jobs_file"
-for scene in fig3a fig3b fig3c; do
-  for seed in $(seq 1 "$seeds"); do
-    for engine in old new; do echo "$engine $scene $seed" >>"$jobs_file"; done
+if [[ -n $order ]]; then
+  cp "$order" "$jobs_file"
+else
+  : >"$jobs_file"
+  for scene in $scenes; do
+    for seed in $(seq 1 "$seeds"); do
+      for engine in old new; do echo "$engine $scene $seed" >>"$jobs_file"; done
+    done
   done
-done
+fi
+strain_of() { echo "${scene_strain[$1]:-$strain}"; }
+strains=""
+for scene in $scenes; do strains+="$scene=$(strain_of "$scene") "; done
 
 run_one() {
   local engine=$1 scene=$2 seed=$3
   local bin=$old sets=("${old_set[@]+"${old_set[@]}"}")
   if [[ $engine == new ]]; then bin=$new; sets=("${new_set[@]+"${new_set[@]}"}"); fi
   local file=$out/$engine/${scene}_s$seed.h5 log=$out/logs/${engine}_${scene}_s$seed.log
+  local run_strain=$strain entry
+  for entry in $strains; do [[ ${entry%%=*} == "$scene" ]] && run_strain=${entry#*=}; done
   local args=(run "$here/scenes/$scene.toml" -o "$file" --quiet --set run.seed="$seed"
-              --set run.strain="$strain" --set run.frame_every=1 --set render.snapshots=none
+              --set run.strain="$run_strain" --set run.frame_every=1 --set render.snapshots=none
               "${sets[@]+"${sets[@]}"}")
   if [[ -e $file.done || -e $file.failed ]]; then return 0; fi
   local start=$SECONDS rc=0
@@ -73,15 +90,18 @@ run_one() {
   touch "$file.done"
 }
 export -f run_one
-export old new out strain here
+export old new out strain strains here
 export old_set_text="${old_set[*]+"${old_set[*]}"}" new_set_text="${new_set[*]+"${new_set[*]}"}"
 # Arrays do not cross into the xargs shells: they are rebuilt there from the exported text.
 xargs -P "$jobs" -L 1 bash -c '
   read -r -a old_set <<<"$old_set_text"; read -r -a new_set <<<"$new_set_text"; run_one "$@"' _ \
   <"$jobs_file"
 
-for scene in fig3a fig3b fig3c; do
+for scene in $scenes; do
   echo "== $scene =="
+  scene_windows=("${windows[@]+"${windows[@]}"}")
+  [[ $default_windows -gt 0 ]] || scene_windows=(--window "20:$(strain_of "$scene")")
   /usr/bin/python3 "$here/bench/compare_engines.py" --a "$out"/old/${scene}_s*.h5 \
-    --b "$out"/new/${scene}_s*.h5 "${windows[@]}" --label-a old --label-b new | tee "$out/$scene.md"
+    --b "$out"/new/${scene}_s*.h5 "${scene_windows[@]}" --label-a old --label-b new |
+    tee "$out/$scene.md" || true
 done
