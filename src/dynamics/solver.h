@@ -15,6 +15,14 @@
 // form a cluster solved together by a sparse LDL^T. Solving per cluster keeps the cost linear in
 // the number of fibers when clusters are small and makes each cluster's result independent of
 // the others (and therefore of the thread count).
+//
+// A cluster's sparse solve takes the cheapest of three exact-to-tolerance routes
+// (RowSystemSolver::solve_sparse): after a factorisation in the same evaluation, where the
+// Coulomb law has only released rows, the released rows' columns of the factored inverse
+// (solve_released); for a floc whose factor of an earlier step of the epoch is kept, conjugate
+// gradients preconditioned with it (refine); otherwise a numeric factorisation on the kept
+// symbolic pattern. All stop at, or are checked against, a relative residual of
+// kRelativeResidual.
 #pragma once
 
 #include <cstdint>
