@@ -134,6 +134,18 @@ void RowSystemSolver::assemble(const std::vector<ConstraintRow>& rows,
   release();
 }
 
+// Multiply-adds of a numeric factorisation of the pattern: the sum of the squared column counts
+// of L.
+double RowSystemSolver::factorization_multiply_adds(const Pattern& sym) {
+  const auto& L = sym.ldlt.matrixL().nestedExpression();
+  double total = 0.0;
+  for (Eigen::Index j = 0; j < L.outerSize(); ++j) {
+    const double c = L.outerIndexPtr()[j + 1] - L.outerIndexPtr()[j];
+    total += c * c;
+  }
+  return total;
+}
+
 // Multiply-adds of a numeric factorisation (sum of the squared column counts of L) over those
 // of one conjugate-gradient iteration (two triangular solves, the product with A, the vector
 // updates): what iterating may spend on a solve before a refactorisation would have been
@@ -141,11 +153,7 @@ void RowSystemSolver::assemble(const std::vector<ConstraintRow>& rows,
 // The pattern alone fixes it, so the choice is the same in every run.
 int RowSystemSolver::iteration_budget(const Pattern& sym, int n) {
   const auto& L = sym.ldlt.matrixL().nestedExpression();
-  double factor = 0.0;
-  for (int j = 0; j < n; ++j) {
-    const double c = L.outerIndexPtr()[j + 1] - L.outerIndexPtr()[j];
-    factor += c * c;
-  }
+  const double factor = factorization_multiply_adds(sym);
   const double iteration = 2.0 * static_cast<double>(L.nonZeros()) +
                            2.0 * static_cast<double>(sym.A.nonZeros()) + 5.0 * n;
   return static_cast<int>(std::min<double>(kMaxIterations, std::floor(0.5 * factor / iteration)));
@@ -390,13 +398,8 @@ bool RowSystemSolver::solve_released(Pattern& sym, const std::vector<ConstraintR
       newly.push_back(p);
   }
   if (sym.release_budget < 0) {
-    const auto& L = sym.ldlt.matrixL().nestedExpression();
-    double factor = 0.0;
-    for (int j = 0; j < n; ++j) {
-      const double c = L.outerIndexPtr()[j + 1] - L.outerIndexPtr()[j];
-      factor += c * c;
-    }
-    sym.release_budget = static_cast<int>(factor / (2.0 * static_cast<double>(L.nonZeros()) + n));
+    const double solve = 2.0 * static_cast<double>(sym.ldlt.matrixL().nestedExpression().nonZeros()) + n;
+    sym.release_budget = static_cast<int>(factorization_multiply_adds(sym) / solve);
   }
   const int m = static_cast<int>(sym.released.size() + newly.size());
   if (m > sym.release_budget) return false;

@@ -181,6 +181,7 @@ class RowSystemSolver {
   // Preconditioned conjugate gradients on pattern.A, from solution_; true if converged.
   bool refine(Pattern& pattern, ClusterFactorization& cache);
   static int iteration_budget(const Pattern& pattern, int n);
+  static double factorization_multiply_adds(const Pattern& pattern);
   // Fill-reducing order of the rows of key_: AMD on the graph of row groups (solver.cpp).
   void order_by_groups(std::vector<int>& new_of_row);
   static constexpr int kRowsPerNode = 3;  // AMD nodes per group: rows / 3, at least 1
