@@ -361,9 +361,9 @@ bool RowSystemSolver::solve_sparse(const std::vector<ConstraintRow>& rows,
     sym.keep_rows_of_factor();
     if (sym.iteration_budget < 0) sym.iteration_budget = iteration_budget(sym, n);
     sym.factor_evaluation = cache.last_evaluation;
-    sym.live_when_factored.assign(n, 1);
+    sym.live.assign(n, 1);
     for (int k = 0; k < n; ++k)
-      if (is_dead(rows[row_ids[k]])) sym.live_when_factored[sym.new_of_row[k]] = 0;
+      if (is_dead(rows[row_ids[k]])) sym.live[sym.new_of_row[k]] = 0;
     sym.released.clear();
     solution_ = permuted_rhs_;
     sym.solve_in_place(solution_);
@@ -392,10 +392,8 @@ bool RowSystemSolver::solve_released(Pattern& sym, const std::vector<ConstraintR
   for (int k = 0; k < n; ++k) {
     const int p = sym.new_of_row[k];
     const bool dead = is_dead(rows[row_ids[k]]);
-    if (!dead && !sym.live_when_factored[p]) return false;  // a row came alive: not a release
-    if (dead && sym.live_when_factored[p] &&
-        std::find(sym.released.begin(), sym.released.end(), p) == sym.released.end())
-      newly.push_back(p);
+    if (!dead && !sym.live[p]) return false;  // a row came alive: not a release
+    if (dead && sym.live[p]) newly.push_back(p);
   }
   if (sym.release_budget < 0) {
     const double solve = 2.0 * static_cast<double>(sym.ldlt.matrixL().nestedExpression().nonZeros()) + n;
@@ -412,6 +410,7 @@ bool RowSystemSolver::solve_released(Pattern& sym, const std::vector<ConstraintR
     sym.released_columns.col(static_cast<Eigen::Index>(sym.released.size() + j)) = e;
   }
   sym.released.insert(sym.released.end(), newly.begin(), newly.end());
+  for (int p : newly) sym.live[p] = 0;
 
   solution_ = permuted_rhs_;
   for (int p : sym.released) solution_[p] = 0.0;

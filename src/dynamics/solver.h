@@ -85,7 +85,7 @@ struct ClusterFactorization {
     // Rows released since the factorisation (see RowSystemSolver::solve_released), valid while
     // factor_evaluation is the owner's current evaluation.
     long factor_evaluation = -1;         // ClusterFactorization::last_evaluation when factored
-    std::vector<char> live_when_factored;  // per permuted row: not a dead row then
+    std::vector<char> live;  // per permuted row: live in the factored A and not released since
     std::vector<int> released;             // permuted rows live then and dead now
     Eigen::MatrixXd released_columns;      // A^-1 e_r of each released row r (A: the factored)
     int release_budget = -1;  // released rows worth their solves against a factorisation
