@@ -21,6 +21,7 @@
 #include <fmt/format.h>
 
 #include "dynamics/initial_configuration.h"
+#include "dynamics/neighbor_search.h"
 #include "dynamics/simulation.h"
 #include "io/h5md.h"
 #include "io/scene.h"
@@ -107,6 +108,7 @@ int main(int argc, char** argv) {
   std::fflush(stdout);
 
   Totals totals;
+  const long rebuilds_before = sim.candidate_list_rebuilds();
   const auto t0 = std::chrono::steady_clock::now();
   for (std::int64_t k = 1; k <= steps; ++k) {
     sim.step();
@@ -143,6 +145,12 @@ int main(int argc, char** argv) {
   fmt::print("  contacts      worst approach in one (sub)step {:.3g} b = {:.3g} h_c; {:g} of {:g} steps "
              "taken in substeps\n",
              totals.max_approach, totals.max_approach / P.h_c, totals.substepped, n);
+  fmt::print("  search        candidate list rebuilt {} times, every {:.1f} steps (skin {:.2f} of "
+             "the cutoff)\n",
+             sim.candidate_list_rebuilds() - rebuilds_before,
+             n / std::max<double>(1.0, static_cast<double>(sim.candidate_list_rebuilds() -
+                                                           rebuilds_before)),
+             flocsim::NeighborSearch::kSkinOfCutoff);
   fmt::print("  peak memory   {:.1f} MiB (resident)\n", peak_rss_mib());
   return 0;
 }

@@ -10,10 +10,14 @@ NeighborSearch::NeighborSearch(const Params& P, int threads)
     : P_(P),
       own_pool_(std::make_unique<WorkerPool>(threads)),
       pool_(own_pool_.get()),
-      cutoff_(2.0 * P.l + 2.0 + P.h_c) {}
+      cutoff_(2.0 * P.l + 2.0 + P.h_c),
+      pairs_list_(cutoff_, kSkinOfCutoff * cutoff_) {}
 
 NeighborSearch::NeighborSearch(const Params& P, WorkerPool& pool)
-    : P_(P), pool_(&pool), cutoff_(2.0 * P.l + 2.0 + P.h_c) {}
+    : P_(P),
+      pool_(&pool),
+      cutoff_(2.0 * P.l + 2.0 + P.h_c),
+      pairs_list_(cutoff_, kSkinOfCutoff * cutoff_) {}
 
 NeighborSearch::~NeighborSearch() = default;
 
@@ -23,8 +27,7 @@ void NeighborSearch::find(const State& s, const LeesEdwardsBox& box,
   const int n = s.segments();
   axes_.resize(n);
   for (int i = 0; i < n; ++i) axes_[i] = axis(s.q[i]);
-  cells_.build(box, s.r, cutoff_);
-  cells_.find_pairs(pairs_);
+  pairs_list_.find_pairs(box, s.r, pairs_);
   // Candidates are tested in parallel into their own slots, then kept in pair order: the
   // contact list does not depend on the thread count.
   const int np = static_cast<int>(pairs_.size());
@@ -35,7 +38,16 @@ void NeighborSearch::find(const State& s, const LeesEdwardsBox& box,
     c.seg_a = -1;
     const int a = pair.i, b = pair.j;
     if (s.fiber_of(a) == s.fiber_of(b) && b - a < 2) return;  // joined neighbours
-    const Vec3 rb = s.r[a] + pair.separation;                 // image of b next to a
+    // Cheap lower bounds on the axes' distance first: every point of b's axis lies within l of
+    // its centre, and a distance to a line changes by at most a point's move, so the distance
+    // exceeds that of b's centre from a's line less l (and the same from b's line). A pair beyond
+    // 2 + h_c by a margin far above rounding cannot be in contact; the exact test decides the rest.
+    const Vec3& d = pair.separation;
+    const double reach = P_.l + 2.0 + P_.h_c + 1e-9 * cutoff_;
+    const double reach2 = reach * reach;
+    const double along_a = d.dot(axes_[a]), along_b = d.dot(axes_[b]), d2 = d.squaredNorm();
+    if (d2 - along_a * along_a > reach2 || d2 - along_b * along_b > reach2) return;
+    const Vec3 rb = s.r[a] + pair.separation;  // image of b next to a
     const auto geom = spherocylinder_contact(s.r[a], axes_[a], P_.l, rb, axes_[b], P_.l);
     if (!(geom.gap < P_.h_c)) return;
     c.seg_a = a;

@@ -7,6 +7,7 @@
 
 #include "dynamics/box.h"
 #include "dynamics/cell_list.h"
+#include "dynamics/pair_list.h"
 #include "dynamics/contacts.h"
 #include "dynamics/worker_pool.h"
 #include "model/params.h"
@@ -26,6 +27,13 @@ class NeighborSearch {
 
   // Centre-distance cut-off of candidate pairs: 2l + 2b + h_c [b].
   double cutoff() const { return cutoff_; }
+  // Rebuilds of the candidate list since construction (SkinPairList).
+  long rebuilds() const { return pairs_list_.rebuilds(); }
+
+  // Skin of the candidate list as a fraction of the cutoff. Exact at any value (pair_list.h);
+  // it trades list rebuilds (a cell sweep at cutoff + skin) against the pairs tested per step.
+  // Measured (bench/README.md, "Contact search"): fig3a placed and its floc, one thread.
+  static constexpr double kSkinOfCutoff = 0.1;
 
  private:
   const Params& P_;
@@ -33,7 +41,7 @@ class NeighborSearch {
   WorkerPool* pool_;
   double cutoff_;
   std::vector<Contact> candidate_;  // per candidate pair; seg_a < 0 when not in contact
-  CellList cells_;
+  SkinPairList pairs_list_;
   std::vector<NeighbourPair> pairs_;
   std::vector<Vec3> axes_;
 };

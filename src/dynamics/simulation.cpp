@@ -151,6 +151,8 @@ void Simulation::evaluate() {
   times_.solve += seconds_since(t0);
 }
 
+long Simulation::candidate_list_rebuilds() const { return finder_->rebuilds(); }
+
 void Simulation::find_contacts() {
   finder_->find(s_, box(), contacts_);
   for (auto& list : contacts_of_fiber_) list.clear();

@@ -94,6 +94,8 @@ class Simulation {
   const std::vector<Contact>& contacts() const { return contacts_; }
   const SegmentLoads& loads() const { return loads_; }
   const StepDiagnostics& diagnostics() const { return diag_; }
+  // Rebuilds of the contact search's candidate list since construction (dynamics/pair_list.h).
+  long candidate_list_rebuilds() const;
   StageTimes stage_times() const;
   void reset_stage_times();
 
