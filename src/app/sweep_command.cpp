@@ -271,9 +271,19 @@ int call_snakemake(const RunSettings& s) {
   return spawn(argv);
 }
 
-// The pooled verdict of a point, from its analysis.
-bool point_flocculated(const fs::path& dir, const SweepPoint& p) {
-  return read_json(dir / "points" / (p.id + ".json")).at("flocculated").get<bool>();
+// The boolean `verdict` of a point's analysis (`flocsim analyze --json` of its runs).
+bool point_verdict(const fs::path& dir, const SweepPoint& p, const std::string& verdict) {
+  const fs::path file = dir / "points" / (p.id + ".json");
+  const json a = read_json(file);
+  if (!a.contains(verdict) || !a.at(verdict).is_boolean())
+    throw UsageError(fmt::format("{}: the point's analysis has no boolean \"{}\" ([search] verdict); "
+                                 "its booleans: {}", file.string(), verdict, [&] {
+                                   std::vector<std::string> names;
+                                   for (const auto& [k, v] : a.items())
+                                     if (v.is_boolean()) names.push_back(k);
+                                   return fmt::format("{}", fmt::join(names, ", "));
+                                 }()));
+  return a.at(verdict).get<bool>();
 }
 
 // ---- the table ---------------------------------------------------------------------------------
@@ -446,83 +456,162 @@ struct Bracket {
   double low, high;
 };
 
-// Runs a [search]: round 0 the bracket ends, then points_per_round points spread inside the
-// bracket each round, until high - low < width. Assumes one change of verdict along the key.
+// One bisection of a [search]: the values of the other varied keys it runs at, its verdicts so
+// far (searched value -> verdict), its rounds and its bracket.
+struct Bisection {
+  std::vector<std::pair<std::string, std::string>> fixed;
+  std::map<double, bool> verdicts;
+  json rounds = json::array();
+  Bracket bracket{0.0, 0.0};
+  bool done = false;
+  json result;
+};
+
+std::string describe_values(const std::vector<std::pair<std::string, std::string>>& values) {
+  std::string text;
+  for (const auto& [k, v] : values) text += fmt::format("{}{} = {}", text.empty() ? "" : ", ", k, v);
+  return text;
+}
+
+// Runs a [search]: one bisection per combination of the other varied keys, all advanced together
+// (one Snakemake call per round, so the runs of different bisections share the cores). Round 0
+// is the bracket ends, then points_per_round points spread inside each bracket per round, until
+// high - low < width. Assumes one change of verdict along the key.
 int search(const Sweep& sweep, const RunSettings& s) {
   const SweepSearch& q = *sweep.search;
   std::vector<SweepPoint> points = sweep.points;  // every point so far, so the table holds all
-  std::map<double, bool> verdicts;                // value -> flocculated
-  json rounds = json::array();
-  Bracket b{q.low, q.high};
-  const auto value_of = [&](const SweepPoint& p) { return std::stod(p.values.front().second); };
-  const auto side = [&](bool flocculated) { return flocculated == q.flocculated_above; };
-  json result;
-  for (int round = 0;; ++round) {
-    std::vector<double> values;
-    if (round == 0) {
-      values = {q.low, q.high};
+  std::vector<Bisection> bisections;
+  for (const auto& fixed : sweep.search_combinations) {
+    Bisection b;
+    b.fixed = fixed;
+    b.bracket = {q.low, q.high};
+    bisections.push_back(std::move(b));
+  }
+  const auto side = [&](bool holds) { return holds == q.true_above; };
+  const auto word = [&](bool holds) { return holds ? q.verdict : "not " + q.verdict; };
+  const auto where = [&](const Bisection& b) {
+    return b.fixed.empty() ? std::string() : fmt::format(" at {}", describe_values(b.fixed));
+  };
+  const auto finish = [&](Bisection& b) {
+    b.done = true;
+    const Bracket& r = b.bracket;
+    fmt::print("flocsim sweep: {}{}: the verdict changes between {} = {:.6g} ({}) and {:.6g} ({}); "
+               "width {:.3g} (asked < {:.3g}) after {} rounds, {} points\n",
+               q.verdict, where(b), q.key, r.low, word(b.verdicts.at(r.low)), r.high,
+               word(b.verdicts.at(r.high)), r.high - r.low, q.width, b.rounds.size(),
+               b.verdicts.size());
+    b.result = {{"key", q.key},     {"found", true},    {"low", r.low},
+                {"high", r.high},   {"width", q.width}, {"verdict", q.verdict},
+                {"side", q.true_above ? "above" : "below"}, {"rounds", b.rounds}};
+    if (q.verdict == "flocculated") b.result["flocculated"] = q.true_above ? "above" : "below";
+  };
+  // search.json after every round: a finished bisection's result, an open one's bracket so far.
+  const auto state_of = [&](const Bisection& b) {
+    if (b.done) return b.result;
+    return json{{"key", q.key},        {"done", false}, {"low", b.bracket.low},
+                {"high", b.bracket.high}, {"verdict", q.verdict}, {"rounds", b.rounds}};
+  };
+  const auto write_result = [&] {
+    json out;
+    if (bisections.size() == 1 && bisections.front().fixed.empty()) {
+      out = state_of(bisections.front());
     } else {
-      for (int k = 1; k <= q.points_per_round; ++k) {
-        double v = b.low + (b.high - b.low) * k / (q.points_per_round + 1);
-        if (q.integer) v = std::round(v);
-        if (v > b.low && v < b.high && !verdicts.count(v) &&
-            std::find(values.begin(), values.end(), v) == values.end())
-          values.push_back(v);
+      json list = json::array();
+      for (const Bisection& b : bisections) {
+        json values = json::object();
+        for (const auto& [k, v] : b.fixed) values[k] = typed_value(v);
+        json entry{{"values", values}};
+        const json state = state_of(b);
+        for (const auto& [k, v] : state.items()) entry[k] = v;
+        list.push_back(entry);
       }
-      if (values.empty()) break;  // integers: no value left inside the bracket
-      for (double v : values) points.push_back(make_point(sweep, {{q.key, toml_number(v, q.integer)}}));
+      out = {{"key", q.key}, {"verdict", q.verdict}, {"side", q.true_above ? "above" : "below"},
+             {"searches", list}};
     }
+    write_file(s.dir / "search.json", out.dump(1) + "\n");
+  };
+
+  for (int round = 0;; ++round) {
+    // This round's values of every open bisection, and their points.
+    std::vector<std::vector<std::pair<double, std::string>>> asked(bisections.size());
+    for (std::size_t k = 0; k < bisections.size(); ++k) {
+      Bisection& b = bisections[k];
+      if (b.done) continue;
+      if (round == 0) {
+        asked[k] = {{q.low, points[2 * k].id}, {q.high, points[2 * k + 1].id}};
+        continue;
+      }
+      for (int j = 1; j <= q.points_per_round; ++j) {
+        double v = b.bracket.low + (b.bracket.high - b.bracket.low) * j / (q.points_per_round + 1);
+        if (q.integer) v = std::round(v);
+        const bool fresh = std::none_of(asked[k].begin(), asked[k].end(),
+                                        [&](const auto& a) { return a.first == v; });
+        if (v > b.bracket.low && v < b.bracket.high && !b.verdicts.count(v) && fresh) {
+          auto values = b.fixed;
+          values.emplace_back(q.key, toml_number(v, q.integer));
+          points.push_back(make_point(sweep, std::move(values)));
+          asked[k].emplace_back(v, points.back().id);
+        }
+      }
+      if (asked[k].empty()) finish(b);  // integers: no value left inside the bracket
+    }
+    if (std::all_of(asked.begin(), asked.end(), [](const auto& a) { return a.empty(); })) break;
     prepare_runs(s.dir, points, s.allow_mixed);
     write_file(s.dir / kPlanFile, plan_json(sweep, points, s.allow_mixed).dump(1) + "\n");
-    fmt::print(stderr, "flocsim sweep: search round {}: {} = {}\n", round, q.key, fmt::join(values, ", "));
+    for (std::size_t k = 0; k < bisections.size(); ++k) {
+      if (asked[k].empty()) continue;
+      std::vector<double> values;
+      for (const auto& a : asked[k]) values.push_back(a.first);
+      fmt::print(stderr, "flocsim sweep: search round {}{}: {} = {}\n", round, where(bisections[k]),
+                 q.key, fmt::join(values, ", "));
+    }
     if (const int status = call_snakemake(s); status != 0) return status;
-    json round_json = json::array();
-    for (const SweepPoint& p : points) {
-      const double v = value_of(p);
-      if (!verdicts.count(v) && std::find(values.begin(), values.end(), v) != values.end()) {
-        verdicts[v] = point_flocculated(s.dir, p);
-        round_json.push_back({{"value", v}, {"point", p.id}, {"flocculated", verdicts[v]}});
+    const std::map<std::string, const SweepPoint*> point_of_id = [&] {
+      std::map<std::string, const SweepPoint*> m;
+      for (const SweepPoint& p : points) m[p.id] = &p;
+      return m;
+    }();
+    for (std::size_t k = 0; k < bisections.size(); ++k) {
+      if (asked[k].empty()) continue;
+      Bisection& b = bisections[k];
+      json round_json = json::array();
+      for (const auto& [v, id] : asked[k]) {
+        b.verdicts[v] = point_verdict(s.dir, *point_of_id.at(id), q.verdict);
+        round_json.push_back({{"value", v}, {"point", id}, {q.verdict, b.verdicts[v]}});
       }
-    }
-    rounds.push_back(round_json);
-    if (round == 0 && (side(verdicts[q.low]) || !side(verdicts[q.high]))) {
-      const std::string what = q.flocculated_above ? "flocculated at high values" : "flocculated at low values";
-      fmt::print("flocsim sweep: no threshold in [{}, {}]: {} = {} is {} and {} = {} is {}; the search "
-                 "looks for one change of verdict ({}); widen the bracket\n",
-                 q.low, q.high, q.key, q.low, verdicts[q.low] ? "flocculated" : "homogeneous", q.key,
-                 q.high, verdicts[q.high] ? "flocculated" : "homogeneous", what);
-      result = {{"key", q.key}, {"found", false}, {"rounds", rounds}};
-      write_file(s.dir / "search.json", result.dump(1) + "\n");
-      return kExitOk;
-    }
-    // The new bracket: the last value on the low side before the first on the high side.
-    bool monotone = true, seen_high_side = false;
-    std::optional<double> first_high;
-    double last_low = q.low;
-    for (const auto& [v, f] : verdicts) {
-      if (side(f)) {
-        if (!first_high) first_high = v;
-        seen_high_side = true;
-      } else {
-        if (seen_high_side) monotone = false;
-        if (!first_high) last_low = v;
+      b.rounds.push_back(round_json);
+      if (round == 0 && (side(b.verdicts[q.low]) || !side(b.verdicts[q.high]))) {
+        fmt::print("flocsim sweep: {}{}: no threshold in [{}, {}]: {} = {} is {} and {} = {} is {}; "
+                   "the search looks for one change of verdict ({} {} the threshold); widen the "
+                   "bracket\n",
+                   q.verdict, where(b), q.low, q.high, q.key, q.low, word(b.verdicts[q.low]), q.key,
+                   q.high, word(b.verdicts[q.high]), q.verdict, q.true_above ? "above" : "below");
+        b.done = true;
+        b.result = {{"key", q.key}, {"found", false}, {"verdict", q.verdict}, {"rounds", b.rounds}};
+        continue;
       }
+      // The new bracket: the last value on the low side before the first on the high side.
+      bool monotone = true, seen_high_side = false;
+      std::optional<double> first_high;
+      double last_low = q.low;
+      for (const auto& [v, f] : b.verdicts) {
+        if (side(f)) {
+          if (!first_high) first_high = v;
+          seen_high_side = true;
+        } else {
+          if (seen_high_side) monotone = false;
+          if (!first_high) last_low = v;
+        }
+      }
+      b.bracket = {last_low, *first_high};
+      if (!monotone)
+        fmt::print(stderr, "flocsim sweep: warning: {}{}: the verdicts along {} change more than "
+                           "once; the bracket kept is the lowest change\n", q.verdict, where(b), q.key);
+      if (b.bracket.high - b.bracket.low < q.width) finish(b);
     }
-    b = {last_low, *first_high};
-    if (!monotone)
-      fmt::print(stderr, "flocsim sweep: warning: the verdicts along {} change more than once; the "
-                         "bracket kept is the lowest change\n", q.key);
-    if (b.high - b.low < q.width) break;
+    write_result();
   }
-  const auto verdict = [&](double v) { return verdicts.at(v) ? "flocculated" : "homogeneous"; };
-  fmt::print("flocsim sweep: the verdict changes between {} = {:.6g} ({}) and {:.6g} ({}); width "
-             "{:.3g} < {:.3g} after {} rounds, {} points\n",
-             q.key, b.low, verdict(b.low), b.high, verdict(b.high), b.high - b.low, q.width,
-             rounds.size(), verdicts.size());
-  result = {{"key", q.key},      {"found", true},       {"low", b.low},     {"high", b.high},
-            {"width", q.width},  {"flocculated", q.flocculated_above ? "above" : "below"},
-            {"rounds", rounds}};
-  write_file(s.dir / "search.json", result.dump(1) + "\n");
+  write_result();
   return kExitOk;
 }
 

@@ -362,9 +362,10 @@ Sweep load_sweep(const std::string& path) {
     for (const auto& [k, v] : *search) {
       const std::string name(k.str());
       if (name != "key" && name != "low" && name != "high" && name != "width" &&
-          name != "flocculated" && name != "points_per_round")
+          name != "flocculated" && name != "verdict" && name != "side" &&
+          name != "points_per_round")
         throw SweepError(fmt::format("{}:{}: [search] {} = {}: unknown key; allowed: key, low, high, "
-                                     "width, flocculated, points_per_round",
+                                     "width, flocculated, verdict, side, points_per_round",
                                      path, k.source().begin.line, name, value_text(v)));
     }
     const auto number = [&](const char* key) {
@@ -395,13 +396,28 @@ Sweep load_sweep(const std::string& path) {
     if (!(s.width > 0.0))
       throw SweepError(fmt::format("{}: [search] width = {}: allowed: width > 0", where_search,
                                    toml_number(s.width, false)));
-    if (const toml::node* f = search->get("flocculated")) {
+    if (const toml::node* v = search->get("verdict")) {
+      const auto* name = v->as_string();
+      if (!name || name->get().empty())
+        throw SweepError(fmt::format("{}: [search] verdict = {}: allowed: the name of a boolean of "
+                                     "the point's analysis, e.g. \"flocculated\" or \"intact\"",
+                                     at(*v), value_text(*v)));
+      s.verdict = name->get();
+    }
+    // flocculated = ... for the default verdict; side = ... for any verdict.
+    for (const char* side_key : {"flocculated", "side"}) {
+      const toml::node* f = search->get(side_key);
+      if (!f) continue;
+      if (std::string(side_key) == "flocculated" && s.verdict != "flocculated")
+        throw SweepError(fmt::format("{}: [search] flocculated = {} with verdict = \"{}\": give the "
+                                     "side of that verdict as side = \"above\" or \"below\"",
+                                     at(*f), value_text(*f), s.verdict));
       const auto* side = f->as_string();
       if (!side || (side->get() != "above" && side->get() != "below"))
-        throw SweepError(fmt::format("{}: [search] flocculated = {}: allowed: \"above\" (the "
-                                     "threshold is the lowest value that flocculates) or \"below\"",
-                                     at(*f), value_text(*f)));
-      s.flocculated_above = side->get() == "above";
+        throw SweepError(fmt::format("{}: [search] {} = {}: allowed: \"above\" (the threshold is "
+                                     "the lowest value where {} holds) or \"below\"",
+                                     at(*f), side_key, value_text(*f), s.verdict));
+      s.true_above = side->get() == "above";
     }
     if (const toml::node* p = search->get("points_per_round")) {
       if (!p->is_integer() || p->as_integer()->get() < 1 || p->as_integer()->get() > 64)
@@ -409,10 +425,6 @@ Sweep load_sweep(const std::string& path) {
                                      "[1, 64]", at(*p), value_text(*p)));
       s.points_per_round = static_cast<int>(p->as_integer()->get());
     }
-    if (!groups.empty())
-      throw SweepError(fmt::format("{}: [search] with varied keys ({}...): a search varies one key; "
-                                   "only run.seed may be varied beside it", where_search,
-                                   sweep.varied_keys.front()));
     sweep.varied_keys.push_back(s.key);
     sweep.search = s;
   }
@@ -451,22 +463,31 @@ Sweep load_sweep(const std::string& path) {
   }
 
   // Crossed expansion, the first group slowest; every point resolved before anything runs.
+  std::vector<std::vector<std::pair<std::string, std::string>>> combinations;
+  std::vector<std::size_t> index(groups.size(), 0);
+  while (true) {
+    std::vector<std::pair<std::string, std::string>> values;
+    for (std::size_t g = 0; g < groups.size(); ++g)
+      for (std::size_t k = 0; k < groups[g].keys.size(); ++k)
+        values.emplace_back(groups[g].keys[k], groups[g].rows[index[g]][k]);
+    combinations.push_back(std::move(values));
+    std::size_t g = groups.size();
+    while (g > 0 && ++index[g - 1] == groups[g - 1].rows.size()) index[--g] = 0;
+    if (g == 0) break;
+  }
   if (sweep.search) {
+    // One search per combination of the other keys; round 0 is the two ends of each bracket.
     const SweepSearch& s = *sweep.search;
-    sweep.points.push_back(make_point(sweep, {{s.key, toml_number(s.low, s.integer)}}));
-    sweep.points.push_back(make_point(sweep, {{s.key, toml_number(s.high, s.integer)}}));
-  } else {
-    std::vector<std::size_t> index(groups.size(), 0);
-    while (true) {
-      std::vector<std::pair<std::string, std::string>> values;
-      for (std::size_t g = 0; g < groups.size(); ++g)
-        for (std::size_t k = 0; k < groups[g].keys.size(); ++k)
-          values.emplace_back(groups[g].keys[k], groups[g].rows[index[g]][k]);
-      sweep.points.push_back(make_point(sweep, std::move(values)));
-      std::size_t g = groups.size();
-      while (g > 0 && ++index[g - 1] == groups[g - 1].rows.size()) index[--g] = 0;
-      if (g == 0) break;
+    for (const auto& values : combinations) {
+      for (const double end : {s.low, s.high}) {
+        auto point_values = values;
+        point_values.emplace_back(s.key, toml_number(end, s.integer));
+        sweep.points.push_back(make_point(sweep, std::move(point_values)));
+      }
     }
+    sweep.search_combinations = std::move(combinations);
+  } else {
+    for (auto& values : combinations) sweep.points.push_back(make_point(sweep, std::move(values)));
   }
   std::set<std::string> ids;
   for (const SweepPoint& p : sweep.points)

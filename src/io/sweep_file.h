@@ -11,12 +11,14 @@
 //   [[zip]]                              # varied together, element by element; crossed with
 //   suspension.fibers = [10, 20]         # [vary] and the other [[zip]] groups
 //   suspension.box = [1.5, 2.0]
-//   [search]                             # bisection on one key instead of a grid
-//   key = "contact.mu_stat"              # (run.seed may still be varied in [vary])
-//   low = 0
+//   [search]                             # bisection on one key instead of a grid: one search
+//   key = "contact.mu_stat"              # for every combination of the keys in [vary] and
+//   low = 0                              # [[zip]] (run.seed: realisations of each point)
 //   high = 40
 //   width = 5                            # stop when high - low < width
 //   flocculated = "above"                # the side of the threshold that flocculates
+//   verdict = "intact"                   # or: another boolean of the point's analysis, and
+//   side = "above"                       #   the side where it is true
 //   points_per_round = 1                 # points between the bracket ends per round
 //   [report]                             # the plots `flocsim sweep report` draws
 //   map = ["contact.mu_stat", "fiber.stiffness"]   # x and y keys: filled = flocculated
@@ -73,7 +75,10 @@ struct SweepSearch {
   double low = 0.0, high = 0.0;  // the bracket to start from
   double width = 0.0;            // stop once high - low < width
   bool integer = false;          // low and high were integers: points are integers too
-  bool flocculated_above = true;  // flocculated at high values (else at low values)
+  // The boolean of a point's analysis (`flocsim analyze --json`) whose change is searched, and
+  // whether it holds above the threshold (else below).
+  std::string verdict = "flocculated";
+  bool true_above = true;
   int points_per_round = 1;
 };
 
@@ -90,6 +95,9 @@ struct Sweep {
   std::vector<std::string> report_map;    // x, y keys (empty: none)
   std::vector<std::string> report_curve;  // x key, metric (empty: none)
   std::vector<SweepPoint> points;         // the grid (for a search: its first round, low and high)
+  // A search: the values of the other varied keys of each of its searches (one empty entry when
+  // only the searched key varies), in expansion order.
+  std::vector<std::vector<std::pair<std::string, std::string>>> search_combinations;
   std::map<std::string, std::string> key_where;  // "section.key" -> "file:line: [vary]", for messages
 };
 

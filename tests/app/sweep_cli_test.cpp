@@ -102,8 +102,32 @@ TEST_F(SweepCli, UnknownSceneKeyIsRefusedNamingKeyAndValue) {
 TEST_F(SweepCli, UnknownSweepKeyIsRefused) {
   write_sweep("[vray]\ncontact.mu_stat = [0, 20]\n");
   expect_refused({"sweep.toml:2: vray", "unknown key", "[vary]"});
-  write_sweep("[search]\nkey = \"contact.mu_stat\"\nlow = 0\nhigh = 1\nwidth = 0.1\nside = 1\n");
-  expect_refused({"[search] side = 1", "unknown key"});
+  write_sweep("[search]\nkey = \"contact.mu_stat\"\nlow = 0\nhigh = 1\nwidth = 0.1\nsides = 1\n");
+  expect_refused({"[search] sides = 1", "unknown key"});
+}
+
+TEST_F(SweepCli, SearchVerdictAndSideAreChecked) {
+  const std::string search = "[search]\nkey = \"contact.mu_stat\"\nlow = 0\nhigh = 1\nwidth = 0.1\n";
+  write_sweep(search + "side = 1\n");
+  expect_refused({"[search] side = 1", "allowed: \"above\"", "or \"below\""});
+  write_sweep(search + "verdict = \"intact\"\nflocculated = \"above\"\n");
+  expect_refused({"flocculated = 'above' with verdict = \"intact\"", "side = \"above\""});
+  write_sweep(search + "verdict = 3\n");
+  expect_refused({"[search] verdict = 3", "the name of a boolean"});
+  // The searched key cannot also be a grid axis.
+  write_sweep("[vary]\ncontact.mu_stat = [0, 1]\n" + search);
+  expect_refused({"contact.mu_stat", "set twice"});
+}
+
+TEST_F(SweepCli, SearchOnAGridExpandsTheBracketEndsOfEveryCombination) {
+  write_sweep("[vary]\nfiber.stiffness = [0.01, 0.1]\n[search]\nkey = \"contact.mu_stat\"\nlow = 0\n"
+              "high = 8\nwidth = 1\nverdict = \"intact\"\nside = \"above\"\n");
+  const std::vector<std::string> lines = expand_lines();
+  ASSERT_EQ(lines.size(), 4u);
+  const char* rows[] = {"fiber.stiffness=0.01 contact.mu_stat=0", "fiber.stiffness=0.01 contact.mu_stat=8",
+                        "fiber.stiffness=0.1 contact.mu_stat=0", "fiber.stiffness=0.1 contact.mu_stat=8"};
+  for (std::size_t k = 0; k < 4; ++k)
+    EXPECT_NE(lines[k].find(rows[k]), std::string::npos) << rows[k] << " is not line " << k << ": " << lines[k];
 }
 
 TEST_F(SweepCli, EmptyRangeOrListIsRefused) {

@@ -2,7 +2,8 @@
 # The threshold search of `flocsim sweep run` (search_sweep.toml): rounds of bisection, each a
 # Snakemake run of one new point, until the bracket is narrower than the width. The verdict of
 # every point changes at the g(first bin) of the suspension, so the final bracket must hold that
-# value, read here from the runs' own `flocsim analyze`.
+# value, read here from the runs' own `flocsim analyze`. Then the same on a grid
+# (search_grid_sweep.toml): one bisection per first-bin width, each holding its own g.
 # Usage: search_test.sh FLOCSIM WORK_DIR
 set -euo pipefail
 flocsim=$1
@@ -10,7 +11,7 @@ work=$2
 here=$(cd "$(dirname "$0")" && pwd)
 rm -rf "$work"
 mkdir -p "$work"
-cp "$here/tiny_scene.toml" "$here/search_sweep.toml" "$work/"
+cp "$here/tiny_scene.toml" "$here/search_sweep.toml" "$here/search_grid_sweep.toml" "$work/"
 cd "$work"
 "$flocsim" sweep run search_sweep.toml -o out --cores 2 > search.log 2>&1 ||
   { echo "search_test: FAIL: the search failed: $(tail -20 search.log)" >&2; exit 1; }
@@ -48,4 +49,38 @@ if problems:
     print("search_test: FAIL:\n  " + "\n  ".join(problems), file=sys.stderr)
     sys.exit(1)
 print(f"search_test: passed; g(first bin) = {g:.4f} in ({s['low']}, {s['high']}] after {len(s['rounds'])} rounds")
+PY
+
+"$flocsim" sweep run search_grid_sweep.toml -o grid --cores 2 > search_grid.log 2>&1 ||
+  { echo "search_test: FAIL: the grid search failed: $(tail -20 search_grid.log)" >&2; exit 1; }
+/usr/bin/python3 - "$flocsim" <<'PY'
+import json, math, subprocess, sys
+flocsim = sys.argv[1]
+s = json.load(open("grid/search.json"))
+rows = json.load(open("grid/sweep.json"))["rows"]
+problems = []
+if s.get("verdict") != "flocculated" or s.get("side") != "below" or len(s.get("searches", [])) != 2:
+    problems.append(f"expected two searches of 'flocculated' below the threshold: {s}")
+expected_rounds = 1 + math.ceil(math.log2((4.0 - 0.05) / 0.3))
+for one in s.get("searches", []):
+    width = one["values"]["analysis.bin_width"]
+    mine = [r for r in rows if r["analysis.bin_width"] == width]
+    run = mine[0]["runs"].split()[0]
+    g = json.loads(subprocess.run([flocsim, "analyze", f"grid/runs/{run}/run.h5", "--json"],
+                                  capture_output=True, text=True, check=True).stdout)["g_001L"]
+    if not one["found"] or not (one["low"] <= g < one["high"]) or not one["high"] - one["low"] < 0.3:
+        problems.append(f"bin width {width}: bracket {one} does not hold g(first bin) = {g} within 0.3")
+    if len(one["rounds"]) != expected_rounds or len(mine) != expected_rounds + 1:
+        problems.append(f"bin width {width}: {len(one['rounds'])} rounds and {len(mine)} points, "
+                        f"bisection takes {expected_rounds} rounds and {expected_rounds + 1} points")
+    for r in mine:
+        if r["flocculated"] != (g >= r["analysis.g_threshold"]):
+            problems.append(f"bin width {width}, threshold {r['analysis.g_threshold']}: verdict {r['flocculated']}, g = {g}")
+gs = {one["values"]["analysis.bin_width"]: (one["low"], one["high"]) for one in s.get("searches", [])}
+if len(set(gs.values())) < 2:
+    problems.append(f"both widths gave the same bracket {gs}: the grid did not separate them")
+if problems:
+    print("search_test: FAIL (grid):\n  " + "\n  ".join(problems), file=sys.stderr)
+    sys.exit(1)
+print(f"search_test: grid passed; brackets {gs}")
 PY
