@@ -28,6 +28,12 @@ int rows_per_joint(const Params& P) {
 
 void append_joint_rows(const Params& P, const State& s, int fiber, double dt,
                        std::vector<ConstraintRow>& rows) {
+  const std::size_t first = rows.size();
+  rows.resize(first + static_cast<std::size_t>(rows_per_joint(P) * (s.segments_per_fiber - 1)));
+  write_joint_rows(P, s, fiber, dt, rows.data() + first);
+}
+
+void write_joint_rows(const Params& P, const State& s, int fiber, double dt, ConstraintRow* out) {
   const double beta_over_dt = P.spec.drift_beta / dt;
   const Vec3 K = joint_stiffness(P);
   const int first = s.first_segment(fiber);
@@ -43,7 +49,7 @@ void append_joint_rows(const Params& P, const State& s, int fiber, double dt,
       row.J_a = point_velocity_row(t, G_i);
       row.J_b = -point_velocity_row(t, G_n);
       row.target = -beta_over_dt * g[k];
-      rows.push_back(row);
+      *out++ = row;
     }
     if (P.spec.joint == JointType::pin) {
       const Vec3 e2_i = s.q[i] * Vec3::UnitY();
@@ -54,7 +60,7 @@ void append_joint_rows(const Params& P, const State& s, int fiber, double dt,
       row.J_a.tail<3>() = n;
       row.J_b.tail<3>() = -n;
       row.target = -beta_over_dt * e2_i.dot(p_n);
-      rows.push_back(row);
+      *out++ = row;
     }
     if (P.spec.bending == Bending::implicit) {
       for (int k = 0; k < 3; ++k) {
@@ -66,7 +72,7 @@ void append_joint_rows(const Params& P, const State& s, int fiber, double dt,
         row.J_a.tail<3>() = -e_k;
         row.J_b.tail<3>() = e_k;
         row.compliance = 1.0 / (K[k] * dt);
-        rows.push_back(row);
+        *out++ = row;
       }
     }
   }

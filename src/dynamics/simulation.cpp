@@ -211,18 +211,12 @@ bool Simulation::couples(int c) const {
 }
 
 void Simulation::solve_constraints() {
-  const int n = s_.segments();
   const double dt = step_dt_;
-  pool_->for_each(n, 64, [&](int i, int) {
-    const Vec3 p = axis(s_.q[i]);
-    M_[i] = segment_mobility(P_, p);
-    V_inf_[i] = free_segment_velocity(P_, s_.r[i], p);
-    set_free_velocity(i);
-  });
 
-  // Joint rows of every fiber, contiguous per fiber, then two rows per stuck contact.
-  rows_.clear();
-  for (int f = 0; f < s_.fibers(); ++f) append_joint_rows(P_, s_, f, dt, rows_);
+  // Joint rows of every fiber, contiguous per fiber (written by each cluster's thread below,
+  // with the mobilities of its segments), then the rows of the contacts.
+  const int rows_per_fiber = rows_per_joint(P_) * (P_.N_seg - 1);
+  rows_.resize(static_cast<std::size_t>(s_.fibers() * rows_per_fiber));
   joint_rows_ = static_cast<int>(rows_.size());
   const LeesEdwardsBox b = box();
   const int ncontacts = static_cast<int>(contacts_.size());
@@ -293,6 +287,15 @@ void Simulation::solve_constraints() {
   pool_->for_each(nc, 1, [&](int k, int thread) {
     const int cluster = order[k];
     if (interrupt_requested()) return;
+    for (int f : clusters[cluster]) {
+      write_joint_rows(P_, s_, f, dt, rows_.data() + static_cast<std::size_t>(f) * rows_per_fiber);
+      for (int i = s_.first_segment(f); i < s_.first_segment(f) + P_.N_seg; ++i) {
+        const Vec3 p = axis(s_.q[i]);
+        M_[i] = segment_mobility(P_, p);
+        V_inf_[i] = free_segment_velocity(P_, s_.r[i], p);
+        set_free_velocity(i);
+      }
+    }
     if (!solve_cluster(clusters[cluster], thread, cache[cluster], iterations[cluster]))
       failures[cluster] = 1;
   });
