@@ -10,6 +10,7 @@
 
 #include "dynamics/neighbor_search.h"
 #include "io/scene.h"
+#include "metrics/floc_cohesion.h"
 #include "metrics/orientation.h"
 #include "metrics/percolation.h"
 
@@ -225,6 +226,15 @@ TrajectoryAnalysis analyze_trajectory(const TrajectoryReader& reader,
   analyse_structure(reader, w, options, a);
   analyse_observables(reader, a);
   analyse_flocs(w.frames.back(), a);
+  const double L = attribute_double(reader.parameters(), "fiber_length");
+  const auto spread = [&](const Frame& f) {
+    State s;
+    s.segments_per_fiber = reader.segments_per_fiber();
+    s.r = f.r;
+    return largest_center_distance(s, f.box) / L;
+  };
+  a.largest_center_distance_first = spread(reader.read_frame(0));
+  a.largest_center_distance_last = spread(w.frames.back());
   return a;
 }
 
@@ -247,6 +257,8 @@ AnalysisRecord to_record(const TrajectoryAnalysis& a) {
   r.attributes["largest_floc_spans"] = axes_text(a.largest_floc_spans);
   r.attributes["close_pairs"] = a.close_pairs;
   r.attributes["close_pairs_kept"] = a.close_pairs_kept;
+  r.attributes["largest_center_distance_first"] = a.largest_center_distance_first;
+  r.attributes["largest_center_distance_last"] = a.largest_center_distance_last;
   if (a.eta_sp) r.attributes["eta_sp"] = *a.eta_sp;
   const std::size_t bins = a.g.g.size();
   Array table{{bins, 3}, {}};
@@ -289,6 +301,7 @@ std::string to_json(const TrajectoryAnalysis& a) {
       "\"to_strain\": {}, \"strain_reached\": {}, \"frames\": {}, \"flocs\": {}, "
       "\"largest_floc_share\": {}, \"largest_floc_spans_share\": {}, "
       "\"largest_floc_spans\": [{}, {}, {}], \"close_pairs\": {}, \"close_pairs_kept\": {}, "
+      "\"largest_center_distance_first\": {}, \"largest_center_distance_last\": {}, "
       "\"g_r\": {}, \"undefined\": [{}]}}",
       num(a.g_001L), a.flocculated ? "true" : "false", num(a.g_threshold), first_bin_pairs(a.g),
       num(first_bin_ideal_pairs(a.g)), num(a.n_c),
@@ -296,7 +309,9 @@ std::string to_json(const TrajectoryAnalysis& a) {
       a.eta_sp ? num(*a.eta_sp) : "null", pp, num(a.from_strain), num(a.to_strain),
       num(a.strain_reached), a.frames, flocs, num(a.largest_floc_share),
       num(a.largest_floc_spans_share), a.largest_floc_spans[0], a.largest_floc_spans[1],
-      a.largest_floc_spans[2], a.close_pairs, num(a.close_pairs_kept), json_g_r(a.g), undefined);
+      a.largest_floc_spans[2], a.close_pairs, num(a.close_pairs_kept),
+      num(a.largest_center_distance_first), num(a.largest_center_distance_last), json_g_r(a.g),
+      undefined);
 }
 
 std::string summary_text(const TrajectoryAnalysis& a) {

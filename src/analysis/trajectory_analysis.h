@@ -43,6 +43,10 @@ struct TrajectoryAnalysis {
   std::int64_t close_pairs = 0;
   double close_pairs_kept = 0.0;
   double strain_reached = 0.0;
+  // Largest distance between two fiber centres (metrics/floc_cohesion.h) in the trajectory's
+  // first and last frames [L]: beside the last frame's flocs, how far a floc such as the star of
+  // Fig. 5 has come apart.
+  double largest_center_distance_first = 0.0, largest_center_distance_last = 0.0;
   // Metrics that do not exist for this run, each with the reason (a single fiber has no centre
   // pairs: g(r) is then empty and g_001L NaN). Empty for the runs of the paper.
   std::vector<std::string> undefined;

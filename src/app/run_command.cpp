@@ -17,6 +17,7 @@
 #include "app/commands.h"
 #include "dynamics/initial_configuration.h"
 #include "dynamics/simulation.h"
+#include "io/configuration_file.h"
 #include "io/h5md.h"
 #include "io/scene.h"
 #include "analysis/trajectory_analysis.h"
@@ -130,6 +131,17 @@ int run_command(const RunOptions& o) {
     // The stored scene is authoritative: the run continues what was started.
     const std::string stored = TrajectoryReader::open(out).scene_text();
     Scene started = parse_scene(stored, out + ":/parameters/scene");
+    if (scene.initial.configuration != InitialKind::random) {
+      // The configuration fixed N_fib and the box when the run started; the file is not read
+      // again (it may have changed or gone).
+      const Params begun = make_params(started.model);
+      try {
+        apply_configuration_size(scene, begun.N_fib, begun.box_side, out + " (being resumed)");
+      } catch (const ConfigurationError& e) {
+        fmt::print(stderr, "flocsim: --resume: {}\n", e.what());
+        return kExitBadInput;
+      }
+    }
     started.path = scene.path;  // where a scene was read from is not part of the run
     started.text = scene.text;
     started.overrides = scene.overrides;
@@ -150,16 +162,20 @@ int run_command(const RunOptions& o) {
     }
     initial = cp->state;
   }
-  const Params P = make_params(scene.model);
   if (!o.resume) {
     try {
-      initial = random_suspension(P, scene.model.seed);
+      // Random, the star or a file; the last two fix N_fib and the box in `scene`.
+      initial = resolve_initial_configuration(scene);
+    } catch (const ConfigurationError& e) {
+      fmt::print(stderr, "flocsim: {}\n", e.what());
+      return kExitBadInput;
     } catch (const std::runtime_error& e) {
       fmt::print(stderr, "flocsim: {}: {}\n", o.scene, e.what());
       return kExitBadInput;
     }
-    writer.emplace(TrajectoryWriter::create(out, P, format_scene(scene)));
   }
+  const Params P = make_params(scene.model);
+  if (!o.resume) writer.emplace(TrajectoryWriter::create(out, P, format_scene(scene)));
 
   Simulation sim(P, std::move(initial), threads);
   const double dt = P.spec.dt;

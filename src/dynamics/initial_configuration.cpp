@@ -101,3 +101,97 @@ State random_suspension(const Params& P, std::uint64_t seed) {
 }
 
 }  // namespace flocsim
+
+namespace flocsim {
+
+namespace {
+
+std::string vec_text(const Vec3& v) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", v.x(), v.y(), v.z()); }
+
+}  // namespace
+
+void check_configuration(const Params& P, const State& s) {
+  if (s.segments_per_fiber != P.N_seg)
+    throw ConfigurationError(fmt::format(
+        "{} segments per fiber, the scene has fiber.segments = {}; allowed: fibers of "
+        "fiber.segments segments",
+        s.segments_per_fiber, P.N_seg));
+  if (s.q.size() != s.r.size() || s.segments() % P.N_seg != 0)
+    throw ConfigurationError(fmt::format(
+        "{} segments, not a multiple of fiber.segments = {}; allowed: whole fibers",
+        s.segments(), P.N_seg));
+  if (s.fibers() != P.N_fib)
+    throw ConfigurationError(fmt::format("{} fibers where the run has N_fib = {}", s.fibers(),
+                                         P.N_fib));
+  for (int i = 0; i < s.segments(); ++i) {
+    if (!s.r[i].allFinite() || !s.q[i].coeffs().allFinite())
+      throw ConfigurationError(fmt::format("fiber {}, segment {}: a position or orientation is "
+                                           "not finite; allowed: finite numbers",
+                                           s.fiber_of(i), i - s.first_segment(s.fiber_of(i))));
+    if (!(std::abs(s.q[i].norm() - 1.0) <= 1e-9))
+      throw ConfigurationError(fmt::format(
+          "fiber {}, segment {}: quaternion norm {:.9g}; allowed: a unit quaternion (within 1e-9)",
+          s.fiber_of(i), i - s.first_segment(s.fiber_of(i)), s.q[i].norm()));
+  }
+  for (int f = 0; f < s.fibers(); ++f) {
+    const int first = s.first_segment(f);
+    for (int i = first; i + 1 < first + P.N_seg; ++i) {
+      const Vec3 p_i = axis(s.q[i]), p_next = axis(s.q[i + 1]);
+      const double gap = (s.r[i] + P.l * p_i - s.r[i + 1] + P.l * p_next).norm();
+      if (!(gap <= kConfigurationJointTolerance * P.l))
+        throw ConfigurationError(fmt::format(
+            "fiber {}: the joint between segments {} and {} is open by {:.4g} b: the segments "
+            "are not chained end to end with half-length l = {:.6g} b (fiber.aspect_ratio / "
+            "fiber.segments); allowed: r_i + l p_i = r_(i+1) - l p_(i+1) within {:g} l",
+            f, i - first, i + 1 - first, gap, P.l, kConfigurationJointTolerance));
+      if (P.spec.joint == JointType::pin) {
+        const double hinge = (s.q[i] * Vec3::UnitY()).dot(p_next);
+        if (!(std::abs(hinge) <= kConfigurationPinTolerance))
+          throw ConfigurationError(fmt::format(
+              "fiber {}: the pin joint between segments {} and {} is bent out of its hinge "
+              "plane, e2_i . p_(i+1) = {:.4g}; allowed: |e2_i . p_(i+1)| <= {:g} (fiber.joint = "
+              "\"pin\")",
+              f, i - first, i + 1 - first, hinge, kConfigurationPinTolerance));
+      }
+    }
+    const Vec3 c = fiber_center(s, f);
+    const bool inside = (c.array() >= 0.0).all() && (c.array() < P.box_side).all();
+    if (!inside)
+      throw ConfigurationError(fmt::format(
+          "fiber {}: its centre of mass {} b lies outside the box; allowed: centres of mass in "
+          "[0, {:.6g})^3 b (the box side)",
+          f, vec_text(c), P.box_side));
+  }
+  // Overlaps, in the box of the configuration's strain; fibers whose centres are farther apart
+  // than L + 2b cannot touch.
+  const LeesEdwardsBox box = LeesEdwardsBox::at_strain(P.box_side, s.strain, P.spec.shear_rate);
+  std::vector<Vec3> centres(static_cast<std::size_t>(s.fibers()));
+  for (int f = 0; f < s.fibers(); ++f) centres[static_cast<std::size_t>(f)] = fiber_center(s, f);
+  const double reach = P.L + 2.0;
+  const auto overlap = [&](int i, int j, const char* what) {
+    const Vec3 rj = s.r[i] + box.minimum_image(s.r[j] - s.r[i]);
+    const auto k = spherocylinder_contact(s.r[i], axis(s.q[i]), P.l, rj, axis(s.q[j]), P.l);
+    if (!(k.gap >= -kConfigurationOverlap)) {
+      const int fi = s.fiber_of(i), fj = s.fiber_of(j);
+      throw ConfigurationError(fmt::format(
+          "{}: segment {} of fiber {} and segment {} of fiber {} overlap (surface gap h = {:.4g} "
+          "b at {} b); allowed: no overlap, h >= {:g} b",
+          what, i - s.first_segment(fi), fi, j - s.first_segment(fj), fj, k.gap,
+          vec_text(k.contact_point), -kConfigurationOverlap));
+    }
+  };
+  for (int f = 0; f < s.fibers(); ++f) {
+    const int first = s.first_segment(f);
+    for (int i = first; i < first + P.N_seg; ++i)
+      for (int j = i + 2; j < first + P.N_seg; ++j) overlap(i, j, "a fiber overlaps itself");
+    for (int g = f + 1; g < s.fibers(); ++g) {
+      const auto fg = static_cast<std::size_t>(g), ff = static_cast<std::size_t>(f);
+      if (box.minimum_image(centres[fg] - centres[ff]).norm() > reach) continue;
+      for (int i = first; i < first + P.N_seg; ++i)
+        for (int j = s.first_segment(g); j < s.first_segment(g) + P.N_seg; ++j)
+          overlap(i, j, "fibers overlap");
+    }
+  }
+}
+
+}  // namespace flocsim

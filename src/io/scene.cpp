@@ -83,6 +83,17 @@ std::string_view to_string(Integrator i) {
 std::string_view to_string(Bending b) {
   return b == Bending::explicit_ ? "explicit" : "implicit";
 }
+std::string_view to_string(InitialKind k) {
+  switch (k) {
+    case InitialKind::random:
+      return "random";
+    case InitialKind::star:
+      return "star";
+    case InitialKind::file:
+      return "file";
+  }
+  return "?";
+}
 
 namespace {
 
@@ -434,6 +445,39 @@ const std::vector<KeyDef>& schema() {
         "16); 0 = never.",
         [](auto& s) -> auto& { return s.model.max_approach; }));
 
+    k.push_back(choice_key(
+        "initial", "configuration",
+        "First frame: \"random\" (fibers at their equilibrium shape at random, N_fib from "
+        "[suspension]), \"star\" (the five interwoven straight fibers of the paper's Fig. 5, "
+        "centred in the box in the flow-gradient plane; N_fib = 5, box from suspension.box) or "
+        "\"file\" (the fibers of initial.file; N_fib and the box side are the file's).",
+        [](auto& s) -> auto& { return s.initial.configuration; },
+        Choices<InitialKind>{{"random", InitialKind::random},
+                             {"star", InitialKind::star},
+                             {"file", InitialKind::file}}));
+    k.push_back(string_key(
+        "initial", "file",
+        "With configuration = \"file\": an H5MD trajectory of flocsim (*.h5, one frame of it) "
+        "or a configuration text file (any other name; format in `flocsim run --help` and "
+        "src/io/configuration_file.h), relative to the working directory. Its N_seg, segment "
+        "length, joints and box must agree with the scene.",
+        [](auto& s) -> auto& { return s.initial.file; }));
+    k.push_back(integer_key(
+        "initial", "frame",
+        "Frame of the H5MD file: 0, 1, ... from the first, -1 the last, -2 the one before...",
+        [](auto& s) -> auto& { return s.initial.frame; }));
+    k.push_back(number_key(
+        "initial", "star_offset",
+        "Star: distance of each fiber's axis from the star's centre [L]; the outer crossings "
+        "lie at 3.08 star_offset from a fiber's middle, so at most ~0.14 L for N_seg 7.",
+        [](auto& s) -> auto& { return s.initial.star_offset; }, positive, "a number > 0 [L]"));
+    k.push_back(number_key(
+        "initial", "star_gap",
+        "Star: surface gap h at every crossing [b], in [0, contact.range) so that each crossing "
+        "starts as a contact.",
+        [](auto& s) -> auto& { return s.initial.star_gap; },
+        [](double x) { return std::isfinite(x) && x >= 0.0; }, "a number in [0, contact.range)"));
+
     {
       KeyDef from{"analysis",
                   "from_strain",
@@ -747,6 +791,24 @@ void check_consistency(const Scene& s, const std::map<std::string, std::string>&
                                    kMaxRunSteps * s.model.dt));
     }
   }
+  // [initial]: a file only with configuration = "file", and the star's crossings in contact.
+  const InitialConfig& init = s.initial;
+  if (init.configuration == InitialKind::file && init.file.empty()) {
+    throw SceneError(where("initial.file"), "initial.file", quote(init.file),
+                     "no file given for initial.configuration = \"file\"",
+                     "the path of an H5MD trajectory or a configuration text file");
+  }
+  if (init.configuration != InitialKind::file && !init.file.empty()) {
+    throw SceneError(where("initial.file"), "initial.file", quote(init.file),
+                     fmt::format("a file is given but initial.configuration = {}",
+                                 quote(to_string(init.configuration))),
+                     "initial.configuration = \"file\" with a file, or no initial.file");
+  }
+  if (init.configuration == InitialKind::star && !(init.star_gap < s.model.range)) {
+    throw SceneError(where("initial.star_gap"), "initial.star_gap", float_text(init.star_gap),
+                     "out of range: the crossings would not start as contacts",
+                     fmt::format("a gap in [0, contact.range = {}) [b]", float_text(s.model.range)));
+  }
   const double half_box = 0.5 * s.model.box;  // [L]
   if (s.analysis.bin_width > half_box) {
     throw SceneError(
@@ -792,6 +854,7 @@ Scene parse_scene(std::string_view text, std::string_view source_name,
     throw SceneError(where, pe.key(), pe.value(), "out of range", pe.allowed());
   }
   check_consistency(scene, where_of, source);
+  scene.where_set = std::move(where_of);
   return scene;
 }
 

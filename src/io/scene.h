@@ -7,8 +7,10 @@
 //   [suspension]  concentration, box, fibers
 //   [contact]     mu_stat, mu_kin, repulsion, decay, range, attraction, attraction_decay
 //   [run]         dt, strain, flow, frame_every, checkpoint_every, threads, integrator, seed,
-//   drift_beta [analysis]    from_strain, bin_width, g_threshold [render]      snapshots, view,
-//   color, width, height, out_dir
+//                 drift_beta, max_approach
+//   [initial]     configuration, file, frame, star_offset, star_gap
+//   [analysis]    from_strain, bin_width, g_threshold
+//   [render]      snapshots, view, color, width, height, out_dir
 //
 // default_scene_text() prints every key with its default and meaning. Integers are accepted
 // wherever a number is expected. Overrides "section.key=value" (from `--set`) are parsed as TOML
@@ -18,6 +20,8 @@
 // the line where the key was written.
 #pragma once
 
+#include <cstdint>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -43,6 +47,21 @@ struct AnalysisConfig {
   double g_threshold = 3.0;           // flocculated <=> g(0.01 L) >= g_threshold
 };
 
+// [initial]: where the first frame comes from. "random": random_suspension() (N_fib from
+// [suspension]); "star": the five-fiber star test floc of the paper's Fig. 5 (dynamics/star_floc.h);
+// "file": a frame of an H5MD trajectory or a configuration text file (io/configuration_file.h).
+// With "star" or "file" the configuration fixes N_fib (and a file the box side):
+// resolve_initial_configuration() sets suspension.fibers/box/concentration from it.
+enum class InitialKind { random, star, file };
+
+struct InitialConfig {
+  InitialKind configuration = InitialKind::random;
+  std::string file;          // path, relative to the working directory ("file" only)
+  int frame = -1;            // frame of an H5MD file; negative counts from the end (-1: last)
+  double star_offset = 0.1;  // distance of each star fiber's axis from the star's centre [L]
+  double star_gap = 0.15;    // surface gap h at every crossing of the star [b]
+};
+
 enum class SnapshotPolicy { none, last, all };
 enum class View { iso, flow_gradient, flow_vorticity };
 enum class ColorBy { fiber, floc, single };
@@ -63,8 +82,12 @@ struct Scene {
   std::string path;                    // where it was read from ("" for a string)
   std::string text;                    // the source text, verbatim (overrides not applied)
   std::vector<std::string> overrides;  // "section.key=value", in the order applied
+  // Where each key that the file or an override set was set ("file:line", "--set ..."), by
+  // "section.key"; keys left at their defaults are absent.
+  std::map<std::string, std::string> where_set;
   ModelSpec model;
   RunConfig run;
+  InitialConfig initial;
   AnalysisConfig analysis;
   RenderConfig render;
 };
@@ -107,5 +130,6 @@ std::string_view to_string(ColorBy c);
 std::string_view to_string(JointType j);
 std::string_view to_string(Integrator i);
 std::string_view to_string(Bending b);
+std::string_view to_string(InitialKind k);
 
 }  // namespace flocsim
