@@ -210,6 +210,7 @@ void analyse_flocs(const Frame& last, TrajectoryAnalysis& a) {
   if (!a.floc_sizes.empty())
     a.largest_floc_share =
         static_cast<double>(a.floc_sizes.front()) / static_cast<double>(floc.size());
+  a.single_floc = !a.floc_sizes.empty() && static_cast<std::size_t>(a.floc_sizes.front()) == floc.size();
 }
 
 }  // namespace
@@ -253,6 +254,7 @@ AnalysisRecord to_record(const TrajectoryAnalysis& a) {
   r.attributes["to_strain"] = a.to_strain;
   r.attributes["frames"] = static_cast<std::int64_t>(a.frames);
   r.attributes["largest_floc_share"] = a.largest_floc_share;
+  r.attributes["single_floc"] = static_cast<std::int64_t>(a.single_floc);
   r.attributes["largest_floc_spans_share"] = a.largest_floc_spans_share;
   r.attributes["largest_floc_spans"] = axes_text(a.largest_floc_spans);
   r.attributes["close_pairs"] = a.close_pairs;
@@ -299,7 +301,7 @@ std::string to_json(const TrajectoryAnalysis& a) {
       "\"g_001L_ideal_pairs\": {}, \"n_c\": {}, \"steady\": {}, "
       "\"n_c_relative_change\": {}, \"eta_sp\": {}, \"pp\": {}, \"from_strain\": {}, "
       "\"to_strain\": {}, \"strain_reached\": {}, \"frames\": {}, \"flocs\": {}, "
-      "\"largest_floc_share\": {}, \"largest_floc_spans_share\": {}, "
+      "\"single_floc\": {}, \"largest_floc_share\": {}, \"largest_floc_spans_share\": {}, "
       "\"largest_floc_spans\": [{}, {}, {}], \"close_pairs\": {}, \"close_pairs_kept\": {}, "
       "\"largest_center_distance_first\": {}, \"largest_center_distance_last\": {}, "
       "\"g_r\": {}, \"undefined\": [{}]}}",
@@ -307,7 +309,8 @@ std::string to_json(const TrajectoryAnalysis& a) {
       num(first_bin_ideal_pairs(a.g)), num(a.n_c),
       a.n_c_plateau.steady ? "true" : "false", num(a.n_c_plateau.relative_change),
       a.eta_sp ? num(*a.eta_sp) : "null", pp, num(a.from_strain), num(a.to_strain),
-      num(a.strain_reached), a.frames, flocs, num(a.largest_floc_share),
+      num(a.strain_reached), a.frames, flocs, a.single_floc ? "true" : "false",
+      num(a.largest_floc_share),
       num(a.largest_floc_spans_share), a.largest_floc_spans[0], a.largest_floc_spans[1],
       a.largest_floc_spans[2], a.close_pairs, num(a.close_pairs_kept),
       num(a.largest_center_distance_first), num(a.largest_center_distance_last), json_g_r(a.g),
@@ -446,12 +449,17 @@ std::string to_json(const PooledAnalysis& a) {
       "{{\"realisations\": {}, \"files\": [{}], \"seeds\": [{}], \"g_001L\": {}, "
       "\"g_001L_error\": {}, \"flocculated\": {}, \"g_threshold\": {}, \"g_001L_pairs\": {}, "
       "\"g_001L_ideal_pairs\": {}, \"n_c\": {}, \"steady\": {}, \"eta_sp\": {}, "
-      "\"close_pairs\": {}, \"close_pairs_kept\": {}, \"g_r\": {}, \"runs\": [{}]}}",
+      "\"close_pairs\": {}, \"close_pairs_kept\": {}, \"single_floc\": {}, \"g_r\": {}, "
+      "\"runs\": [{}]}}",
       a.runs.size(), files, seeds, num(a.g_001L), num(a.g_001L_error),
       a.flocculated ? "true" : "false", num(a.g_threshold), a.g.pairs.front(),
       num(a.g.ideal_pairs.front()), num(a.n_c), a.steady ? "true" : "false",
-      a.eta_sp ? num(*a.eta_sp) : "null", a.close_pairs, num(a.close_pairs_kept), json_g_r(a.g),
-      runs);
+      a.eta_sp ? num(*a.eta_sp) : "null", a.close_pairs, num(a.close_pairs_kept),
+      std::all_of(a.runs.begin(), a.runs.end(),
+                  [](const TrajectoryAnalysis& r) { return r.single_floc; })
+          ? "true"
+          : "false",
+      json_g_r(a.g), runs);
 }
 
 std::string summary_text(const PooledAnalysis& a) {

@@ -34,6 +34,8 @@ struct TrajectoryAnalysis {
   std::optional<double> eta_sp;   // window mean of sigma_p,xz / (eta0 gammadot), if recorded
   std::vector<int> floc_sizes;    // last frame, descending
   double largest_floc_share = 0.0;
+  // The last frame's fibers are all one floc (contact cluster): the star of Fig. 5 intact.
+  bool single_floc = false;
   // Percolation (metrics/percolation.h): the share of window frames whose largest floc is
   // connected to its own periodic image, and the axes along which it is in the last frame.
   double largest_floc_spans_share = 0.0;

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "app/commands.h"
+#include "io/configuration_file.h"
 #include "io/h5md.h"
 #include "io/scene.h"
 
@@ -38,7 +39,8 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--force", run.force,
                     "Replace the output file if it exists (without it, run refuses to overwrite)");
   run_cmd->add_flag("-q,--quiet", run.quiet, "No progress line, only errors and the summary");
-  run_cmd->footer("Scene keys and their defaults:\n\n" + flocsim::default_scene_text());
+  run_cmd->footer("Scene keys and their defaults:\n\n" + flocsim::default_scene_text() + "\n" +
+                  std::string(flocsim::kConfigurationTextFormat));
 
   AnalyzeOptions analyze;
   auto* analyze_cmd = cli.add_subcommand(

@@ -26,9 +26,10 @@
 //   straight at rest, are elastically bent where they pass over and under each other and press
 //   on each other at the crossings, and friction holds the star.
 //
-// "Intact" (for the mu_crit study): the five fibers form one contact cluster (the largest floc
-// of `flocsim analyze --json`, "flocs"[0], is 5 at the last frame), and the largest distance
-// between two fiber centres (metrics/floc_cohesion.h) has not grown far beyond its start.
+// "Intact" (for the mu_crit study): the five fibers form one contact cluster at the last frame
+// (`flocsim analyze --json`: "single_floc" true, "flocs" [5]): the star holds only through its
+// contacts, so a star that lost one fiber has lost its weave. How far the fibers came apart is
+// "largest_center_distance_last" against "_first" (metrics/floc_cohesion.h; 0.19 L as built).
 #pragma once
 
 #include "model/params.h"

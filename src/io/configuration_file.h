@@ -2,21 +2,8 @@
 // text file; and resolve_initial_configuration(), which builds a run's first frame from the
 // scene's [initial] table (random, star or file).
 //
-// Configuration text format (any file that is not HDF5; lengths in b, units of DESIGN §3):
-//
-//   # flocsim configuration           '#' starts a comment; blank lines are ignored
-//   box 336                           the box side [b], once, before the first segment
-//   0  160.1 168 151.3  1 0 0 0       one line per segment: fiber x y z, then its orientation,
-//   0  160.1 168 167.3  0 0 0 1 ...   either a unit quaternion w x y z (body -> lab, axis
-//   1  ...                            p = R e3) or the unit axis px py pz
-//
-// Fibers are numbered 0, 1, ... in the order they appear; a fiber's segments are consecutive
-// lines, in chain order (segment i's end r_i + l p_i is segment i+1's start r_(i+1) - l p_(i+1)).
-// With axes only, the body frames are parallel-transported along the fiber from the minimal
-// rotation of e3 onto its first axis (zero twist): right for straight or planar shapes with ball
-// joints; give quaternions where the frame matters (phi_eq != 0, pin joints). A quaternion or
-// axis within 1e-3 of unit length is normalised (one within 1e-12 is kept as written, so a file
-// written by write_configuration_text() reads back bit for bit); others are refused.
+// Configuration text: any file that is not HDF5, in the format of kConfigurationTextFormat
+// below (the one description of it; `flocsim run --help` prints it).
 //
 // A configuration fixes N_fib and, for a file, the box side. Against the scene: fiber.segments
 // must equal the file's segments per fiber, the joints must close with the scene's l = r_p /
@@ -33,12 +20,31 @@
 
 #include <iosfwd>
 #include <string>
+#include <string_view>
 
 #include "dynamics/initial_configuration.h"
 #include "io/scene.h"
 #include "model/state.h"
 
 namespace flocsim {
+
+inline constexpr std::string_view kConfigurationTextFormat =
+    R"(Configuration text (initial.file that is not HDF5; lengths in fiber radii b):
+
+  # flocsim configuration          '#' starts a comment; blank lines are ignored
+  box 336                          the box side [b], once, before the first segment
+  0  160.1 168 151.3  1 0 0 0      one line per segment: fiber x y z, then its orientation,
+  0  160.1 168 167.3  1 0 0 0      either a unit quaternion w x y z (body -> lab, the segment
+  1  ...                           axis p = R e3) or the unit axis px py pz
+
+Fibers are numbered 0, 1, ... in order; a fiber's segments are consecutive lines in chain order
+(segment i's end r_i + l p_i is segment i+1's start r_(i+1) - l p_(i+1), l = r_p / N_seg), and
+every fiber has fiber.segments segments. With axes only, the body frames are carried along the
+fiber from the least rotation of e3 onto its first axis (no twist): right for straight or
+planar shapes with ball joints; give quaternions where the frame matters (phi_eq != 0, pin
+joints). Orientations within 1e-3 of unit length are normalised, others refused. Each fiber's
+centre of mass must lie in [0, side)^3, and no two segments may overlap by more than 0.5 b.
+)";
 
 struct ConfigurationFile {
   State state;            // strain 0, step 0

@@ -457,9 +457,9 @@ const std::vector<KeyDef>& schema() {
                              {"file", InitialKind::file}}));
     k.push_back(string_key(
         "initial", "file",
-        "With configuration = \"file\": an H5MD trajectory of flocsim (*.h5, one frame of it) "
-        "or a configuration text file (any other name; format in `flocsim run --help` and "
-        "src/io/configuration_file.h), relative to the working directory. Its N_seg, segment "
+        "With configuration = \"file\": an H5MD trajectory of flocsim (an HDF5 file; one frame "
+        "of it, at a whole strain) or a configuration text file (any other file; its format "
+        "closes `flocsim run --help`), relative to the working directory. Its N_seg, segment "
         "length, joints and box must agree with the scene.",
         [](auto& s) -> auto& { return s.initial.file; }));
     k.push_back(integer_key(

@@ -102,6 +102,10 @@ TEST_F(InitialConfigurationCli, ARunsFrameIsTheNextRunsFirstFrameBitForBit) {
   ASSERT_EQ(run("run third.toml --quiet").status, 0);
   EXPECT_TRUE(same_bits(TrajectoryReader::open(path("third.h5")).read_state(0), last));
 
+  // Eight fibers at random are not one floc: the verdict a star study bisects on can be false.
+  const Result json = run("analyze second.h5 --json");
+  EXPECT_NE(json.out.find("\"single_floc\": false"), std::string::npos) << json.out;
+
   // --resume takes N_fib and the box from the run itself: the file may be gone.
   std::filesystem::remove(path("first.h5"));
   const Result resumed = run("run second.toml --resume --quiet");
@@ -154,6 +158,7 @@ TEST_F(InitialConfigurationCli, TheStarSceneRunsAsOneFlocOfFive) {
   const Result json = run("analyze fig5_star.h5 --json");
   ASSERT_EQ(json.status, 0) << json.err;
   EXPECT_NE(json.out.find("\"flocs\": [5]"), std::string::npos) << json.out;
+  EXPECT_NE(json.out.find("\"single_floc\": true"), std::string::npos) << json.out;
   // The fiber centres sit on a pentagon of radius star_offset L = 0.1 L: the farthest two are
   // 2 (0.1 L) sin 72 deg = 0.190 L apart.
   EXPECT_NE(json.out.find("\"largest_center_distance_first\": 0.1902"), std::string::npos)
