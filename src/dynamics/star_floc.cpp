@@ -198,7 +198,7 @@ State star_floc(const Params& P, const StarSpec& spec) {
         P.N_seg));
   const double d = spec.offset * P.L;
   // The tips (outer crossings) at s = +-d tan 72 deg must lie half a segment or more inside the
-  // fiber's ends, and the inner crossings (+-d tan 36) apart by more than a fiber's diameter.
+  // fiber's ends, and the inner crossings (+-d tan 36) at least two diameters (4 b) apart.
   const double most = (0.5 * P.L - P.l) / std::tan(0.4 * M_PI) / P.L;
   const double least = 2.0 / std::tan(0.2 * M_PI) / P.L;
   if (!(spec.offset >= least && spec.offset <= most))
@@ -244,7 +244,8 @@ State star_floc(const Params& P, const StarSpec& spec) {
         "initial.star_gap = {}: the crossing gaps did not converge to it (off by {:.3g} b); "
         "allowed: a gap in [0, contact.range) with a star_offset of about 0.1",
         spec.gap, worst));
-  // Fibers that do not cross are far apart; fibers that cross meet only at their crossing.
+  // Every pair of lines crosses once, so fibers meet only at their crossing (check_configuration
+  // and the tests see no overlap elsewhere); the box must hold the star apart from its images.
   const double radius = star_radius(P, s);
   if (!(P.box_side > 2.0 * radius + P.h_c))
     throw ConfigurationError(fmt::format(

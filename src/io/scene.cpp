@@ -459,8 +459,9 @@ const std::vector<KeyDef>& schema() {
         "initial", "file",
         "With configuration = \"file\": an H5MD trajectory of flocsim (an HDF5 file; one frame "
         "of it, at a whole strain) or a configuration text file (any other file; its format "
-        "closes `flocsim run --help`), relative to the working directory. Its N_seg, segment "
-        "length, joints and box must agree with the scene.",
+        "closes `flocsim run --help`), relative to the working directory (a sweep runs each point "
+        "in its own directory: give an absolute path there). Its N_seg, segment length, joints "
+        "and box must agree with the scene.",
         [](auto& s) -> auto& { return s.initial.file; }));
     k.push_back(integer_key(
         "initial", "frame",
@@ -469,7 +470,8 @@ const std::vector<KeyDef>& schema() {
     k.push_back(number_key(
         "initial", "star_offset",
         "Star: distance of each fiber's axis from the star's centre [L]; the outer crossings "
-        "lie at 3.08 star_offset from a fiber's middle, so at most ~0.14 L for N_seg 7.",
+        "lie 3.08 star_offset L from a fiber's middle: at most ~0.14 for N_seg 7 (half a segment "
+        "inside the ends).",
         [](auto& s) -> auto& { return s.initial.star_offset; }, positive, "a number > 0 [L]"));
     k.push_back(number_key(
         "initial", "star_gap",
