@@ -82,6 +82,7 @@ FrameObservables observe(const Simulation& sim) {
   obs.more["sliding_contacts"] = Array{{}, {static_cast<double>(d.sliding)}};
   obs.more["coulomb_iterations"] = Array{{}, {static_cast<double>(d.coulomb_iterations)}};
   obs.more["normal_floor_binds"] = Array{{}, {static_cast<double>(d.normal_floor_binds)}};
+  obs.more["kinetic_over_holding"] = Array{{}, {static_cast<double>(d.kinetic_over_holding)}};
   obs.more["max_approach_per_step"] = Array{{}, {d.max_approach_per_step}};
   obs.more["largest_cluster"] = Array{{}, {static_cast<double>(d.largest_cluster)}};
   obs.more["max_joint_gap"] = Array{{}, {max_joint_gap(sim.params(), s)}};

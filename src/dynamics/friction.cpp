@@ -1,6 +1,5 @@
 #include "dynamics/friction.h"
 
-#include <algorithm>
 #include <cmath>
 
 namespace flocsim {
@@ -45,11 +44,19 @@ Vec3 static_friction_force(const ConstraintRow& t1, const ConstraintRow& t2, dou
   return lambda1 * t1.J_a.head<3>() + lambda2 * t2.J_a.head<3>();
 }
 
-Vec3 kinetic_friction_force(double mu_kin, double F_N, const Vec3& direction,
-                            double stick_force) {
+double static_friction_limit(double mu_stat, double F_N) {
+  return F_N == 0.0 ? 0.0 : mu_stat * std::abs(F_N);  // inf * 0 would be NaN, holding anything
+}
+
+Vec3 kinetic_friction_force(double mu_kin, double F_N, const Vec3& direction) {
   const double norm = direction.norm();
   if (mu_kin == 0.0 || norm < 1e-14) return Vec3::Zero();
-  return (std::min(mu_kin * std::abs(F_N), stick_force) / norm) * direction;
+  return (mu_kin * std::abs(F_N) / norm) * direction;
+}
+
+Vec3 kinetic_friction_direction(const Vec3& impending, const Vec3& slip, const Vec3& current) {
+  // A slip of round-off size (mu_kin |F_N| = S to ~1e-16) says nothing about the direction.
+  return slip.dot(impending) > 0.0 && slip.norm() >= 1e-14 ? slip.normalized() : current;
 }
 
 void add_friction_load(const Contact& c, std::vector<Vec6>& loads) {

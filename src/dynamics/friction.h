@@ -2,11 +2,38 @@
 //
 // Every contact starts a step stuck: two rows t_m . du = 0 (m = 1, 2) hold the tangential
 // relative velocity du = u_b - u_a at the contact point to zero, their multipliers being the
-// friction force. After the solve a contact with |F_fric| > mu_stat |F_N| slides instead and
-// carries F_fric = mu_kin |F_N| du/|du| on a (minus on b); the cluster is solved again until the
-// stuck set is consistent, so every contact still stuck satisfies |F_fric| <= mu_stat |F_N|.
-// The kinetic force never exceeds the force that held the contact stuck (Coulomb friction
-// cannot reverse a slip; this matters when mu_kin > mu_stat, as in the paper's Fig. 8).
+// friction force. After the solve a contact with |F_fric| > mu_stat |F_N| is released and slides
+// for the rest of the step; the cluster is solved again until the stuck set is consistent, so
+// every contact still stuck satisfies |F_fric| <= mu_stat |F_N|. mu_stat = inf: no contact is
+// released, except one whose normal force is zero (the normal floor binds, README.md), which no
+// finite mu_stat holds either.
+//
+// A released contact carries the kinetic force of Eq. 7, exactly mu_kin |F_N| on a along a unit
+// direction e, minus on b. F_N is the normal force (with its implicit increment) of the solve
+// that released the contact, or the floor if that binds later in the step (README.md), and is
+// kept for the step's remaining passes. Where the mobility couples the contact's tangential and
+// normal motion (the friction's torque about a segment's centre), re-reading F_N after each pass
+// is a fixed-point iteration F_N -> mu_kin |F_N| -> F_N whose gain, ~mu_kin |n.W e| /
+// (n.W n + 1/(k dt)) with W the contact mobility, grows with mu_kin (-0.16 for the pressed pair
+// of the friction tests at mu_kin = 100, not converged to 1e-6 in kMaxDirectionPasses); above 1
+// no consistent F_N exists (Painleve's paradox of Coulomb friction) and the passes would
+// diverge. The contact's normal row still ends the step at the force the friction leaves it.
+// The static force at release, F_s, is the force that held the contact stuck: |F_s| = S, the
+// holding force, and d0 = F_s / S the direction of impending slip (where b's contact point would
+// move relative to a's without friction). The first re-solve takes e = d0. Each later pass (at
+// most kMaxDirectionPasses) re-aims e along the solved slip du while du . d0 > 0, and keeps e
+// otherwise. With a scalar contact mobility W (du = du_free - W F) the two regimes are:
+//   mu_kin |F_N| < S: the self-consistent sliding solution du = W (S - mu_kin |F_N|) d0 exists,
+//     du stays along d0, and the passes converge to e = du/|du| (to round-off where the
+//     mobility is anisotropic and several contacts interact, within the bound on passes).
+//   mu_kin |F_N| > S: there is none in inertialess dynamics. The full force along d0 reverses
+//     the slip within the step, du = -W (mu_kin |F_N| - S) d0, and re-aiming along the reversed
+//     slip would flip it back on every pass; the rule keeps e = d0 (Eq. 7 with du the impending
+//     slip), so the contact slides backwards while the friction does work on the pair instead of
+//     dissipating it, bounded by mu_kin |F_N|. The step counts these contacts
+//     (StepDiagnostics::kinetic_over_holding).
+// The direction depends only on the cluster's own solves, so results stay the same on any thread
+// count, and nothing of it outlives the step (a resumed run repeats it).
 #pragma once
 
 #include <vector>
@@ -39,11 +66,16 @@ void append_normal_contact_row(const Contact& c, const LeesEdwardsBox& box, doub
 Vec3 static_friction_force(const ConstraintRow& t1, const ConstraintRow& t2, double lambda1,
                            double lambda2);
 
-// Sliding friction on a: mu_kin |F_N| along `direction` (zero when the direction vanishes),
-// capped at `stick_force`, the force that held the contact stuck. A larger force would reverse
-// the slip it opposes within the step; at the cap the contact rolls without slipping.
-Vec3 kinetic_friction_force(double mu_kin, double F_N, const Vec3& direction,
-                            double stick_force);
+// The Coulomb bound mu_stat |F_N| of a stuck contact; 0 where F_N = 0, also for mu_stat = inf.
+double static_friction_limit(double mu_stat, double F_N);
+
+// Sliding friction on a: mu_kin |F_N| along `direction` (zero when the direction vanishes).
+Vec3 kinetic_friction_force(double mu_kin, double F_N, const Vec3& direction);
+
+// Unit direction of the kinetic force for the next pass (see the top): along the solved slip
+// `slip` where it has a positive component along `impending` (the static force at release), else
+// `current`.
+Vec3 kinetic_friction_direction(const Vec3& impending, const Vec3& slip, const Vec3& current);
 
 // Adds the friction force of `c` (c.friction on a at G_a, its opposite on b at G_b).
 void add_friction_load(const Contact& c, std::vector<Vec6>& loads);

@@ -224,7 +224,9 @@ void Simulation::solve_constraints() {
   normal_row_.assign(ncontacts, -1);
   explicit_F_N_.resize(ncontacts);
   normal_released_.assign(ncontacts, 0);
-  stick_force_.assign(ncontacts, 0.0);
+  holding_force_.assign(ncontacts, Vec3::Zero());
+  kinetic_direction_.assign(ncontacts, Vec3::Zero());
+  release_F_N_.assign(ncontacts, 0.0);
   for (int c = 0; c < ncontacts; ++c) {
     const Contact& k = contacts_[c];
     explicit_F_N_[c] = k.F_N;
@@ -326,8 +328,11 @@ void Simulation::solve_constraints() {
     term[rows_[r].seg_a] += lambda_[r] * rows_[r].J_a;
     term[rows_[r].seg_b] += lambda_[r] * rows_[r].J_b;
   }
-  for (const Contact& c : contacts_) {
+  for (int k = 0; k < ncontacts; ++k) {
+    const Contact& c = contacts_[k];
     (c.stuck ? diag_.stuck : diag_.sliding)++;
+    if (!c.stuck && P_.spec.mu_kin * std::abs(release_F_N_[k]) > holding_force_[k].norm())
+      ++diag_.kinetic_over_holding;
     const Vec3 u_a = V_[c.seg_a].head<3>() + V_[c.seg_a].tail<3>().cross(c.G_a);
     const Vec3 u_b = V_[c.seg_b].head<3>() + V_[c.seg_b].tail<3>().cross(c.G_b) +
                      b.image_velocity(c.nz);
@@ -376,8 +381,10 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
     // force instead, as the Coulomb law releases a stuck contact; without the floor a pair pulled
     // apart would stick by a tensile force and carry friction through |F_N|, an adhesion that
     // the model does not have.
-    // Coulomb law (Eq. 7): a stuck contact over mu_stat |F_N| slides, first along the static
-    // force (the direction of impending slip), then along its slip velocity.
+    // Coulomb law (Eq. 7): a stuck contact over mu_stat |F_N| slides with mu_kin |F_N| (F_N of
+    // the solve that released it), first along its static force (the direction of impending
+    // slip), then along its solved slip while that keeps a positive component along the
+    // impending slip (friction.h).
     bool released = false, redirected = false;
     for (int c : cluster_contacts) {
       Contact& k = contacts_[c];
@@ -398,19 +405,25 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
       if (k.stuck) {
         const int r = contact_row_[c];
         k.friction = static_friction_force(rows_[r], rows_[r + 1], lambda_[r], lambda_[r + 1]);
-        if (k.friction.norm() > mu_stat * std::abs(k.F_N)) {
+        if (k.friction.norm() > static_friction_limit(mu_stat, k.F_N)) {
           k.stuck = false;
           lambda_[r] = lambda_[r + 1] = 0.0;
           // Dead rows: unit diagonal, no coupling, zero right-hand side, so lambda = 0 and the
           // cluster's pattern (and its symbolic factorisation) stays the same.
           for (ConstraintRow* row : {&rows_[r], &rows_[r + 1]}) *row = dead_row(row->seg_a, row->seg_b);
-          stick_force_[c] = k.friction.norm();
-          k.friction = kinetic_friction_force(mu_kin, k.F_N, k.friction, stick_force_[c]);
+          holding_force_[c] = k.friction;
+          kinetic_direction_[c] = k.friction.normalized();
+          release_F_N_[c] = k.F_N;
+          k.friction = kinetic_friction_force(mu_kin, k.F_N, k.friction);
           released = true;
         }
-      } else if (mu_kin > 0.0 && direction_passes < kMaxDirectionPasses) {
-        const Vec3 F = kinetic_friction_force(mu_kin, k.F_N, contact_slip_velocity(k),
-                                              stick_force_[c]);
+      } else if (mu_kin > 0.0) {
+        // |F_N| of the releasing solve, or the floor once it binds (friction.h).
+        if (normal_released_[c]) release_F_N_[c] = normal_floor_;
+        if (direction_passes < kMaxDirectionPasses)
+          kinetic_direction_[c] = kinetic_friction_direction(
+              holding_force_[c], contact_slip_velocity(k), kinetic_direction_[c]);
+        const Vec3 F = kinetic_friction_force(mu_kin, release_F_N_[c], kinetic_direction_[c]);
         if ((F - k.friction).norm() > 1e-6 * (1e-12 + F.norm())) redirected = true;
         k.friction = F;
       }

@@ -37,6 +37,9 @@ struct StepDiagnostics {
   int stuck = 0;                // contacts held by static friction at the end of the step
   int sliding = 0;              // contacts over the static limit
   int normal_floor_binds = 0;   // contacts whose implicit normal force the floor held (below)
+  // Sliding contacts whose kinetic force mu_kin |F_N| exceeds the force that held them stuck:
+  // no self-consistent sliding exists there and the slip reverses within the step (friction.h).
+  int kinetic_over_holding = 0;
   int coulomb_iterations = 0;   // re-solves of the active set, summed over clusters
   int clusters = 0;             // clusters with stuck contacts (>= 2 fibers or self-contact)
   int largest_cluster = 0;      // fibers in the largest such cluster
@@ -164,7 +167,12 @@ class Simulation {
   std::vector<Contact> contacts_;
   std::vector<std::vector<int>> contacts_of_fiber_;
   std::vector<int> contact_row_;  // first of the two rows of each stuck contact, or -1
-  std::vector<double> stick_force_;  // |F_fric| that held a released contact stuck
+  // Of a contact released this step (friction.h): its static force at release (on a; the
+  // holding force and the direction of impending slip), the unit direction of its kinetic force,
+  // and the normal force that sets its magnitude (of the releasing solve; the floor once it binds).
+  std::vector<Vec3> holding_force_;
+  std::vector<Vec3> kinetic_direction_;
+  std::vector<double> release_F_N_;
   std::vector<int> normal_row_;      // implicit normal-force row of each contact, or -1
   std::vector<double> explicit_F_N_; // F_N(h) at the start of the step
   std::vector<char> normal_released_; // the floor replaced the contact's implicit normal row

@@ -66,8 +66,8 @@ Params make_params(const ModelSpec& s) {
   require(std::isfinite(s.box) && s.box >= 1.0 && s.box <= 20.0, "suspension.box", s.box,
           "a number in [1, 20] (box side / L; the paper uses 1.5..4)");
   require(s.fibers >= 0, "suspension.fibers", s.fibers, "an integer >= 0 (0 = from concentration)");
-  require(std::isfinite(s.mu_stat) && s.mu_stat >= 0.0, "contact.mu_stat", s.mu_stat,
-          "a number >= 0");
+  // inf: mu -> infinity, a contact never slides (friction.h); NaN fails the comparison.
+  require(s.mu_stat >= 0.0, "contact.mu_stat", s.mu_stat, "a number >= 0, or inf (never slides)");
   require(std::isfinite(s.mu_kin) && s.mu_kin >= 0.0, "contact.mu_kin", s.mu_kin, "a number >= 0");
   require(std::isfinite(s.repulsion) && s.repulsion >= 0.0, "contact.repulsion", s.repulsion,
           "a number >= 0");

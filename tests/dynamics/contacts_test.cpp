@@ -158,47 +158,202 @@ TEST(Friction, KineticFrictionOpposesTheSlip) {
   spec.mu_stat = 0.0;
   spec.mu_kin = 0.05;
   const Params P = make_params(spec);
+  ModelSpec held = spec;
+  held.mu_stat = std::numeric_limits<double>::infinity();
+  const Params P_held = make_params(held);
   Simulation sim(P, pressed_pair(P, 0.25));
   int sliding_steps = 0;
   for (int k = 0; k < 2000; ++k) {
     sim.evaluate();
     if (sim.contacts().empty()) break;
     const Slip s = slip(sim);
-    const Contact& c = sim.contacts()[0];
     ASSERT_GT(s.du.norm(), 1e-6);
     // On a the force points along the velocity of b relative to a: it drags a along with b,
     // i.e. opposes a's motion relative to b, with magnitude mu_kin |F_N|.
     EXPECT_GT(s.friction.dot(s.du), 0.0);
     // The direction is refined from the slip of the latest solve until it no longer changes:
-    // seen aligned to 3.3e-16 and the magnitude exact to 3e-16; 3e-14 is allowed for both.
+    // seen aligned to 3.3e-16; 3e-14 is allowed. F_N is that of the solve that released the
+    // contact (friction.h), the first, all-stuck solve here, which a stuck run of the same state
+    // repeats (seen equal to 1e-16; 3e-14 allowed). It formerly was the last solve's F_N, which
+    // differs by 9e-5 here through the friction's own torque.
     EXPECT_NEAR(s.friction.normalized().dot(s.du.normalized()), 1.0, 3e-14);
-    EXPECT_REL_NEAR(s.friction.norm(), spec.mu_kin * std::abs(c.F_N), 3e-14);
+    Simulation stuck(P_held, sim.state());
+    stuck.evaluate();
+    ASSERT_EQ(stuck.contacts().size(), 1u);
+    EXPECT_REL_NEAR(s.friction.norm(), spec.mu_kin * std::abs(stuck.contacts()[0].F_N), 3e-14);
     ++sliding_steps;
     sim.step();
   }
   EXPECT_GT(sliding_steps, 100);
 }
 
-TEST(Friction, KineticFrictionNeverReversesTheSlip) {
-  // mu_kin >> mu_stat: the kinetic force is capped at the force that stops the slip.
+// The crossing pair of `crossing_pair` in shear, worked out by hand from the segments'
+// mobilities (hydrodynamics.h). a lies along the flow x, b along the vorticity y, b's centre
+// 2 + h0 above a's: n = z and the contact point sits on the line of centres, G_a = g n,
+// G_b = -g n with g = 1 + h0/2. A force F at the contact point moves it by W_s F, where
+// W_s = A^-1 - [G]x C^-1 [G]x (translation plus the turn its torque G x F gives); a force F on
+// a and -F on b changes du = u_b - u_a by -W F with W = W_a + W_b. With both axes in the
+// contact plane, n is an eigenvector of W: the normal force and the friction do not mix.
+struct CrossingPairByHand {
+  Vec3 n;
+  Vec3 G_a, G_b;
+  Vec3 du_free;     // u_b - u_a of the free segments at the contact point [b gammadot]
+  Mat3 W;           // contact mobility W_a + W_b [1/(eta0 b)]
+  double F_N = 0;   // end-of-step normal force, F(h0) / (1 + W_nn k dt) (contacts.h)
+  Vec3 F_hold;      // static force on a that stops the slip: W_t F = du_free in the plane
+};
+
+CrossingPairByHand crossing_pair_by_hand(const Params& P, const State& s, double h0) {
+  CrossingPairByHand x;
+  x.n = Vec3::UnitZ();
+  const double g = 1.0 + 0.5 * h0;
+  x.G_a = g * x.n;
+  x.G_b = -g * x.n;
+  auto cross_matrix = [](const Vec3& v) {
+    Mat3 m;
+    m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+    return m;
+  };
+  auto point_mobility = [&](int seg, const Vec3& G) {
+    const SegmentMobility M = segment_mobility(P, axis(s.q[seg]));
+    return Mat3(M.A_inv - cross_matrix(G) * M.C_inv * cross_matrix(G));
+  };
+  auto point_velocity = [&](int seg, const Vec3& G) {
+    const Vec6 V = free_segment_velocity(P, s.r[seg], axis(s.q[seg]));
+    return Vec3(V.head<3>() + V.tail<3>().cross(G));
+  };
+  x.du_free = point_velocity(1, x.G_b) - point_velocity(0, x.G_a);
+  x.W = point_mobility(0, x.G_a) + point_mobility(1, x.G_b);
+  const double F_h = normal_force(P, h0), k = normal_stiffness(P, h0);
+  x.F_N = F_h / (1.0 + x.n.dot(x.W * x.n) * k * P.spec.dt);
+  // The tangential block of W, inverted in the plane (x, y) of the contact.
+  const Eigen::Matrix2d W_t = x.W.topLeftCorner<2, 2>();
+  const Eigen::Vector2d F_t = W_t.inverse() * x.du_free.head<2>();
+  x.F_hold = Vec3(F_t.x(), F_t.y(), 0.0);
+  return x;
+}
+
+TEST(Friction, SlidingContactMovesAsTheMobilitiesGiveWhenTheKineticForceIsBelowTheHoldingForce) {
+  // Eq. 7 at 0 < mu_kin |F_N| < S (S = |F_hold|, the force that would keep the contact stuck),
+  // mu_stat = 0 so that the contact slides: the friction is mu_kin |F_N| along the slip and the
+  // slip is du = du_free - W F_kin, the only self-consistent sliding motion.
+  ModelSpec spec = pair_spec();
+  spec.mu_stat = 0.0;
+  const double h0 = 0.25;
+  Params P = make_params(spec);
+  const State s = crossing_pair(P, h0);
+  const CrossingPairByHand x = crossing_pair_by_hand(P, s, h0);
+  ASSERT_LT(std::abs(x.du_free.z()), 1e-12);  // the free motion slides, it does not approach
+  ASSERT_GT(x.du_free.norm(), 1.0);           // ~1.7 b gammadot along x
+  const double S = x.F_hold.norm();
+  spec.mu_kin = 0.5 * S / x.F_N;  // half the holding force
+  P = make_params(spec);
+  Simulation sim(P, s);
+  sim.evaluate();
+  ASSERT_EQ(sim.contacts().size(), 1u);
+  const Contact& c = sim.contacts()[0];
+  // The geometry and the normal force as worked out (round-off of the closest-point routine
+  // and of the one-row solve: seen exact; 1e-12 allowed).
+  EXPECT_LE((c.G_a - x.G_a).norm(), 1e-12);
+  EXPECT_LE((c.G_b - x.G_b).norm(), 1e-12);
+  EXPECT_REL_NEAR(c.F_N, x.F_N, 1e-12);
+  EXPECT_FALSE(c.stuck);
+  const double f = spec.mu_kin * std::abs(x.F_N);
+  const Vec3 F_kin = f * x.du_free.normalized();  // du stays along du_free: W is diagonal here
+  const Vec3 du = x.du_free - x.W * F_kin;
+  // du = du_free / 2 here, a genuine slide. The solve differs from the hand computation by
+  // round-off (seen 2.3e-16 relative for the slip, 2.2e-16 for the force); 1e-12 is allowed. Any cap, or a force along anything but the slip,
+  // is off by O(1).
+  EXPECT_LE((slip(sim).du - du).norm(), 1e-12 * du.norm())
+      << "slip " << slip(sim).du.transpose() << ", by hand " << du.transpose();
+  EXPECT_LE((c.friction - F_kin).norm(), 1e-12 * f)
+      << "friction " << c.friction.transpose() << ", by hand " << F_kin.transpose();
+  EXPECT_EQ(sim.diagnostics().kinetic_over_holding, 0);
+}
+
+TEST(Friction, KineticForceAboveTheHoldingForceIsNotCappedAndActsAlongTheImpendingSlip) {
+  // mu_kin |F_N| = 3 S > S: no sliding motion is self-consistent (friction.h). The force is the
+  // full mu_kin |F_N| of Eq. 7, along the impending slip (the static force at release, F_hold),
+  // and the slip it gives, du = du_free - W F_kin = -2 du_free, reverses within the step; the
+  // direction is not re-aimed along that reversed slip. (This test formerly checked the cap at
+  // the holding force, which made such a contact stay stuck: removed, since it departs from
+  // Eq. 7 and makes mu_kin >> mu_stat act as mu_stat = inf, the opposite of the paper's Fig. 8.)
+  ModelSpec spec = pair_spec();
+  spec.mu_stat = 0.01;
+  const double h0 = 0.25;
+  Params P = make_params(spec);
+  const State s = crossing_pair(P, h0);
+  const CrossingPairByHand x = crossing_pair_by_hand(P, s, h0);
+  const double S = x.F_hold.norm();
+  ASSERT_GT(S, spec.mu_stat * x.F_N);  // mu_stat does not hold the contact
+  spec.mu_kin = 3.0 * S / x.F_N;
+  P = make_params(spec);
+  Simulation sim(P, s);
+  sim.evaluate();
+  ASSERT_EQ(sim.contacts().size(), 1u);
+  const Contact& c = sim.contacts()[0];
+  EXPECT_FALSE(c.stuck);
+  const double f = spec.mu_kin * std::abs(c.F_N);
+  const Vec3 F_kin = f * x.F_hold.normalized();
+  // Round-off as in the test above (seen 2.2e-16 for the force, 2.3e-16 for the slip); 1e-12
+  // allowed.
+  EXPECT_REL_NEAR(c.friction.norm(), f, 1e-12);
+  EXPECT_LE((c.friction - F_kin).norm(), 1e-12 * f)
+      << "friction " << c.friction.transpose() << ", by hand " << F_kin.transpose();
+  const Vec3 du = x.du_free - x.W * F_kin;
+  EXPECT_LE((slip(sim).du - du).norm(), 1e-12 * du.norm())
+      << "slip " << slip(sim).du.transpose() << ", by hand " << du.transpose();
+  EXPECT_LT(slip(sim).du.dot(x.du_free), 0.0);  // reversed
+  EXPECT_EQ(sim.diagnostics().kinetic_over_holding, 1);
+}
+
+TEST(Friction, KineticForceAboveTheHoldingForceActsAlongTheImpendingSlipEveryStep) {
+  // The pair that the shear presses together (`pressed_pair`), mu_kin = 100 >> mu_stat = 0.01:
+  // every step the contact is released again and carries exactly mu_kin |F_N| (F_N of the
+  // releasing solve) along the force that would hold it stuck in that step's state, which a
+  // stuck solve of the same state gives (mu_stat = inf), and slides backwards. The friction's
+  // torques push the pair apart (seen: the gap grows from 0.25 b past h_c in 31 steps); the
+  // slip shrinks with the normal force instead of growing.
   ModelSpec spec = pair_spec();
   spec.mu_stat = 0.01;
   spec.mu_kin = 100.0;
+  spec.dt = 1e-3;
   const Params P = make_params(spec);
+  ModelSpec held = spec;
+  held.mu_stat = std::numeric_limits<double>::infinity();
+  const Params P_held = make_params(held);
   Simulation sim(P, pressed_pair(P, 0.25));
-  sim.evaluate();
-  ASSERT_EQ(sim.contacts().size(), 1u);
-  const Slip s = slip(sim);
-  EXPECT_FALSE(sim.contacts()[0].stuck);
-  EXPECT_LT(s.friction.norm(), spec.mu_kin * std::abs(sim.contacts()[0].F_N));
-  // The slip is stopped, not reversed: at the cap the contact rolls, its slip only the stuck
-  // rows' compliance (seen 1e-9 of the 5 b gammadot it would have freely; 1e-7 is allowed).
-  ModelSpec frictionless = pair_spec();
-  frictionless.mu_stat = 0.0;
-  Simulation slide(make_params(frictionless), pressed_pair(P, 0.25));
-  slide.evaluate();
-  const Vec3 free_slip = slip(slide).du;
-  EXPECT_LT(s.du.norm(), 1e-7 * free_slip.norm());
+  double first_slip = 0.0, worst_slip = 0.0;
+  int steps_in_contact = 0, over_holding = 0;
+  for (int k = 0; k < 2000; ++k) {
+    sim.evaluate();
+    if (sim.contacts().size() != 1u) break;
+    ++steps_in_contact;
+    const Contact& c = sim.contacts()[0];
+    ASSERT_FALSE(c.stuck) << "step " << k;
+    Simulation stuck(P_held, sim.state());
+    stuck.evaluate();
+    ASSERT_EQ(stuck.contacts().size(), 1u);
+    ASSERT_TRUE(stuck.contacts()[0].stuck);
+    const Vec3 F_hold = stuck.contacts()[0].friction;
+    // The releasing solve of `sim` is the stuck solve of `stuck`, the same arithmetic: seen
+    // <= 2e-16 relative; 1e-12 allowed. A capped force is off by ~100x, one re-aimed along the
+    // reversed slip points the other way, one re-read from the last solve's F_N is off by 3 %.
+    EXPECT_REL_NEAR(c.friction.norm(), spec.mu_kin * std::abs(stuck.contacts()[0].F_N), 1e-12)
+        << "step " << k;
+    EXPECT_NEAR(c.friction.normalized().dot(F_hold.normalized()), 1.0, 1e-12) << "step " << k;
+    EXPECT_GT(c.friction.norm(), F_hold.norm()) << "step " << k;
+    const Slip sl = slip(sim);
+    EXPECT_LT(sl.du.dot(F_hold), 0.0) << "step " << k;  // the slip reverses
+    over_holding += sim.diagnostics().kinetic_over_holding;
+    if (k == 0) first_slip = sl.du.norm();
+    worst_slip = std::max(worst_slip, sl.du.norm());
+    sim.step();
+  }
+  EXPECT_GE(steps_in_contact, 10);
+  EXPECT_EQ(over_holding, steps_in_contact);
+  // Bounded: no step slides faster than the first (seen: the first is the fastest, 784 b gammadot).
+  EXPECT_LE(worst_slip, first_slip);
 }
 
 TEST(Friction, CoulombThresholdSticksJustBelowTheLimitAndSlidesJustAbove) {
