@@ -368,7 +368,9 @@ const std::vector<KeyDef>& schema() {
         [](auto& s) -> auto& { return s.model.fibers; }));
 
     k.push_back(number_key(
-        "contact", "mu_stat", "Coulomb static friction coefficient.",
+        "contact", "mu_stat",
+        "Coulomb static friction coefficient; inf = contacts never slide (the paper's mu -> "
+        "infinity).",
         [](auto& s) -> auto& { return s.model.mu_stat; }));
     k.push_back(number_key(
         "contact", "mu_kin", "Coulomb kinetic friction coefficient.",

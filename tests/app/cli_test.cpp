@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <regex>
 #include <string>
 #include <vector>
@@ -16,6 +17,7 @@
 
 #include "cli_fixture.h"
 #include "io/h5md.h"
+#include "io/scene.h"
 
 namespace flocsim {
 namespace {
@@ -120,6 +122,18 @@ TEST_F(Cli, RunWritesTrajectoryAndSummary) {
   const TrajectoryReader reader = TrajectoryReader::open(path("a.h5"));
   EXPECT_EQ(reader.frames(), 21);  // strain 0 and every 0.02 up to 0.4
   EXPECT_TRUE(reader.read_analysis().has_value());
+}
+
+TEST_F(Cli, InfiniteStaticFrictionIsStoredAndReadBack) {
+  // contact.mu_stat = inf (never slides): the run takes it, /parameters holds inf, and the
+  // stored scene text reads back to inf (what --resume and the analysis parse).
+  const Result r = run({"run", "small.toml", "-o", "inf.h5", "-q", "--set", "contact.mu_stat=inf"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const TrajectoryReader reader = TrajectoryReader::open(path("inf.h5"));
+  EXPECT_EQ(std::get<double>(reader.parameters().at("mu_stat")),
+            std::numeric_limits<double>::infinity());
+  EXPECT_EQ(parse_scene(reader.scene_text(), "stored").model.mu_stat,
+            std::numeric_limits<double>::infinity());
 }
 
 TEST_F(Cli, SameSeedSameBits) {

@@ -484,6 +484,79 @@ TEST(Friction, DenseSuspensionRespectsTheCoulombBoundEveryStep) {
   EXPECT_GT(sim.diagnostics().contacts, 0);
 }
 
+TEST(Friction, InfiniteStaticFrictionNeverReleasesAContact) {
+  // contact.mu_stat = inf, the paper's mu -> infinity (Fig. 13 B): in a dense suspension of the
+  // Fig. 3(a) fibers to strain 1.5 no contact ever slides, except where its normal force is zero
+  // (the floor binds: the pair is pulled apart, and no mu_stat holds it, friction.h). mu_kin > 0
+  // would act on a released contact; none is released.
+  ModelSpec spec;
+  spec.mu_stat = std::numeric_limits<double>::infinity();
+  spec.mu_kin = 1.0;
+  spec.dt = 1e-3;
+  const Params P = make_params(spec);
+  Simulation sim(P, random_suspension(P, 11));
+  long stuck = 0, released = 0;
+  for (int k = 0; k < 1500; ++k) {
+    sim.step();
+    for (const Contact& c : sim.contacts()) {
+      if (c.stuck) {
+        ++stuck;
+        ASSERT_TRUE(c.friction.allFinite()) << "step " << k;
+      } else {
+        ++released;
+        ASSERT_EQ(c.F_N, 0.0) << "step " << k << ": a contact with a normal force slid";
+      }
+    }
+    ASSERT_EQ(sim.diagnostics().kinetic_over_holding, 0) << "step " << k;
+  }
+  EXPECT_GT(stuck, 10000);  // the friction path was run (seen: 30109 contact-steps, all stuck)
+  EXPECT_LE(released, stuck / 100);  // only floor-bound contacts may slide (seen: none)
+}
+
+TEST(Friction, KineticFrictionRepeatsAcrossThreadCountsAndARestart) {
+  // The paper's Fig. 8 extreme (mu_stat, mu_kin) = (20, 200) with the Fig. 8 fibers, where most
+  // released contacts carry more than their holding force: 1 and 2 threads give the same bits,
+  // and so does a run rebuilt from its state half-way (what a resumed run does, after
+  // forget_factorizations() at the checkpoint).
+  ModelSpec spec;
+  spec.theta_eq = 0.6;
+  spec.phi_eq = 0.0;
+  spec.mu_stat = 20.0;
+  spec.mu_kin = 200.0;
+  spec.dt = 1e-3;
+  const Params P = make_params(spec);
+  const int half = 400;
+  Simulation one(P, random_suspension(P, 5), 1), two(P, random_suspension(P, 5), 2);
+  int over_holding = 0, sliding = 0;
+  for (int k = 0; k < half; ++k) {
+    one.step();
+    two.step();
+    over_holding += one.diagnostics().kinetic_over_holding;
+    sliding += one.diagnostics().sliding;
+  }
+  Simulation resumed(P, one.state(), 1);
+  one.forget_factorizations();
+  for (int k = 0; k < half; ++k) {
+    one.step();
+    two.step();
+    resumed.step();
+    over_holding += one.diagnostics().kinetic_over_holding;
+    sliding += one.diagnostics().sliding;
+  }
+  auto bits = [](const State& s) {
+    std::vector<double> v;
+    for (const Vec3& r : s.r) v.insert(v.end(), {r.x(), r.y(), r.z()});
+    for (const Quat& q : s.q) v.insert(v.end(), {q.w(), q.x(), q.y(), q.z()});
+    return v;
+  };
+  EXPECT_EQ(bits(one.state()), bits(two.state()));
+  EXPECT_EQ(bits(one.state()), bits(resumed.state()));
+  // The regime was run: seen 254 of the 324 sliding contact-steps of `one` over their holding
+  // force.
+  EXPECT_GT(over_holding, 10);
+  EXPECT_GT(sliding, over_holding);
+}
+
 TEST(Suspension, DenseRunStaysPhysical) {
   // nL^3 = 20, N_seg = 5, r_p = 75, zeta = 1.5, mu_stat = 20: no NaN, no fiber passing through
   // another (the repulsion keeps every gap far above -2b, where axes would cross), joints closed.

@@ -2,6 +2,7 @@
 // linearised end-of-step force F_N(h) - k dt dh/dt of a pair pulled apart by more than
 // 1/(a dt) per unit time would be tensile; the floor holds it at min(0, least F_N on [0, h_c]).
 #include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -42,23 +43,30 @@ State separating_rods(const Params& P, double h0) {
 TEST(NormalFloor, PairPulledApartEndsTheStepForceFreeInsteadOfTensile) {
   // k = a F_N = 20 F_N, so at gammadot dt = 0.1 the linearised force is
   // F_N (1 - 20 dt n.du_free) / (1 + ...) with 20 dt n.du_free = 2.05: tensile without the floor.
-  const double h0 = 0.05;
-  const Params P = make_params(rod_pair_spec(0.1));
-  Simulation sim(P, separating_rods(P, h0));
-  sim.evaluate();
-  ASSERT_EQ(sim.contacts().size(), 1u);
-  const Contact& c = sim.contacts()[0];
-  EXPECT_EQ(sim.diagnostics().normal_floor_binds, 1);
-  EXPECT_EQ(c.F_N, 0.0);  // the floor of a purely repulsive law
-  // A contact pressed by no force holds no static friction (mu_stat |F_N| = 0).
-  EXPECT_FALSE(c.stuck);
-  EXPECT_EQ(c.friction.norm(), 0.0);
-  // With no net contact force the rods move as free rods in shear: each velocity equals the free
-  // segment velocity. The floor's load cancels the explicit force exactly and the dead rows carry
-  // lambda = 0, so they agree exactly here; 1e-14 relative leaves room for round-off only.
-  for (int i = 0; i < 2; ++i) {
-    const Vec6 free = free_segment_velocity(P, sim.state().r[i], axis(sim.state().q[i]));
-    EXPECT_LE((sim.velocities()[i] - free).norm(), 1e-14 * free.norm()) << "segment " << i;
+  // mu_stat = inf (never slides) as well: inf |F_N| at F_N = 0 holds nothing either.
+  for (const double mu_stat : {20.0, std::numeric_limits<double>::infinity()}) {
+    const double h0 = 0.05;
+    ModelSpec spec = rod_pair_spec(0.1);
+    spec.mu_stat = mu_stat;
+    const Params P = make_params(spec);
+    Simulation sim(P, separating_rods(P, h0));
+    sim.evaluate();
+    ASSERT_EQ(sim.contacts().size(), 1u);
+    const Contact& c = sim.contacts()[0];
+    EXPECT_EQ(sim.diagnostics().normal_floor_binds, 1);
+    EXPECT_EQ(c.F_N, 0.0);  // the floor of a purely repulsive law
+    // A contact pressed by no force holds no static friction (mu_stat |F_N| = 0).
+    EXPECT_FALSE(c.stuck) << "mu_stat " << mu_stat;
+    EXPECT_EQ(c.friction.norm(), 0.0);
+    // With no net contact force the rods move as free rods in shear: each velocity equals the
+    // free segment velocity. The floor's load cancels the explicit force exactly and the dead
+    // rows carry lambda = 0, so they agree exactly here; 1e-14 relative leaves room for
+    // round-off only.
+    for (int i = 0; i < 2; ++i) {
+      const Vec6 free = free_segment_velocity(P, sim.state().r[i], axis(sim.state().q[i]));
+      EXPECT_LE((sim.velocities()[i] - free).norm(), 1e-14 * free.norm())
+          << "segment " << i << ", mu_stat " << mu_stat;
+    }
   }
 }
 

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <string>
 
 namespace flocsim {
@@ -337,7 +338,40 @@ TEST(SceneError, ParamErrorOnAKeyNotWrittenSaysDefault) {
 TEST(SceneError, ParamErrorFromAnOverrideNamesTheOverride) {
   const SceneError e =
       error_of([] { parse_scene("[contact]\nmu_stat = 20\n", "o.toml", {"contact.mu_stat=-2"}); });
-  expect_message(e, "--set contact.mu_stat=-2", "contact.mu_stat", "-2", "a number >= 0");
+  expect_message(e, "--set contact.mu_stat=-2", "contact.mu_stat", "-2", "a number >= 0, or inf");
+}
+
+TEST(Scene, StaticFrictionInfinityMeansNeverSlidesAndRoundTrips) {
+  // TOML's inf (and +inf) is the paper's mu -> infinity (friction.h); format_scene writes it
+  // back as inf, and the scene keys' text (`flocsim run --help`) says what it means.
+  for (const char* text : {"[contact]\nmu_stat = inf\n", "[contact]\nmu_stat = +inf\n"}) {
+    const Scene s = parse_scene(text, "inf.toml");
+    EXPECT_EQ(s.model.mu_stat, std::numeric_limits<double>::infinity()) << text;
+    const std::string formatted = format_scene(s);
+    EXPECT_NE(formatted.find("mu_stat = inf\n"), std::string::npos) << formatted;
+    EXPECT_EQ(parse_scene(formatted, "formatted.toml").model.mu_stat, s.model.mu_stat);
+  }
+  const Scene over = parse_scene("", "o.toml", {"contact.mu_stat=inf"});
+  EXPECT_EQ(over.model.mu_stat, std::numeric_limits<double>::infinity());
+  const std::string keys = default_scene_text();
+  const auto at = keys.find("mu_stat = ");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_NE(keys.rfind("inf = contacts never slide", at), std::string::npos) << keys;
+}
+
+TEST(SceneError, StaticFrictionBelowZeroOrNotANumberIsRefused) {
+  const SceneError negative =
+      error_of([] { parse_scene("[contact]\nmu_stat = -1\n", "mu.toml"); });
+  expect_message(negative, "mu.toml:2", "contact.mu_stat", "-1", "a number >= 0, or inf");
+  const SceneError nan = error_of([] { parse_scene("[contact]\nmu_stat = nan\n", "mu.toml"); });
+  expect_message(nan, "mu.toml:2", "contact.mu_stat", "nan", "a number >= 0, or inf");
+  const SceneError minus_inf =
+      error_of([] { parse_scene("[contact]\nmu_stat = -inf\n", "mu.toml"); });
+  expect_message(minus_inf, "mu.toml:2", "contact.mu_stat", "-inf", "a number >= 0, or inf");
+  // The kinetic coefficient stays finite: mu_kin |F_N| is a force that is applied.
+  const SceneError kinetic =
+      error_of([] { parse_scene("[contact]\nmu_kin = inf\n", "mu.toml"); });
+  expect_message(kinetic, "mu.toml:2", "contact.mu_kin", "inf", "a number >= 0");
 }
 
 TEST(SceneError, BadOverrideSyntax) {
