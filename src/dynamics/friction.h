@@ -31,7 +31,14 @@
 //     slip would flip it back on every pass; the rule keeps e = d0 (Eq. 7 with du the impending
 //     slip), so the contact slides backwards while the friction does work on the pair instead of
 //     dissipating it, bounded by mu_kin |F_N|. The step counts these contacts
-//     (StepDiagnostics::kinetic_over_holding).
+//     (StepDiagnostics::kinetic_over_holding). Since a release means S > mu_stat |F_N| with the
+//     same F_N, this regime needs mu_kin > mu_stat. At the paper's (mu_stat, mu_kin) = (20, 200)
+//     with the Fig. 8 fibers (nL^3 = 20, 1.5 L box) most released contacts are in it, and the
+//     reversed slips, ~1e3-1e4 b gammadot, close gaps to h = -1.7 b (axes 0.3 b apart) within
+//     strain 3, at gammadot dt = 1e-3 and 2e-4 alike; at (20, 0) and (20, 20) h stays > -0.06 b
+//     and speeds at the flow's. The only self-consistent inertialess alternative is to hold such
+//     a contact stuck (F = F_s, the set-valued Coulomb law, formerly applied as a cap), which
+//     does not carry mu_kin |F_N|.
 // The direction depends only on the cluster's own solves, so results stay the same on any thread
 // count, and nothing of it outlives the step (a resumed run repeats it).
 #pragma once
