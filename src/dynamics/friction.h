@@ -37,12 +37,14 @@
 //     reversed slips, ~1e3-1e4 b gammadot, close gaps to h = -1.7 b (axes 0.3 b apart) within
 //     strain 3, at gammadot dt = 1e-3 and 2e-4 alike; at (20, 0) and (20, 20) h stays > -0.06 b
 //     and speeds at the flow's. The only self-consistent inertialess alternative is to hold such
-//     a contact stuck (F = F_s, the set-valued Coulomb law, formerly applied as a cap), which
-//     does not carry mu_kin |F_N|.
+//     a contact stuck (F = F_s, the set-valued Coulomb law), which does not carry mu_kin |F_N|:
+//     contact.kinetic_law = "no_reversal" (params.h) caps the force at S for that, and the
+//     contact then holds, creeping at the stuck rows' compliance.
 // The direction depends only on the cluster's own solves, so results stay the same on any thread
 // count, and nothing of it outlives the step (a resumed run repeats it).
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "dynamics/box.h"
@@ -76,8 +78,10 @@ Vec3 static_friction_force(const ConstraintRow& t1, const ConstraintRow& t2, dou
 // The Coulomb bound mu_stat |F_N| of a stuck contact; 0 where F_N = 0, also for mu_stat = inf.
 double static_friction_limit(double mu_stat, double F_N);
 
-// Sliding friction on a: mu_kin |F_N| along `direction` (zero when the direction vanishes).
-Vec3 kinetic_friction_force(double mu_kin, double F_N, const Vec3& direction);
+// Sliding friction on a: mu_kin |F_N| along `direction` (zero when the direction vanishes), at
+// most `limit` (contact.kinetic_law = "no_reversal" passes the holding force S).
+Vec3 kinetic_friction_force(double mu_kin, double F_N, const Vec3& direction,
+                            double limit = std::numeric_limits<double>::infinity());
 
 // Unit direction of the kinetic force for the next pass (see the top): along the solved slip
 // `slip` where it has a positive component along `impending` (the static force at release), else

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <tuple>
 #include <random>
@@ -358,6 +359,11 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
   });
 
   const double mu_stat = P_.spec.mu_stat, mu_kin = P_.spec.mu_kin;
+  // contact.kinetic_law: "no_reversal" caps the sliding force at the holding force (params.h).
+  const auto kinetic_limit = [&](int c) {
+    return P_.spec.kinetic_law == KineticLaw::no_reversal ? holding_force_[c].norm()
+                                                          : std::numeric_limits<double>::infinity();
+  };
   std::vector<int> row_ids;
   Clock::time_point first_pass_end;  // re-solves are timed from here (StageTimes)
   for (int direction_passes = 0;;) {
@@ -414,7 +420,7 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
           holding_force_[c] = k.friction;
           kinetic_direction_[c] = k.friction.normalized();
           release_F_N_[c] = k.F_N;
-          k.friction = kinetic_friction_force(mu_kin, k.F_N, k.friction);
+          k.friction = kinetic_friction_force(mu_kin, k.F_N, k.friction, kinetic_limit(c));
           released = true;
         }
       } else if (mu_kin > 0.0) {
@@ -423,7 +429,8 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
         if (direction_passes < kMaxDirectionPasses)
           kinetic_direction_[c] = kinetic_friction_direction(
               holding_force_[c], contact_slip_velocity(k), kinetic_direction_[c]);
-        const Vec3 F = kinetic_friction_force(mu_kin, release_F_N_[c], kinetic_direction_[c]);
+        const Vec3 F = kinetic_friction_force(mu_kin, release_F_N_[c], kinetic_direction_[c],
+                                              kinetic_limit(c));
         if ((F - k.friction).norm() > 1e-6 * (1e-12 + F.norm())) redirected = true;
         k.friction = F;
       }

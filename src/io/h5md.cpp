@@ -914,6 +914,8 @@ std::vector<NamedValue> parameter_attributes(const Params& p) {
       {"fibers_requested", I{s.fibers}, "suspension.fibers as given; 0 = from nL^3"},
       {"mu_stat", s.mu_stat, "Coulomb static friction coefficient"},
       {"mu_kin", s.mu_kin, "Coulomb kinetic friction coefficient"},
+      {"kinetic_law", std::string(to_string(s.kinetic_law)),
+       "sliding force above the holding force: eq7 or no_reversal"},
       {"repulsion", s.repulsion, "F/(6 pi eta0 l b gammadot)"},
       {"decay", s.decay, "a b"},
       {"range", s.range, "h_c / b"},

@@ -83,6 +83,9 @@ std::string_view to_string(Integrator i) {
 std::string_view to_string(Bending b) {
   return b == Bending::explicit_ ? "explicit" : "implicit";
 }
+std::string_view to_string(KineticLaw k) {
+  return k == KineticLaw::no_reversal ? "no_reversal" : "eq7";
+}
 std::string_view to_string(InitialKind k) {
   switch (k) {
     case InitialKind::random:
@@ -375,6 +378,15 @@ const std::vector<KeyDef>& schema() {
     k.push_back(number_key(
         "contact", "mu_kin", "Coulomb kinetic friction coefficient.",
         [](auto& s) -> auto& { return s.model.mu_kin; }));
+    k.push_back(choice_key(
+        "contact", "kinetic_law",
+        "What a sliding contact carries when mu_kin |F_N| exceeds the force that held it stuck "
+        "(only where mu_kin > mu_stat): \"eq7\" (mu_kin |F_N| along the impending slip, as Eq. 7 "
+        "reads; the slip reverses within the step and the friction does work on the pair) or "
+        "\"no_reversal\" (capped at the holding force: the contact holds, as if mu_stat were "
+        "mu_kin). The same for mu_kin <= mu_stat.",
+        [](auto& s) -> auto& { return s.model.kinetic_law; },
+        Choices<KineticLaw>{{"eq7", KineticLaw::eq7}, {"no_reversal", KineticLaw::no_reversal}}));
     k.push_back(number_key(
         "contact", "repulsion", "F/(6 pi eta0 l b gammadot): magnitude of the normal repulsion.",
         [](auto& s) -> auto& { return s.model.repulsion; }));

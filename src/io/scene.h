@@ -130,6 +130,7 @@ std::string_view to_string(ColorBy c);
 std::string_view to_string(JointType j);
 std::string_view to_string(Integrator i);
 std::string_view to_string(Bending b);
+std::string_view to_string(KineticLaw k);
 std::string_view to_string(InitialKind k);
 
 }  // namespace flocsim

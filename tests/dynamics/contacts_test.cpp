@@ -275,9 +275,10 @@ TEST(Friction, KineticForceAboveTheHoldingForceIsNotCappedAndActsAlongTheImpendi
   // mu_kin |F_N| = 3 S > S: no sliding motion is self-consistent (friction.h). The force is the
   // full mu_kin |F_N| of Eq. 7, along the impending slip (the static force at release, F_hold),
   // and the slip it gives, du = du_free - W F_kin = -2 du_free, reverses within the step; the
-  // direction is not re-aimed along that reversed slip. (This test formerly checked the cap at
-  // the holding force, which made such a contact stay stuck: removed, since it departs from
-  // Eq. 7 and makes mu_kin >> mu_stat act as mu_stat = inf, the opposite of the paper's Fig. 8.)
+  // direction is not re-aimed along that reversed slip. (The cap at the holding force, which
+  // makes such a contact hold, is no longer the default, since it departs from Eq. 7 and makes
+  // mu_kin >> mu_stat act as mu_stat = mu_kin; it is contact.kinetic_law = "no_reversal", tested
+  // below.)
   ModelSpec spec = pair_spec();
   spec.mu_stat = 0.01;
   const double h0 = 0.25;
@@ -305,6 +306,45 @@ TEST(Friction, KineticForceAboveTheHoldingForceIsNotCappedAndActsAlongTheImpendi
       << "slip " << slip(sim).du.transpose() << ", by hand " << du.transpose();
   EXPECT_LT(slip(sim).du.dot(x.du_free), 0.0);  // reversed
   EXPECT_EQ(sim.diagnostics().kinetic_over_holding, 1);
+}
+
+TEST(Friction, NoReversalCapsTheKineticForceAtTheHoldingForceSoTheContactHolds) {
+  // The same pair and mu_kin |F_N| = 3 S with contact.kinetic_law = "no_reversal": the force is
+  // capped at S along the impending slip, which is the static force F_hold itself, so the contact
+  // point does not slip (du = du_free - W F_hold = 0 by the definition of F_hold). With
+  // mu_kin < S / |F_N| the two laws are the same.
+  ModelSpec spec = pair_spec();
+  spec.mu_stat = 0.01;
+  spec.kinetic_law = KineticLaw::no_reversal;
+  const double h0 = 0.25;
+  Params P = make_params(spec);
+  const State s = crossing_pair(P, h0);
+  const CrossingPairByHand x = crossing_pair_by_hand(P, s, h0);
+  const double S = x.F_hold.norm();
+  spec.mu_kin = 3.0 * S / x.F_N;
+  P = make_params(spec);
+  Simulation sim(P, s);
+  sim.evaluate();
+  ASSERT_EQ(sim.contacts().size(), 1u);
+  const Contact& c = sim.contacts()[0];
+  EXPECT_FALSE(c.stuck);
+  // The stuck solve that measured the holding force lets the contact slip at the stuck rows'
+  // relative compliance (kStuckContactCompliance = 1e-9), so the cap is 1e-9 short of F_hold and
+  // the contact creeps at 1e-9 du_free (seen 1.0e-9 both); 1e-8 allowed. Without the cap the
+  // force would be 3 S and the slip -2 du_free (the test above).
+  EXPECT_LE((c.friction - x.F_hold).norm(), 1e-8 * S)
+      << "friction " << c.friction.transpose() << ", holding force " << x.F_hold.transpose();
+  EXPECT_LE(slip(sim).du.norm(), 1e-8 * x.du_free.norm()) << slip(sim).du.transpose();
+  EXPECT_EQ(sim.diagnostics().kinetic_over_holding, 1);
+  // Below the holding force the law does not matter: bit for bit the default law.
+  spec.mu_kin = 0.5 * S / x.F_N;
+  Simulation capped(make_params(spec), s);
+  capped.evaluate();
+  spec.kinetic_law = KineticLaw::eq7;
+  Simulation literal(make_params(spec), s);
+  literal.evaluate();
+  EXPECT_EQ(capped.contacts()[0].friction, literal.contacts()[0].friction);
+  EXPECT_EQ(capped.velocities(), literal.velocities());
 }
 
 TEST(Friction, KineticForceAboveTheHoldingForceActsAlongTheImpendingSlipEveryStep) {

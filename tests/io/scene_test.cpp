@@ -92,6 +92,7 @@ TEST(Scene, DefaultSceneTextListsEveryKeyAndParsesToTheDefaults) {
                           "checkpoint_every",
                           "threads",
                           "integrator",
+                          "kinetic_law",
                           "seed",
                           "drift_beta",
                           "max_approach",
@@ -133,6 +134,9 @@ joint = "pin"
 theta_eq = 0.1
 [suspension]
 fibers = 12
+[contact]
+mu_kin = 200
+kinetic_law = "no_reversal"
 [run]
 dt = 0.000123456789
 strain = 3
@@ -155,6 +159,7 @@ out_dir = "pics"
   EXPECT_EQ(back.model.stiffness, 1e-5);
   EXPECT_EQ(back.model.joint, JointType::pin);
   EXPECT_EQ(back.model.integrator, Integrator::heun);
+  EXPECT_EQ(back.model.kinetic_law, KineticLaw::no_reversal);
   EXPECT_EQ(back.model.shear_rate, 0.0);
   EXPECT_EQ(back.model.seed, 1234567890123u);
   EXPECT_EQ(back.analysis.from_strain, 1.5);
@@ -234,6 +239,10 @@ TEST(SceneError, OutOfRangeNamesLineKeyValueAndRange) {
   const SceneError choice =
       error_of([] { parse_scene("[fiber]\njoint = \"hinge\"\n", "range.toml"); });
   expect_message(choice, "range.toml:2", "fiber.joint", "\"hinge\"", "one of \"ball\", \"pin\"");
+  const SceneError law =
+      error_of([] { parse_scene("[contact]\nkinetic_law = \"capped\"\n", "range.toml"); });
+  expect_message(law, "range.toml:2", "contact.kinetic_law", "\"capped\"",
+                 "one of \"eq7\", \"no_reversal\"");
 
   const SceneError threads = error_of([] { parse_scene("[run]\nthreads = 0\n", "range.toml"); });
   expect_message(threads, "range.toml:2", "run.threads", "0", "an integer in [1, 1024]");
