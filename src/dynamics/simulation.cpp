@@ -287,20 +287,35 @@ void Simulation::solve_constraints() {
   std::erase_if(factorization_of_cluster_,
                 [&](const auto& entry) { return entry.second.last_evaluation != evaluations_; });
   std::vector<int> iterations(nc, 0), failures(nc, 0);
-  pool_->for_each(nc, 1, [&](int k, int thread) {
-    const int cluster = order[k];
-    if (interrupt_requested()) return;
-    for (int f : clusters[cluster]) {
-      write_joint_rows(P_, s_, f, dt, rows_.data() + static_cast<std::size_t>(f) * rows_per_fiber);
-      for (int i = s_.first_segment(f); i < s_.first_segment(f) + P_.N_seg; ++i) {
-        const Vec3 p = axis(s_.q[i]);
-        M_[i] = segment_mobility(P_, p);
-        V_inf_[i] = free_segment_velocity(P_, s_.r[i], p);
-        set_free_velocity(i);
+  // Work items: each cluster of several fibers alone, lone fibers (the last of `order`, in fiber
+  // order) in runs of kLoneFibersPerItem, so that neighbouring fibers share a thread and fewer
+  // cache lines of the per-segment arrays go back and forth between the cores (fig3c on 2
+  // threads: 1165 -> 1265 steps/s; bench/README.md, "Threads").
+  constexpr int kLoneFibersPerItem = 4;
+  std::vector<std::pair<int, int>> items;  // [begin, end) of `order`
+  for (int k = 0; k < nc;) {
+    int end = k + 1;
+    if (clusters[order[k]].size() == 1)
+      while (end < nc && end - k < kLoneFibersPerItem && clusters[order[end]].size() == 1) ++end;
+    items.emplace_back(k, end);
+    k = end;
+  }
+  pool_->for_each(static_cast<int>(items.size()), 1, [&](int item, int thread) {
+    for (int k = items[item].first; k < items[item].second; ++k) {
+      const int cluster = order[k];
+      if (interrupt_requested()) return;
+      for (int f : clusters[cluster]) {
+        write_joint_rows(P_, s_, f, dt, rows_.data() + static_cast<std::size_t>(f) * rows_per_fiber);
+        for (int i = s_.first_segment(f); i < s_.first_segment(f) + P_.N_seg; ++i) {
+          const Vec3 p = axis(s_.q[i]);
+          M_[i] = segment_mobility(P_, p);
+          V_inf_[i] = free_segment_velocity(P_, s_.r[i], p);
+          set_free_velocity(i);
+        }
       }
+      if (!solve_cluster(clusters[cluster], thread, cache[cluster], iterations[cluster]))
+        failures[cluster] = 1;
     }
-    if (!solve_cluster(clusters[cluster], thread, cache[cluster], iterations[cluster]))
-      failures[cluster] = 1;
   });
 
   if (interrupt_requested())
