@@ -124,6 +124,29 @@ TEST_F(Cli, RunWritesTrajectoryAndSummary) {
   EXPECT_TRUE(reader.read_analysis().has_value());
 }
 
+TEST_F(Cli, LiteralEq7AtMuKinFarAboveMuStatStopsNamingTheOtherLaw) {
+  // The quick scene (30 Fig. 3(a) fibers) at (mu_stat, mu_kin) = (20, 200): with the default
+  // contact.kinetic_law = "eq7" the reversed slips open a joint within strain ~1 (the run stops
+  // with exit 3, keeps its checkpoint and says which law holds such contacts); with
+  // "no_reversal" the same run goes through.
+  const std::string quick = std::string(FLOCSIM_SOURCE_DIR) + "/scenes/quick.toml";
+  const std::vector<std::string> common{"run", quick, "--set", "contact.mu_kin=200", "--set",
+                                        "run.strain=1.5", "--set", "analysis.from_strain=0.5",
+                                        "--set", "render.snapshots=none",
+                                        "--quiet"};
+  auto args = common;
+  args.insert(args.end(), {"-o", "eq7.h5"});
+  const Result literal = run(args);
+  EXPECT_EQ(literal.status, 3) << literal.err;
+  EXPECT_NE(literal.err.find("instability"), std::string::npos) << literal.err;
+  EXPECT_NE(literal.err.find("contact.kinetic_law = \"no_reversal\""), std::string::npos)
+      << literal.err;
+  args = common;
+  args.insert(args.end(), {"--set", "contact.kinetic_law=\"no_reversal\"", "-o", "capped.h5"});
+  const Result capped = run(args);
+  EXPECT_EQ(capped.status, 0) << capped.err;
+}
+
 TEST_F(Cli, InfiniteStaticFrictionIsStoredAndReadBack) {
   // contact.mu_stat = inf (never slides): the run takes it, /parameters holds inf, and the
   // stored scene text reads back to inf (what --resume and the analysis parse).
