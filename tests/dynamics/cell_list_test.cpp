@@ -16,22 +16,12 @@
 #include <utility>
 #include <vector>
 
+#include "dynamics/brute_force_pairs.h"
+
 namespace flocsim {
 namespace {
 
-std::vector<NeighbourPair> brute_force_pairs(const LeesEdwardsBox& box,
-                                             const std::vector<Vec3>& centres, double cutoff) {
-  std::vector<NeighbourPair> pairs;
-  const int count = static_cast<int>(centres.size());
-  for (int i = 0; i < count; ++i) {
-    for (int j = i + 1; j < count; ++j) {
-      int nz = 0;
-      const Vec3 separation = box.minimum_image(centres[j] - centres[i], &nz);
-      if (separation.squaredNorm() <= cutoff * cutoff) pairs.push_back({i, j, nz, separation});
-    }
-  }
-  return pairs;
-}
+using test::brute_force_pairs;
 
 // Runs the cell list and checks it against brute force; returns the number of pairs.
 std::size_t expect_matches_brute_force(const LeesEdwardsBox& box, const std::vector<Vec3>& centres,

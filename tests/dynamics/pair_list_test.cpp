@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "dynamics/brute_force_pairs.h"
 #include "dynamics/initial_configuration.h"
 #include "dynamics/neighbor_search.h"
 #include "dynamics/segment_distance.h"
@@ -22,19 +23,7 @@
 namespace flocsim {
 namespace {
 
-std::vector<NeighbourPair> brute_force_pairs(const LeesEdwardsBox& box,
-                                             const std::vector<Vec3>& centres, double cutoff) {
-  std::vector<NeighbourPair> pairs;
-  const int count = static_cast<int>(centres.size());
-  for (int i = 0; i < count; ++i) {
-    for (int j = i + 1; j < count; ++j) {
-      int nz = 0;
-      const Vec3 separation = box.minimum_image(centres[j] - centres[i], &nz);
-      if (separation.squaredNorm() <= cutoff * cutoff) pairs.push_back({i, j, nz, separation});
-    }
-  }
-  return pairs;
-}
+using test::brute_force_pairs;
 
 // Returns "" when equal, else the first difference.
 std::string first_difference(const std::vector<NeighbourPair>& found,
