@@ -54,8 +54,20 @@ for d in out/runs/*; do
 done
 [ -n "$half" ] || fail "no half-way run with a checkpoint after the kill"
 echo "sweep_test: killed after $(finished_runs) finished runs; $half at its $checkpoint"
+# The finished runs: run.json written and the job closed in Snakemake's books. A kill in the
+# moment between a run writing run.json and Snakemake closing its job leaves the output marked
+# incomplete (.snakemake/incomplete/<urlsafe base64 of the output path>), and the resumed sweep
+# rightly runs that job again.
+incomplete() {
+  local marker
+  marker=$(/usr/bin/python3 -c 'import base64, sys; print(base64.urlsafe_b64encode(sys.argv[1].encode()).decode())' "${1#out/}")
+  [ -e "out/.snakemake/incomplete/$marker" ]
+}
 declare -A kept
-for j in out/runs/*/run.json; do kept[$j]=$(stat -c %Y.%y "$j")$(md5sum < "$j"); done
+for j in out/runs/*/run.json; do
+  incomplete "$j" && { echo "sweep_test: $j was written but its job not closed: it may run again"; continue; }
+  kept[$j]=$(stat -c %Y.%y "$j")$(md5sum < "$j")
+done
 
 # 2. Resume with the same command.
 "$flocsim" sweep run tiny_sweep.toml -o out --cores 2 > second.log 2>&1 || fail "resume failed: $(tail -20 second.log)"
