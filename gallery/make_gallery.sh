@@ -9,7 +9,7 @@
 #   3. draws the Fig. 3 contact sheet (seed 1) in one colour and coloured by floc, and both
 #      realisations of Fig. 3(a) by floc,
 #   4. plots the pooled g(r) and each run's <n_c>(strain) (Fig. 4),
-#   5. writes gallery/fig3/summary.json.
+#   5. writes gallery/fig3/summary.json, ending in the claims list (gallery/fig3_claims.py).
 # Trajectories go to runs/ (not in git). Extra arguments are passed to every `flocsim run`, e.g.
 #   bash gallery/make_gallery.sh --set run.strain=50 --set analysis.from_strain=25
 # for a short preview (write it elsewhere with OUT=/tmp/preview RUNS=/tmp/preview-runs).
@@ -119,3 +119,4 @@ summary["box_size_check"] = {"scene": "fig3a", "overrides": ["suspension.box=1.5
 json.dump(summary, open(f"{out}/summary.json", "w"), indent=2)
 print(f"wrote {out}/summary.json")
 PY
+/usr/bin/python3 gallery/fig3_claims.py "$OUT/summary.json"
