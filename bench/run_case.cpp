@@ -148,11 +148,10 @@ int main(int argc, char** argv) {
   fmt::print("  contacts      worst approach in one (sub)step {:.3g} b = {:.3g} h_c; {:g} of {:g} steps "
              "taken in substeps\n",
              totals.max_approach, totals.max_approach / P.h_c, totals.substepped, n);
+  const long rebuilds = sim.candidate_list_rebuilds() - rebuilds_before;
   fmt::print("  search        candidate list rebuilt {} times, every {:.1f} steps (skin {:.2f} of "
              "the cutoff)\n",
-             sim.candidate_list_rebuilds() - rebuilds_before,
-             n / std::max<double>(1.0, static_cast<double>(sim.candidate_list_rebuilds() -
-                                                           rebuilds_before)),
+             rebuilds, n / std::max(1.0, static_cast<double>(rebuilds)),
              flocsim::NeighborSearch::kSkinOfCutoff);
   fmt::print("  peak memory   {:.1f} MiB (resident)\n", peak_rss_mib());
   return 0;

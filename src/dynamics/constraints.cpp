@@ -26,13 +26,6 @@ int rows_per_joint(const Params& P) {
   return rows;
 }
 
-void append_joint_rows(const Params& P, const State& s, int fiber, double dt,
-                       std::vector<ConstraintRow>& rows) {
-  const std::size_t first = rows.size();
-  rows.resize(first + static_cast<std::size_t>(rows_per_joint(P) * (s.segments_per_fiber - 1)));
-  write_joint_rows(P, s, fiber, dt, rows.data() + first);
-}
-
 void write_joint_rows(const Params& P, const State& s, int fiber, double dt, ConstraintRow* out) {
   const double beta_over_dt = P.spec.drift_beta / dt;
   const Vec3 K = joint_stiffness(P);

@@ -56,10 +56,8 @@ inline bool is_dead(const ConstraintRow& row) {
 // Rows of one fiber's joints, in joint order (rows_per_joint(P) rows each: the 3 position rows,
 // the pin row, then the implicit bending rows).
 int rows_per_joint(const Params& P);
-void append_joint_rows(const Params& P, const State& s, int fiber, double dt,
-                       std::vector<ConstraintRow>& rows);
-// The same rows written to out[0 .. rows_per_joint(P) (N_seg - 1)), so that fibers can fill
-// their own slots of one array in parallel.
+// Written to out[0 .. rows_per_joint(P) (N_seg - 1)), so that fibers can fill their own slots of
+// one array in parallel.
 void write_joint_rows(const Params& P, const State& s, int fiber, double dt, ConstraintRow* out);
 
 }  // namespace flocsim

@@ -43,9 +43,7 @@ bool SkinPairList::still_complete(const LeesEdwardsBox& box,
 
 void SkinPairList::rebuild(const LeesEdwardsBox& box, std::span<const Vec3> centres) {
   cells_.build(box, centres, cutoff_ + skin_);
-  cells_.find_pairs(built_);
-  listed_.resize(built_.size());
-  for (std::size_t k = 0; k < built_.size(); ++k) listed_[k] = {built_[k].i, built_[k].j};
+  cells_.find_pairs(listed_);
   centres_at_build_.assign(centres.begin(), centres.end());
   box_at_build_ = box;
   built_once_ = true;
@@ -58,7 +56,8 @@ void SkinPairList::find_pairs(const LeesEdwardsBox& box, std::span<const Vec3> c
   // The cell list's own test (CellList::add_if_within_cutoff), in the listed (i, j) order.
   pairs.clear();
   const double cutoff2 = cutoff_ * cutoff_;
-  for (const auto& [i, j] : listed_) {
+  for (const NeighbourPair& listed : listed_) {
+    const int i = listed.i, j = listed.j;
     int nz = 0;
     const Vec3 separation = box.minimum_image(centres[j] - centres[i], &nz);
     if (separation.squaredNorm() <= cutoff2) pairs.push_back({i, j, nz, separation});

@@ -23,7 +23,6 @@
 #pragma once
 
 #include <span>
-#include <utility>
 #include <vector>
 
 #include "dynamics/box.h"
@@ -54,8 +53,7 @@ class SkinPairList {
 
   double cutoff_, skin_;
   CellList cells_;
-  std::vector<NeighbourPair> built_;              // the cell list's pairs within R at the build
-  std::vector<std::pair<int, int>> listed_;       // (i, j) of built_
+  std::vector<NeighbourPair> listed_;             // the cell list's pairs within R at the build
   std::vector<Vec3> centres_at_build_;            // [b]
   LeesEdwardsBox box_at_build_;
   bool built_once_ = false;
