@@ -267,10 +267,9 @@ void main() {
   }
   vec3 halfway = normalize(light_direction - shading_ray.direction);
   float diffuse = max(dot(normal, light_direction), 0.0);
-  // x^48 = x^32 x^16 by squaring: llvmpipe evaluates pow() as exp2(48 log2 x), two long polynomials.
-  float x2 = max(dot(normal, halfway), 0.0);
-  x2 *= x2;
-  float x4 = x2 * x2, x8 = x4 * x4, x16 = x8 * x8;
+  // x^48 by squaring: llvmpipe evaluates pow() as exp2(48 log2 x), two long polynomials.
+  float x = max(dot(normal, halfway), 0.0);
+  float x2 = x * x, x4 = x2 * x2, x8 = x4 * x4, x16 = x8 * x8;
   float specular = x16 * x16 * x16;
   vec3 shaded = capsule_color * (0.28 + 0.72 * diffuse) + vec3(0.25 * specular);
   frag_color = vec4(min(shaded, vec3(1.0)), 1.0);
