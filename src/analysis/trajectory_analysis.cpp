@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <numbers>
 #include <stdexcept>
 #include <variant>
 
@@ -10,9 +12,11 @@
 
 #include "dynamics/neighbor_search.h"
 #include "io/scene.h"
+#include "metrics/contact_graph.h"
 #include "metrics/floc_cohesion.h"
 #include "metrics/orientation.h"
 #include "metrics/percolation.h"
+#include "metrics/structure_factor.h"
 
 namespace flocsim {
 
@@ -79,6 +83,25 @@ double first_bin_ideal_pairs(const PairDistribution& g) {
   return g.ideal_pairs.empty() ? std::numeric_limits<double>::quiet_NaN() : g.ideal_pairs.front();
 }
 
+constexpr const char* kModeNames[3] = {"flow", "vorticity", "gradient"};
+
+// {"mean": m, "error": e}
+std::string json_mean(const WindowMean& m) {
+  return fmt::format("{{\"mean\": {}, \"error\": {}}}", json_number(m.mean),
+                     json_number(m.error));
+}
+
+std::string json_structure_factor(const std::array<WindowMean, 3>& S,
+                                  const std::array<double, 3>* k_side) {
+  std::string out = "[";
+  for (int m = 0; m < 3; ++m)
+    out += fmt::format("{}{{\"mode\": \"{}\", {}\"S\": {}, \"error\": {}}}", m ? ", " : "",
+                       kModeNames[m],
+                       k_side ? fmt::format("\"k_side\": {}, ", json_number((*k_side)[m])) : "",
+                       json_number(S[m].mean), json_number(S[m].error));
+  return out + "]";
+}
+
 std::string joined(const std::vector<std::string>& lines, const char* separator) {
   std::string out;
   for (std::size_t i = 0; i < lines.size(); ++i) out += (i ? separator : "") + lines[i];
@@ -118,8 +141,27 @@ WindowFrames read_window(const TrajectoryReader& reader, const AnalysisOptions& 
   return w;
 }
 
-// (2)-(4) over the window frames: g(r) of the centres, <pp>, percolation of the largest floc,
-// and the close pairs of the window's first frame kept in its last.
+// Centre pairs whose minimum-image separation lies in [r_lo, r_hi) [b], over the number an
+// ideal gas of the same N puts there: g(r) averaged over the band.
+double g_over_band(std::span<const Vec3> centres, const LeesEdwardsBox& box, double r_lo,
+                   double r_hi) {
+  const std::size_t n = centres.size();
+  std::int64_t pairs = 0;
+  const double lo2 = r_lo * r_lo, hi2 = r_hi * r_hi;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const double d2 = box.minimum_image(centres[j] - centres[i]).squaredNorm();
+      pairs += (d2 >= lo2 && d2 < hi2) ? 1 : 0;
+    }
+  const double shell = 4.0 / 3.0 * std::numbers::pi * (r_hi * r_hi * r_hi - r_lo * r_lo * r_lo);
+  const double ideal = 0.5 * static_cast<double>(n * (n - 1)) * shell /
+                       (box.side * box.side * box.side);
+  return static_cast<double>(pairs) / ideal;
+}
+
+// (2)-(4): over the window frames g(r) of the centres, <pp>, percolation of the largest floc,
+// the close pairs of the window's first frame kept in its last, and the measures beside the
+// criterion; over every frame the flocs against strain.
 void analyse_structure(const TrajectoryReader& reader, const WindowFrames& w,
                        const AnalysisOptions& options, TrajectoryAnalysis& a) {
   const Params P = make_params(parse_scene(reader.scene_text(), "/parameters/scene").model);
@@ -136,33 +178,65 @@ void analyse_structure(const TrajectoryReader& reader, const WindowFrames& w,
   if (pairs_defined) g.emplace(reader.box_side(), L, options.bin_width);
   State s;
   s.segments_per_fiber = reader.segments_per_fiber();
+  const int fibers = static_cast<int>(reader.fibers());
   Mat3 pp_sum = Mat3::Zero();
-  NeighborSearch search(P, 1);  // one cell list for every window frame
+  NeighborSearch search(P, 1);  // one cell list for every frame
   std::vector<Contact> contacts;
+  std::vector<SegmentPair> pairs;
   int spanning_frames = 0;
   std::vector<Vec3> first_centres, last_centres;  // of the window's first and last frames
+  std::vector<double> g_band, n_c_segments, n_c_fibers;
+  std::array<std::vector<double>, 3> S_lowest;
+  std::map<int, std::int64_t> flocs_of_size;  // summed over the window frames
   const FrameWindow& window = w.window;
-  for (std::size_t k = window.begin; k < window.end; ++k) {
+  for (std::size_t k = 0; k < w.frames.size(); ++k) {
     const Frame& frame = w.frames[k];
     s.r = frame.r;
     s.q = frame.q;
+    search.find(s, frame.box, contacts);
+    const FlocPercolation spans = floc_percolation(s, frame.box, contacts);
+    pairs.clear();
+    for (const Contact& c : contacts) pairs.push_back({c.seg_a, c.seg_b});
+    const double fiber_contacts =
+        2.0 * static_cast<double>(fibers_in_contact(pairs, s.segments_per_fiber).size()) /
+        static_cast<double>(fibers);
+    a.floc_series.push_back({frame.strain, static_cast<int>(spans.sizes.size()),
+                             spans.sizes.empty() ? 0 : spans.sizes.front(),
+                             spans.largest_spans(), fiber_contacts});
+    if (k < window.begin || k >= window.end) continue;
+
     const std::vector<Vec3> centres = fiber_centers(s);
     if (k == window.begin) first_centres = centres;
     if (k + 1 == window.end) last_centres = centres;
-    if (g) g->add_frame(centres, frame.box);
+    if (g) {
+      g->add_frame(centres, frame.box);
+      g_band.push_back(g_over_band(centres, frame.box, kBandFromOverL * L, kBandToOverL * L));
+      const LowestModes modes = lowest_modes(centres, frame.box);
+      for (int m = 0; m < 3; ++m) S_lowest[m].push_back(modes.S[m]);
+      a.S_k_side = modes.k_side;
+    }
     pp_sum += orientation_tensor(std::span<const Quat>(frame.q));
-    search.find(s, frame.box, contacts);
-    const FlocPercolation spans = floc_percolation(s, frame.box, contacts);
     spanning_frames += spans.largest_spans() ? 1 : 0;
     if (k + 1 == window.end && !spans.spans.empty()) a.largest_floc_spans = spans.spans[0];
+    n_c_segments.push_back(contacts_per_fiber(pairs, s.segments_per_fiber, fibers));
+    n_c_fibers.push_back(fiber_contacts);
+    for (const int size : spans.sizes) ++flocs_of_size[size];
   }
   const auto window_frames = static_cast<double>(window.size());
   a.largest_floc_spans_share = static_cast<double>(spanning_frames) / window_frames;
   a.pp = pp_sum / window_frames;
+  a.n_c_segment_pairs = batch_mean(n_c_segments);
+  a.n_c_fibers = batch_mean(n_c_fibers);
+  for (const auto& [size, count] : flocs_of_size)
+    a.floc_size_distribution.push_back(
+        {size, static_cast<double>(count) / window_frames,
+         static_cast<double>(size) * static_cast<double>(count) / (window_frames * fibers)});
   if (!g) {
     a.g_001L = std::numeric_limits<double>::quiet_NaN();
     return;
   }
+  a.g_band = batch_mean(g_band);
+  for (int m = 0; m < 3; ++m) a.S_lowest[m] = batch_mean(S_lowest[m]);
   const ClosePairsKept close =
       close_pairs_kept(first_centres, w.frames[window.begin].box, last_centres,
                        w.frames[window.end - 1].box, kClosePairRadiusOverL * L);
@@ -214,6 +288,29 @@ void analyse_flocs(const Frame& last, TrajectoryAnalysis& a) {
 }
 
 }  // namespace
+
+WindowMean batch_mean(std::span<const double> per_frame) {
+  WindowMean m;
+  const std::size_t n = per_frame.size();
+  if (n == 0) return m;
+  double sum = 0.0;
+  for (const double v : per_frame) sum += v;
+  m.mean = sum / static_cast<double>(n);
+  const std::size_t blocks = std::min<std::size_t>(10, n);
+  if (blocks < 2) return m;
+  // Block b holds frames [b n / blocks, (b + 1) n / blocks).
+  double s2 = 0.0;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const std::size_t begin = b * n / blocks, end = (b + 1) * n / blocks;
+    double block = 0.0;
+    for (std::size_t k = begin; k < end; ++k) block += per_frame[k];
+    block /= static_cast<double>(end - begin);
+    s2 += (block - m.mean) * (block - m.mean);
+  }
+  const auto B = static_cast<double>(blocks);
+  m.error = std::sqrt(s2 / (B - 1.0) / B);
+  return m;
+}
 
 TrajectoryAnalysis analyze_trajectory(const TrajectoryReader& reader,
                                       const AnalysisOptions& options) {
@@ -271,6 +368,34 @@ AnalysisRecord to_record(const TrajectoryAnalysis& a) {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) pp.values.push_back(a.pp(i, j));
   r.datasets["pp"] = pp;
+  r.attributes["g_band"] = a.g_band.mean;
+  r.attributes["g_band_error"] = a.g_band.error;
+  r.attributes["n_c_segment_pairs"] = a.n_c_segment_pairs.mean;
+  r.attributes["n_c_segment_pairs_error"] = a.n_c_segment_pairs.error;
+  r.attributes["n_c_fibers"] = a.n_c_fibers.mean;
+  r.attributes["n_c_fibers_error"] = a.n_c_fibers.error;
+  for (int m = 0; m < 3; ++m) {
+    r.attributes[fmt::format("S_{}", kModeNames[m])] = a.S_lowest[m].mean;
+    r.attributes[fmt::format("S_{}_error", kModeNames[m])] = a.S_lowest[m].error;
+  }
+  if (!a.floc_size_distribution.empty()) {
+    // columns: fibers per floc, flocs per window frame, share of the fibers held
+    Array sizes{{a.floc_size_distribution.size(), 3}, {}};
+    for (const FlocSizeCount& c : a.floc_size_distribution)
+      sizes.values.insert(sizes.values.end(),
+                          {static_cast<double>(c.size), c.flocs_per_frame, c.fiber_share});
+    r.datasets["floc_size_distribution"] = sizes;
+  }
+  if (!a.floc_series.empty()) {
+    // columns: strain, flocs, fibers in the largest, largest joined to its image (0/1),
+    // distinct other fibers touched per fiber
+    Array series{{a.floc_series.size(), 5}, {}};
+    for (const FlocFrame& f : a.floc_series)
+      series.values.insert(series.values.end(),
+                           {f.strain, static_cast<double>(f.flocs), static_cast<double>(f.largest),
+                            f.largest_spans ? 1.0 : 0.0, f.n_c_fibers});
+    r.datasets["floc_series"] = series;
+  }
   r.attributes["flocs"] = static_cast<std::int64_t>(a.floc_sizes.size());
   if (!a.floc_sizes.empty()) {
     Array flocs{{a.floc_sizes.size()}, {}};
@@ -296,6 +421,24 @@ std::string to_json(const TrajectoryAnalysis& a) {
   for (std::size_t k = 0; k < a.floc_sizes.size(); ++k)
     flocs += fmt::format("{}{}", k ? ", " : "", a.floc_sizes[k]);
   flocs += "]";
+  std::string distribution = "[", series = "[";
+  for (std::size_t k = 0; k < a.floc_size_distribution.size(); ++k) {
+    const FlocSizeCount& c = a.floc_size_distribution[k];
+    distribution += fmt::format("{}[{}, {}, {}]", k ? ", " : "", c.size, num(c.flocs_per_frame),
+                                num(c.fiber_share));
+  }
+  for (std::size_t k = 0; k < a.floc_series.size(); ++k) {
+    const FlocFrame& f = a.floc_series[k];
+    series += fmt::format("{}[{}, {}, {}, {}, {}]", k ? ", " : "", num(f.strain), f.flocs,
+                          f.largest, f.largest_spans ? 1 : 0, num(f.n_c_fibers));
+  }
+  const std::string beside = fmt::format(
+      "\"g_band\": {{\"from_L\": {}, \"to_L\": {}, \"mean\": {}, \"error\": {}}}, "
+      "\"structure_factor\": {}, \"n_c_segment_pairs\": {}, \"n_c_fibers\": {}, "
+      "\"floc_size_distribution\": {}], \"floc_series\": {}], ",
+      kBandFromOverL, kBandToOverL, num(a.g_band.mean), num(a.g_band.error),
+      json_structure_factor(a.S_lowest, &a.S_k_side), json_mean(a.n_c_segment_pairs),
+      json_mean(a.n_c_fibers), distribution, series);
   return fmt::format(
       "{{\"g_001L\": {}, \"flocculated\": {}, \"g_threshold\": {}, \"g_001L_pairs\": {}, "
       "\"g_001L_ideal_pairs\": {}, \"n_c\": {}, \"steady\": {}, "
@@ -303,7 +446,7 @@ std::string to_json(const TrajectoryAnalysis& a) {
       "\"to_strain\": {}, \"strain_reached\": {}, \"frames\": {}, \"flocs\": {}, "
       "\"single_floc\": {}, \"largest_floc_share\": {}, \"largest_floc_spans_share\": {}, "
       "\"largest_floc_spans\": [{}, {}, {}], \"close_pairs\": {}, \"close_pairs_kept\": {}, "
-      "\"largest_center_distance_first\": {}, \"largest_center_distance_last\": {}, "
+      "\"largest_center_distance_first\": {}, \"largest_center_distance_last\": {}, {}"
       "\"g_r\": {}, \"undefined\": [{}]}}",
       num(a.g_001L), a.flocculated ? "true" : "false", num(a.g_threshold), first_bin_pairs(a.g),
       num(first_bin_ideal_pairs(a.g)), num(a.n_c),
@@ -313,8 +456,8 @@ std::string to_json(const TrajectoryAnalysis& a) {
       num(a.largest_floc_share),
       num(a.largest_floc_spans_share), a.largest_floc_spans[0], a.largest_floc_spans[1],
       a.largest_floc_spans[2], a.close_pairs, num(a.close_pairs_kept),
-      num(a.largest_center_distance_first), num(a.largest_center_distance_last), json_g_r(a.g),
-      undefined);
+      num(a.largest_center_distance_first), num(a.largest_center_distance_last), beside,
+      json_g_r(a.g), undefined);
 }
 
 std::string summary_text(const TrajectoryAnalysis& a) {
@@ -329,12 +472,25 @@ std::string summary_text(const TrajectoryAnalysis& a) {
                      a.g_001L, a.flocculated ? "FLOCCULATED" : "homogeneous", a.g_threshold,
                      a.g.pairs.front(), a.g.ideal_pairs.front());
   for (const std::string& line : a.undefined) s += "  undefined     " + line + "\n";
+  if (std::isfinite(a.g_band.mean))
+    s += fmt::format("  g over band   {:.3f} +- {:.3f}  (g(r) over {}-{} L; ideal gas 1)\n",
+                     a.g_band.mean, a.g_band.error, kBandFromOverL, kBandToOverL);
+  if (std::isfinite(a.S_lowest[0].mean))
+    s += fmt::format("  S(k) lowest   flow {:.2f} +- {:.2f}, vorticity {:.2f} +- {:.2f}, gradient "
+                     "{:.2f} +- {:.2f}  (fiber centres; ideal gas 1)\n",
+                     a.S_lowest[0].mean, a.S_lowest[0].error, a.S_lowest[1].mean,
+                     a.S_lowest[1].error, a.S_lowest[2].mean, a.S_lowest[2].error);
   const PlateauTest& pt = a.n_c_plateau;
   s += pt.samples < PlateauCriterion{}.min_samples
            ? fmt::format("  <n_c>         {:.3f}  (steady state not judged: {} frames in the window, "
                          "{} needed)\n", a.n_c, pt.samples, PlateauCriterion{}.min_samples)
            : fmt::format("  <n_c>         {:.3f}  ({}: change {:+.1f}% over the window)\n", a.n_c,
                          pt.steady ? "steady" : "NOT steady yet", 100.0 * pt.relative_change);
+  if (std::isfinite(a.n_c_fibers.mean))
+    s += fmt::format("  <n_c> 2 ways  {:.3f} +- {:.3f} other fibers touched per fiber; {:.3f} +- {:.3f} "
+                     "segment pairs (from the window frames)\n",
+                     a.n_c_fibers.mean, a.n_c_fibers.error, a.n_c_segment_pairs.mean,
+                     a.n_c_segment_pairs.error);
   if (a.eta_sp) s += fmt::format("  eta_sp        {:.4g}\n", *a.eta_sp);
   s += fmt::format("  <pp>_xz       {:+.4f}   diag ({:.3f}, {:.3f}, {:.3f})\n", a.pp(0, 2), a.pp(0, 0),
                    a.pp(1, 1), a.pp(2, 2));
@@ -344,6 +500,18 @@ std::string summary_text(const TrajectoryAnalysis& a) {
   if (a.floc_sizes.size() > 8) sizes += " ...";
   s += fmt::format("  flocs         {} (sizes {}; largest holds {:.0f}% of fibers)\n",
                    a.floc_sizes.size(), sizes.empty() ? "-" : sizes, 100.0 * a.largest_floc_share);
+  if (!a.floc_size_distribution.empty()) {
+    // The fiber-weighted mean floc size: the size of the floc an average fiber in a floc is in.
+    double share = 0.0, weighted = 0.0, per_frame = 0.0;
+    for (const FlocSizeCount& c : a.floc_size_distribution) {
+      share += c.fiber_share;
+      weighted += c.size * c.fiber_share;
+      per_frame += c.flocs_per_frame;
+    }
+    s += fmt::format("  floc sizes    over the window: {:.1f} flocs per frame holding {:.0f}% of the "
+                     "fibers; a fiber in a floc is in one of {:.1f} fibers on average\n",
+                     per_frame, 100.0 * share, weighted / share);
+  }
   if (!a.floc_sizes.empty())
     s += fmt::format("  box spanning  largest floc joined to its own image in {:.0f}% of window "
                      "frames (last frame: {})\n",
@@ -425,6 +593,21 @@ PooledAnalysis pool_analyses(std::vector<std::string> files,
     throw TrajectoryError(fmt::format("{} ... {}: {}", files.front(), files.back(), e.what()));
   }
   const auto R = static_cast<double>(runs.size());
+  // Mean of the runs' window means; the error from their spread, s / sqrt(R).
+  const auto over_runs = [&](auto value_of) {
+    WindowMean m;
+    double sum = 0.0, s2 = 0.0;
+    for (const TrajectoryAnalysis& r : runs) sum += value_of(r);
+    m.mean = sum / R;
+    if (runs.size() < 2) return m;
+    for (const TrajectoryAnalysis& r : runs) s2 += (value_of(r) - m.mean) * (value_of(r) - m.mean);
+    m.error = std::sqrt(s2 / (R - 1.0) / R);
+    return m;
+  };
+  p.g_band = over_runs([](const TrajectoryAnalysis& r) { return r.g_band.mean; });
+  p.n_c_fibers = over_runs([](const TrajectoryAnalysis& r) { return r.n_c_fibers.mean; });
+  for (int m = 0; m < 3; ++m)
+    p.S_lowest[m] = over_runs([m](const TrajectoryAnalysis& r) { return r.S_lowest[m].mean; });
   p.g_001L = g_first_bin(p.g);
   p.g_001L_error = p.g.g_error.front();
   p.g_threshold = runs[0].g_threshold;
@@ -449,7 +632,8 @@ std::string to_json(const PooledAnalysis& a) {
       "{{\"realisations\": {}, \"files\": [{}], \"seeds\": [{}], \"g_001L\": {}, "
       "\"g_001L_error\": {}, \"flocculated\": {}, \"g_threshold\": {}, \"g_001L_pairs\": {}, "
       "\"g_001L_ideal_pairs\": {}, \"n_c\": {}, \"steady\": {}, \"eta_sp\": {}, "
-      "\"close_pairs\": {}, \"close_pairs_kept\": {}, \"single_floc\": {}, \"g_r\": {}, "
+      "\"close_pairs\": {}, \"close_pairs_kept\": {}, \"single_floc\": {}, "
+      "\"g_band\": {}, \"structure_factor\": {}, \"n_c_fibers\": {}, \"g_r\": {}, "
       "\"runs\": [{}]}}",
       a.runs.size(), files, seeds, num(a.g_001L), num(a.g_001L_error),
       a.flocculated ? "true" : "false", num(a.g_threshold), a.g.pairs.front(),
@@ -459,6 +643,7 @@ std::string to_json(const PooledAnalysis& a) {
                   [](const TrajectoryAnalysis& r) { return r.single_floc; })
           ? "true"
           : "false",
+      json_mean(a.g_band), json_structure_factor(a.S_lowest, nullptr), json_mean(a.n_c_fibers),
       json_g_r(a.g), runs);
 }
 
@@ -477,6 +662,14 @@ std::string summary_text(const PooledAnalysis& a) {
                    a.g_threshold, a.g.pairs.front(), a.g.ideal_pairs.front(), per_run);
   s += fmt::format("  <n_c>         {:.3f}  (mean of the runs; {})\n", a.n_c,
                    a.steady ? "steady in every run" : "NOT steady in every run");
+  s += fmt::format("  g over band   {:.3f} +- {:.3f}  (g(r) over {}-{} L, mean of the runs)\n",
+                   a.g_band.mean, a.g_band.error, kBandFromOverL, kBandToOverL);
+  s += fmt::format("  S(k) lowest   flow {:.2f} +- {:.2f}, vorticity {:.2f} +- {:.2f}, gradient "
+                   "{:.2f} +- {:.2f}  (mean of the runs)\n",
+                   a.S_lowest[0].mean, a.S_lowest[0].error, a.S_lowest[1].mean,
+                   a.S_lowest[1].error, a.S_lowest[2].mean, a.S_lowest[2].error);
+  s += fmt::format("  <n_c> fibers  {:.3f} +- {:.3f}  (other fibers touched per fiber, mean of the "
+                   "runs)\n", a.n_c_fibers.mean, a.n_c_fibers.error);
   if (a.eta_sp) s += fmt::format("  eta_sp        {:.4g}  (mean of the runs)\n", *a.eta_sp);
   if (a.close_pairs > 0)
     s += fmt::format("  close pairs   {:.0f}% of the {} centre pairs within 0.1 L at the windows' "

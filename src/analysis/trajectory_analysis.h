@@ -4,7 +4,9 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,36 @@ struct AnalysisOptions {
   double bin_width = 0.02;            // [L]
   double g_threshold = 3.0;
 };
+
+// A mean over the window's frames with the standard error of batch means: the frames split
+// into up to 10 consecutive blocks, error = (spread of the block means) / sqrt(blocks), which
+// allows for correlation between neighbouring frames that a frame-by-frame error would ignore
+// (still a lower bound for a floc frozen over the whole window). NaN where undefined.
+struct WindowMean {
+  double mean = std::numeric_limits<double>::quiet_NaN();
+  double error = std::numeric_limits<double>::quiet_NaN();
+};
+WindowMean batch_mean(std::span<const double> per_frame);
+
+// Flocs of one size over the window: how many there are per frame, and the share of all fibers
+// they hold.
+struct FlocSizeCount {
+  int size = 0;                // fibers per floc
+  double flocs_per_frame = 0.0;
+  double fiber_share = 0.0;    // of the N_fib fibers, averaged over the frames
+};
+
+// The contact structure of one frame (every frame of the run, not only the window).
+struct FlocFrame {
+  double strain = 0.0;
+  int flocs = 0;               // flocs of two or more fibers
+  int largest = 0;             // fibers in the largest floc; 0 without flocs
+  bool largest_spans = false;  // the largest floc is joined to its own periodic image
+  double n_c_fibers = 0.0;     // distinct other fibers touched, per fiber
+};
+
+// g(r) averaged over this band of r/L (every shell in it, weighted by its ideal-gas count).
+inline constexpr double kBandFromOverL = 0.02, kBandToOverL = 0.2;
 
 struct TrajectoryAnalysis {
   double from_strain = 0.0, to_strain = 0.0;
@@ -49,6 +81,18 @@ struct TrajectoryAnalysis {
   // first and last frames [L]: beside the last frame's flocs, how far a floc such as the star of
   // Fig. 5 has come apart.
   double largest_center_distance_first = 0.0, largest_center_distance_last = 0.0;
+  // Measures beside the paper's criterion, over the window: g(r) over 0.02-0.2 L, which counts
+  // many pairs where g(0.01L) counts a handful; S(k) of the centres at the box's lowest modes
+  // (metrics/structure_factor.h; flow, vorticity, gradient); the floc sizes of every window
+  // frame; and <n_c> counted two ways from the frames' contacts: segment pairs (DESIGN, the
+  // engine's <n_c>: 2 contacts / N_fib) and distinct other fibers (the reading of Meyer and
+  // Wahren's "held by at least three other fibers").
+  WindowMean g_band;
+  std::array<WindowMean, 3> S_lowest;
+  std::array<double, 3> S_k_side{};  // |k| s / 2 pi of each mode in the window's last frame
+  std::vector<FlocSizeCount> floc_size_distribution;  // by size, ascending
+  WindowMean n_c_segment_pairs, n_c_fibers;
+  std::vector<FlocFrame> floc_series;  // every frame of the run
   // Metrics that do not exist for this run, each with the reason (a single fiber has no centre
   // pairs: g(r) is then empty and g_001L NaN). Empty for the runs of the paper.
   std::vector<std::string> undefined;
@@ -78,6 +122,9 @@ struct PooledAnalysis {
   std::optional<double> eta_sp;   // set when every run recorded the stress
   std::int64_t close_pairs = 0;
   double close_pairs_kept = 0.0;  // kept pairs of all runs over their close pairs
+  // Means of the runs' window means, with the standard error from their spread (NaN for one run).
+  WindowMean g_band, n_c_fibers;
+  std::array<WindowMean, 3> S_lowest;
 };
 
 // Pools runs[i], the analysis of files[i] whose /parameters are parameters[i]. Throws

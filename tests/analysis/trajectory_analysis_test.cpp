@@ -103,6 +103,109 @@ TEST(TrajectoryAnalysis, PlantedFlocIsFlocculatedAndAlignedFibersGiveXX) {
   EXPECT_EQ(a.frames, 2);
 }
 
+TEST(TrajectoryAnalysis, CrossedFibersGiveContactsBothWaysFlocSizesAndTheFlocSeries) {
+  // Six straight 3-segment fibers, frozen over 4 frames. 0 (along x) is crossed at the middle of
+  // its middle segment by 1 (along y, just above it), and 1 likewise by 2 (along x, above 1):
+  // one segment pair each. 5 (along y) crosses 4 (along x) over 4's joint between segments 0 and
+  // 1: the two end caps there are both within range, so that fiber pair touches at two segment
+  // pairs. 3 is alone. So 4 segment-pair contacts and 3 fiber pairs among 6 fibers:
+  // <n_c> = 2 * 4 / 6 by segment pairs, 2 * 3 / 6 by distinct fibers; flocs {0, 1, 2}, {4, 5}.
+  ModelSpec spec;
+  spec.segments = 3;
+  spec.fibers = 6;
+  spec.box = 3.0;
+  const Params P = make_params(spec);
+  const double l = P.l, side = P.box_side, rise = 2.0 + 0.5 * P.h_c;  // axis to axis [b]
+  const Quat along_x = Quat::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitX());
+  const Quat along_y = Quat::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitY());
+  State s;
+  s.segments_per_fiber = 3;
+  auto fiber = [&](const Vec3& centre, const Quat& q) {
+    for (int k = 0; k < 3; ++k) {
+      s.r.push_back(centre + 2.0 * l * (k - 1) * (q * Vec3::UnitZ()));
+      s.q.push_back(q);
+    }
+  };
+  const Vec3 a(0.3 * side, 0.3 * side, 0.3 * side), b(0.7 * side, 0.7 * side, 0.5 * side);
+  fiber(a, along_x);
+  fiber(a + Vec3(0, 0, rise), along_y);
+  fiber(a + Vec3(0, 0, 2 * rise), along_x);
+  fiber(Vec3(0.7 * side, 0.2 * side, 0.8 * side), along_x);
+  fiber(b, along_x);
+  fiber(b + Vec3(-l, 0, rise), along_y);  // over the joint of 4's segments 0 and 1
+  const std::string path = std::string(FLOCSIM_BINARY_DIR) + "/crossed.h5";
+  {
+    // The analysis finds contacts with the segments of the stored scene: 3 per fiber.
+    TrajectoryWriter w = TrajectoryWriter::create(
+        path, P, "name = \"crossed\"\n[fiber]\nsegments = 3\n[suspension]\nbox = 3\n");
+    for (int frame = 0; frame < 4; ++frame) {
+      s.step = frame;
+      s.strain = frame;
+      w.append_frame(s, LeesEdwardsBox::at_strain(side, s.strain), FrameObservables{});
+    }
+    w.write_checkpoint(s);
+  }
+  const TrajectoryAnalysis a_ = analyze_trajectory(TrajectoryReader::open(path),
+                                                   AnalysisOptions{0.0, 0.02, 3.0});
+  EXPECT_NEAR(a_.n_c_segment_pairs.mean, 8.0 / 6.0, 1e-12);
+  EXPECT_NEAR(a_.n_c_fibers.mean, 1.0, 1e-12);
+  EXPECT_NEAR(a_.n_c_fibers.error, 0.0, 1e-12);  // every frame the same
+  ASSERT_EQ(a_.floc_size_distribution.size(), 2u);
+  EXPECT_EQ(a_.floc_size_distribution[0].size, 2);
+  EXPECT_EQ(a_.floc_size_distribution[1].size, 3);
+  for (const FlocSizeCount& c : a_.floc_size_distribution) {
+    EXPECT_NEAR(c.flocs_per_frame, 1.0, 1e-12);
+    EXPECT_NEAR(c.fiber_share, c.size / 6.0, 1e-12);
+  }
+  ASSERT_EQ(a_.floc_series.size(), 4u);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(a_.floc_series[k].strain, k);
+    EXPECT_EQ(a_.floc_series[k].flocs, 2);
+    EXPECT_EQ(a_.floc_series[k].largest, 3);
+    EXPECT_FALSE(a_.floc_series[k].largest_spans);
+  }
+  // g over 0.02-0.2 L against a brute force over the 15 centre pairs (the centres lie far from
+  // every face, so the plain distance is the minimum image): pairs in the band over the ideal
+  // gas's 15 * V_band / V.
+  std::vector<Vec3> centres;
+  for (int f = 0; f < 6; ++f) centres.push_back(s.r[3 * f + 1]);
+  int in_band = 0;
+  for (int i = 0; i < 6; ++i)
+    for (int j = i + 1; j < 6; ++j) {
+      const double d = (centres[i] - centres[j]).norm() / P.L;
+      in_band += d >= 0.02 && d < 0.2 ? 1 : 0;
+    }
+  EXPECT_EQ(in_band, 2);  // 0-2 (2 rise, 0.029 L) and 4-5 (0.17 L); 0-1 and 1-2 lie within 0.02 L
+  const double band_volume = 4.0 / 3.0 * std::numbers::pi * (std::pow(0.2 * P.L, 3) - std::pow(0.02 * P.L, 3));
+  EXPECT_NEAR(a_.g_band.mean, in_band / (15.0 * band_volume / std::pow(side, 3)), 1e-9);
+  const std::string json = to_json(a_);
+  EXPECT_NE(json.find("\"n_c_fibers\": {\"mean\": 1, \"error\": 0}"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"floc_size_distribution\": [[2, 1, "), std::string::npos) << json;
+  EXPECT_NE(json.find("\"floc_series\": [[0, 2, 3, 0, 1], "), std::string::npos) << json;
+  EXPECT_NE(json.find("{\"mode\": \"gradient\", \"k_side\": 1, \"S\": "), std::string::npos) << json;
+  const std::string summary = summary_text(a_);
+  EXPECT_NE(summary.find("1.000 +- 0.000 other fibers touched per fiber; 1.333 +- 0.000 segment pairs"),
+            std::string::npos) << summary;
+  EXPECT_NE(summary.find("2.0 flocs per frame holding 83% of the fibers"), std::string::npos) << summary;
+  const AnalysisRecord record = to_record(a_);
+  EXPECT_EQ(record.datasets.at("floc_series").shape, (std::vector<std::size_t>{4, 5}));
+}
+
+TEST(BatchMean, BlocksOfCorrelatedFramesGiveTheSpreadOfTheirMeans) {
+  // 20 frames in 10 blocks of 2: block means 0, 1, 0, 1, ... (each block two equal frames), so
+  // the mean is 0.5 and the error sqrt(var(block means) / 10) = sqrt(0.2778 / 10); frames taken
+  // as independent would say sqrt(0.263 / 20), too small by the correlation.
+  std::vector<double> frames;
+  for (int b = 0; b < 10; ++b) frames.insert(frames.end(), 2, b % 2);
+  const WindowMean m = batch_mean(frames);
+  EXPECT_DOUBLE_EQ(m.mean, 0.5);
+  EXPECT_NEAR(m.error, std::sqrt(10.0 * 0.25 / 9.0 / 10.0), 1e-15);
+  EXPECT_TRUE(std::isnan(batch_mean(std::vector<double>{}).mean));
+  const WindowMean one = batch_mean(std::vector<double>{2.0});
+  EXPECT_EQ(one.mean, 2.0);
+  EXPECT_TRUE(std::isnan(one.error));
+}
+
 // A run's analysis with one first bin (pairs, ideal over `frames` frames) and its means.
 TrajectoryAnalysis run_with(std::int64_t pairs, double ideal, int frames, double n_c, double eta,
                             std::int64_t close, double kept) {
