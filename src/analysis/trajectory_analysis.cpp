@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <numbers>
 #include <stdexcept>
 #include <variant>
 
@@ -141,24 +140,6 @@ WindowFrames read_window(const TrajectoryReader& reader, const AnalysisOptions& 
   return w;
 }
 
-// Centre pairs whose minimum-image separation lies in [r_lo, r_hi) [b], over the number an
-// ideal gas of the same N puts there: g(r) averaged over the band.
-double g_over_band(std::span<const Vec3> centres, const LeesEdwardsBox& box, double r_lo,
-                   double r_hi) {
-  const std::size_t n = centres.size();
-  std::int64_t pairs = 0;
-  const double lo2 = r_lo * r_lo, hi2 = r_hi * r_hi;
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 1; j < n; ++j) {
-      const double d2 = box.minimum_image(centres[j] - centres[i]).squaredNorm();
-      pairs += (d2 >= lo2 && d2 < hi2) ? 1 : 0;
-    }
-  const double shell = 4.0 / 3.0 * std::numbers::pi * (r_hi * r_hi * r_hi - r_lo * r_lo * r_lo);
-  const double ideal = 0.5 * static_cast<double>(n * (n - 1)) * shell /
-                       (box.side * box.side * box.side);
-  return static_cast<double>(pairs) / ideal;
-}
-
 // (2)-(4): over the window frames g(r) of the centres, <pp>, percolation of the largest floc,
 // the close pairs of the window's first frame kept in its last, and the measures beside the
 // criterion; over every frame the flocs against strain.
@@ -210,7 +191,9 @@ void analyse_structure(const TrajectoryReader& reader, const WindowFrames& w,
     if (k + 1 == window.end) last_centres = centres;
     if (g) {
       g->add_frame(centres, frame.box);
-      g_band.push_back(g_over_band(centres, frame.box, kBandFromOverL * L, kBandToOverL * L));
+      const BandPairs band =
+          centre_pairs_in_band(centres, frame.box, kBandFromOverL * L, kBandToOverL * L);
+      g_band.push_back(static_cast<double>(band.pairs) / band.ideal);
       const LowestModes modes = lowest_modes(centres, frame.box);
       for (int m = 0; m < 3; ++m) S_lowest[m].push_back(modes.S[m]);
       a.S_k_side = modes.k_side;

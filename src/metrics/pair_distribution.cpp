@@ -191,4 +191,23 @@ bool is_flocculated(const PairDistribution& g, double threshold) {
   return g_first_bin(g) >= threshold;
 }
 
+BandPairs centre_pairs_in_band(std::span<const Vec3> centers, const LeesEdwardsBox& box,
+                               double r_lo, double r_hi) {
+  if (!(r_lo >= 0.0 && r_lo < r_hi && r_hi <= 0.5 * box.side))
+    throw std::invalid_argument("centre_pairs_in_band: needs 0 <= r_lo < r_hi <= side/2");
+  if (centers.size() < 2) throw std::invalid_argument("centre_pairs_in_band: fewer than two centres");
+  const std::size_t n = centers.size();
+  BandPairs b;
+  const double lo2 = r_lo * r_lo, hi2 = r_hi * r_hi;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const double d2 = box.minimum_image(centers[j] - centers[i]).squaredNorm();
+      b.pairs += (d2 >= lo2 && d2 < hi2) ? 1 : 0;
+    }
+  const double shell = 4.0 / 3.0 * std::numbers::pi * (r_hi * r_hi * r_hi - r_lo * r_lo * r_lo);
+  b.ideal = 0.5 * static_cast<double>(n) * static_cast<double>(n - 1) * shell /
+            (box.side * box.side * box.side);
+  return b;
+}
+
 }  // namespace flocsim

@@ -95,6 +95,17 @@ ClosePairsKept close_pairs_kept(std::span<const Vec3> first, const LeesEdwardsBo
                                 std::span<const Vec3> last, const LeesEdwardsBox& last_box,
                                 double radius);
 
+// Centre pairs of one frame whose minimum-image separation lies in [r_lo, r_hi) [b], and the
+// number an ideal gas of the same N puts there, N (N - 1)/2 * V_band / V: their ratio is g(r)
+// averaged over the band. Throws std::invalid_argument unless 0 <= r_lo < r_hi <= side/2 (every
+// separation below side/2 has one image) and there are two centres.
+struct BandPairs {
+  std::int64_t pairs = 0;
+  double ideal = 0.0;
+};
+BandPairs centre_pairs_in_band(std::span<const Vec3> centers, const LeesEdwardsBox& box,
+                               double r_lo, double r_hi);
+
 // g(r = Delta r / 2): g(0.01 L) with the default bins. Throws std::invalid_argument when empty.
 double g_first_bin(const PairDistribution& g);
 

@@ -316,5 +316,43 @@ TEST(PairDistribution, FiberCentersAreTheMeansOfTheirSegments) {
   EXPECT_TRUE(c[1].isApprox(Vec3(1, 3, 2)));
 }
 
+TEST(CentrePairsInBand, CountsThroughTheShiftedImageAgainstBruteForceOverImages) {
+  // Random centres in a sheared box; the band count against a search over the 27 nearest
+  // images of every pair (the minimum image below side/2 is unique, so both count each pair
+  // once). The ideal count is N (N - 1)/2 times the shell's share of the box volume.
+  const LeesEdwardsBox box{200.0, 57.0, 1.0};
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, box.side);
+  std::vector<Vec3> c;
+  for (int k = 0; k < 120; ++k) c.emplace_back(u(rng), u(rng), u(rng));
+  // A pair just across the sheared z face: (3, 0, -3) apart through the image, sqrt(18) b.
+  c.push_back(Vec3(10.0, 50.0, 1.0));
+  c.push_back(Vec3(10.0 + box.offset + 3.0, 50.0, box.side - 2.0));
+  const double lo = 4.0, hi = 60.0;
+  std::int64_t brute = 0;
+  for (std::size_t i = 0; i < c.size(); ++i)
+    for (std::size_t j = i + 1; j < c.size(); ++j) {
+      double best = 1e300;
+      for (int nz = -1; nz <= 1; ++nz)
+        for (int mx = -2; mx <= 2; ++mx)
+          for (int my = -1; my <= 1; ++my) {
+            const Vec3 d = c[j] - c[i] - nz * Vec3(box.offset, 0.0, box.side) -
+                           Vec3(mx * box.side, my * box.side, 0.0);
+            best = std::min(best, d.norm());
+          }
+      brute += best >= lo && best < hi ? 1 : 0;
+    }
+  const BandPairs b = centre_pairs_in_band(c, box, lo, hi);
+  EXPECT_EQ(b.pairs, brute);
+  const double n = static_cast<double>(c.size());
+  EXPECT_NEAR(b.ideal, 0.5 * n * (n - 1) * 4.0 / 3.0 * std::numbers::pi * (hi * hi * hi - lo * lo * lo) /
+                           std::pow(box.side, 3), 1e-12 * b.ideal);
+  // The planted pair: inside [4, 60), outside [4.3, 60).
+  EXPECT_EQ(centre_pairs_in_band(std::span(c).last(2), box, 4.0, 60.0).pairs, 1);
+  EXPECT_EQ(centre_pairs_in_band(std::span(c).last(2), box, 4.3, 60.0).pairs, 0);
+  EXPECT_THROW(centre_pairs_in_band(c, box, 10.0, 0.6 * box.side), std::invalid_argument);
+  EXPECT_THROW(centre_pairs_in_band(std::span(c).first(1), box, 1.0, 2.0), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace flocsim
