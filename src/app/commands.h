@@ -47,6 +47,7 @@ struct RenderCommandOptions {
   bool whole_flocs = false;  // each floc drawn contiguous, moved by box images
   bool mp4 = false;
   int threads = 1;
+  double g_window = 0.0;  // > 0: captions give g over the trailing window of this strain
 };
 int render_command(const RenderCommandOptions& options);
 
@@ -59,8 +60,11 @@ struct SheetOptions {
   std::string color = "single";
   int columns = 2;
   int threads = 1;
+  std::string frames;     // empty: the last frame of each file; else frames of one file
+  double g_window = 0.0;  // as RenderCommandOptions::g_window
 };
-// The last frame of several runs in one labelled grid, like the paper's Fig. 3 (a)–(d).
+// The last frame of several runs in one labelled grid, like the paper's Fig. 3 (a)–(d); or
+// several frames of one run (a floc forming).
 int sheet_command(const SheetOptions& options);
 
 // `flocsim sweep expand|run|collect|report` (sweep_command.cpp).

@@ -101,12 +101,16 @@ int main(int argc, char** argv) {
                        "box drawn for reference); a floc joined to its own image stays wrapped "
                        "and the caption says it spans");
   render_cmd->add_flag("--mp4", render.mp4, "Also encode frames.mp4 with ffmpeg");
+  render_cmd->add_option("--g-window", render.g_window,
+                         "Caption every frame with g(0.01L) and g(0.02-0.2L) of the frames within this "
+                         "strain before it (0: only the last frame, with the run's analysed g(0.01L))")
+      ->check(CLI::NonNegativeNumber);
   render_cmd->add_option("--threads", render.threads, "llvmpipe rasteriser threads")
       ->check(CLI::Range(1, 64))->capture_default_str();
 
   SheetOptions sheet;
   auto* sheet_cmd = cli.add_subcommand(
-      "sheet", "The last frames of several runs in one labelled grid, like the paper's Fig. 3.");
+      "sheet", "The last frames of several runs in one labelled grid, like the paper's Fig. 3; or frames of one run (--frames).");
   sheet_cmd->add_option("files", sheet.files, "Trajectories (.h5), in panel order")->required()
       ->check(CLI::ExistingFile);
   sheet_cmd->add_option("--labels", sheet.labels,
@@ -121,6 +125,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   sheet_cmd->add_option("--color", sheet.color, "fiber | floc | single")
       ->check(CLI::IsMember({"fiber", "floc", "single"}))->capture_default_str();
+  sheet_cmd->add_option("--frames", sheet.frames,
+                        "Frames of one trajectory instead of the last of each: comma-separated "
+                        "indices or A:B:S ranges, e.g. 0,10,20 or 0:80:10 (labels default to the strain)");
+  sheet_cmd->add_option("--g-window", sheet.g_window,
+                        "As for render: captions give g over the frames within this strain before each")
+      ->check(CLI::NonNegativeNumber);
   sheet_cmd->add_option("--columns", sheet.columns, "Panels per row")->check(CLI::Range(1, 16))
       ->capture_default_str();
 

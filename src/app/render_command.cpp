@@ -14,6 +14,7 @@
 #include "io/scene.h"
 #include "analysis/trajectory_flocs.h"
 #include "metrics/floc_unwrap.h"
+#include "metrics/pair_distribution.h"
 
 #ifdef FLOCSIM_HAVE_RENDER
 #include "render/contact_sheet.h"
@@ -63,6 +64,23 @@ FrameRange parse_frames(const std::string& spec, std::int64_t frames) {
 
 namespace {
 
+// "0,10,20" or "0:80:10" or both mixed: frame indices in the order given.
+std::vector<std::int64_t> parse_frame_list(const std::string& spec, std::int64_t frames) {
+  std::vector<std::int64_t> out;
+  std::size_t start = 0;
+  while (start <= spec.size()) {
+    const std::size_t comma = spec.find(',', start);
+    const std::string item =
+        spec.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (item.empty()) throw std::invalid_argument("--frames " + spec + ": an empty entry");
+    const FrameRange r = parse_frames(item, frames);
+    for (std::int64_t k = r.first; k <= r.last; k += r.stride) out.push_back(k);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
 render::View view_of(const std::string& v) {
   if (v == "flow-gradient") return render::View::flow_gradient;
   if (v == "flow-vorticity") return render::View::flow_vorticity;
@@ -93,10 +111,11 @@ std::string axes_text(const std::array<bool, 3>& spans) {
 // or captions name flocs, their identities tracked over the whole run (so a floc keeps its
 // colour while it lives, whichever frames are drawn).
 struct DrawableTrajectory {
-  explicit DrawableTrajectory(const std::string& file, bool track = false)
+  explicit DrawableTrajectory(const std::string& file, bool track = false, double trailing_g = 0.0)
       : reader(TrajectoryReader::open(file)),
         scene(parse_scene(reader.scene_text(), file + ":/parameters/scene")),
-        P(make_params(scene.model)) {
+        P(make_params(scene.model)),
+        g_window(trailing_g) {
     if (reader.frames() == 0) throw std::invalid_argument(file + " holds no frames");
     if (track) flocs = track_trajectory_flocs(reader);
     if (const auto analysis = reader.read_analysis()) {
@@ -104,6 +123,34 @@ struct DrawableTrajectory {
       if (it != analysis->attributes.end())
         if (const auto* g = std::get_if<double>(&it->second)) g_001L = *g;
     }
+    if (g_window > 0.0 && reader.fibers() >= 2) count_frame_pairs();
+  }
+
+  // Per frame, the centre pairs below 0.02 L (the first bin of g) and in 0.02-0.2 L with their
+  // ideal-gas counts, so that a caption can pool them over a trailing window of strain: one
+  // frame's first bin holds a fraction of a pair at N = 160, so one frame alone says nothing.
+  void count_frame_pairs() {
+    State s;
+    s.segments_per_fiber = reader.segments_per_fiber();
+    for (std::int64_t k = 0; k < reader.frames(); ++k) {
+      const Frame f = reader.read_frame(k);
+      s.r = f.r;
+      const std::vector<Vec3> centres = fiber_centers(s);
+      frame_strain.push_back(f.strain);
+      first_bin_pairs.push_back(centre_pairs_in_band(centres, f.box, 0.0, 0.02 * P.L));
+      band_pairs.push_back(centre_pairs_in_band(centres, f.box, 0.02 * P.L, 0.2 * P.L));
+    }
+  }
+
+  // "g(0.01L) 3.41, g(0.02-0.2L) 1.85 over strain 400-450 (11 frames)" for frame k.
+  std::string trailing_g_caption(std::int64_t k) const {
+    const auto i = static_cast<std::size_t>(k);
+    const TrailingBand first = trailing_band(frame_strain, first_bin_pairs, i, g_window);
+    const TrailingBand band = trailing_band(frame_strain, band_pairs, i, g_window);
+    return fmt::format("g(0.01L) {:.2f}, g(0.02-0.2L) {:.2f} over strain {:.0f}-{:.0f} ({} frame{})",
+                       double(first.pooled.pairs) / first.pooled.ideal,
+                       double(band.pooled.pairs) / band.pooled.ideal, first.from_strain,
+                       frame_strain[i], first.frames, first.frames == 1 ? "" : "s");
   }
 
   // Frame k with its caption (scene name, strain, S_eff, mu_stat, theta_eq, phi_eq, g(0.01L)).
@@ -138,7 +185,9 @@ struct DrawableTrajectory {
         fmt::format("{}   strain {:.1f}", scene.name, f.strain),
         fmt::format("S_eff {:g}   mu_stat {:g}   theta_eq {:g}   phi_eq {:g}", P.spec.stiffness,
                     P.spec.mu_stat, P.spec.theta_eq, P.spec.phi_eq)};
-    if (g_001L && k == reader.frames() - 1)
+    if (!frame_strain.empty())
+      ro.caption.push_back(trailing_g_caption(k));
+    else if (g_001L && k == reader.frames() - 1)
       ro.caption.push_back(fmt::format("g(0.01L) = {:.2f}", *g_001L));
     ro.caption.insert(ro.caption.end(), floc_lines.begin(), floc_lines.end());
     return {std::move(rf), std::move(ro)};
@@ -181,6 +230,10 @@ struct DrawableTrajectory {
   Params P;
   std::optional<double> g_001L;
   std::optional<TrajectoryFlocs> flocs;
+  double g_window = 0.0;
+  // Per frame, for the trailing g of the captions; empty unless g_window > 0.
+  std::vector<double> frame_strain;
+  std::vector<BandPairs> first_bin_pairs, band_pairs;
 };
 
 render::RenderOptions options_of(int width, int height, const std::string& view,
@@ -198,9 +251,10 @@ render::RenderOptions options_of(int width, int height, const std::string& view,
 std::vector<std::string> render_frames(const std::string& file, const std::string& frames,
                                        const std::string& out_dir, int width, int height,
                                        const std::string& view, const std::string& color,
-                                       bool periodic_images, int threads, bool whole_flocs = false) {
+                                       bool periodic_images, int threads, bool whole_flocs = false,
+                                       double g_window = 0.0) {
   const DrawStyle style{view == "panel", whole_flocs};
-  const DrawableTrajectory t(file, color == "floc" || whole_flocs);
+  const DrawableTrajectory t(file, color == "floc" || whole_flocs, g_window);
   const FrameRange range = parse_frames(frames, t.reader.frames());
   std::filesystem::create_directories(out_dir);
   render::Renderer renderer(threads);
@@ -269,7 +323,7 @@ int render_command(const RenderCommandOptions& o) {
   std::vector<std::string> written;
   try {
     written = render_frames(o.file, o.frames, dir, w, h, o.view, o.color, o.periodic_images,
-                            o.threads, o.whole_flocs);
+                            o.threads, o.whole_flocs, o.g_window);
   } catch (const std::invalid_argument& e) {
     fmt::print(stderr, "flocsim render: {}\n", e.what());
     return kExitBadInput;
@@ -294,18 +348,44 @@ int sheet_command(const SheetOptions& o) {
     fmt::print(stderr, "flocsim sheet: --size {}: expected WxH with 16 <= W, H <= 8192\n", o.size);
     return kExitBadInput;
   }
-  if (!o.labels.empty() && o.labels.size() != o.files.size()) {
-    fmt::print(stderr, "flocsim sheet: {} labels for {} files\n", o.labels.size(), o.files.size());
-    return kExitBadInput;
-  }
-  render::Renderer renderer(o.threads);
   const render::RenderOptions ro = options_of(w, h, o.view, o.color, false);
+  const DrawStyle style{o.view == "panel", false};
   std::vector<render::Image> panels;
   std::vector<std::string> labels = o.labels;
-  for (const std::string& file : o.files) {
-    const DrawableTrajectory t(file, o.color == "floc");
-    panels.push_back(t.draw(renderer, ro, t.reader.frames() - 1, {o.view == "panel", false}));
-    if (o.labels.empty()) labels.push_back(t.scene.name);
+  if (!o.frames.empty()) {
+    if (o.files.size() != 1) {
+      fmt::print(stderr, "flocsim sheet: --frames draws frames of one trajectory; {} given\n",
+                 o.files.size());
+      return kExitBadInput;
+    }
+    try {
+      const DrawableTrajectory t(o.files[0], o.color == "floc", o.g_window);
+      const std::vector<std::int64_t> frames = parse_frame_list(o.frames, t.reader.frames());
+      if (!o.labels.empty() && o.labels.size() != frames.size()) {
+        fmt::print(stderr, "flocsim sheet: {} labels for {} frames\n", o.labels.size(), frames.size());
+        return kExitBadInput;
+      }
+      render::Renderer renderer(o.threads);
+      for (const std::int64_t k : frames) {
+        panels.push_back(t.draw(renderer, ro, k, style));
+        if (o.labels.empty())
+          labels.push_back(fmt::format("strain {:.0f}", t.reader.read_frame(k).strain));
+      }
+    } catch (const std::invalid_argument& e) {
+      fmt::print(stderr, "flocsim sheet: {}\n", e.what());
+      return kExitBadInput;
+    }
+  } else {
+    if (!o.labels.empty() && o.labels.size() != o.files.size()) {
+      fmt::print(stderr, "flocsim sheet: {} labels for {} files\n", o.labels.size(), o.files.size());
+      return kExitBadInput;
+    }
+    render::Renderer renderer(o.threads);
+    for (const std::string& file : o.files) {
+      const DrawableTrajectory t(file, o.color == "floc", o.g_window);
+      panels.push_back(t.draw(renderer, ro, t.reader.frames() - 1, style));
+      if (o.labels.empty()) labels.push_back(t.scene.name);
+    }
   }
   render::write_png(o.out, render::contact_sheet(panels, labels, o.columns));
   fmt::print("flocsim sheet: {} panels in {}\n", panels.size(), o.out);

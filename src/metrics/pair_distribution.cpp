@@ -210,4 +210,20 @@ BandPairs centre_pairs_in_band(std::span<const Vec3> centers, const LeesEdwardsB
   return b;
 }
 
+TrailingBand trailing_band(std::span<const double> strain, std::span<const BandPairs> per_frame,
+                           std::size_t k, double window) {
+  if (strain.size() != per_frame.size() || k >= strain.size())
+    throw std::invalid_argument("trailing_band: frame out of range or spans of different lengths");
+  TrailingBand t;
+  const double from = strain[k] - window;
+  for (std::size_t j = k + 1; j-- > 0;) {
+    if (j < k && strain[j] < from - 1e-9 * std::max(1.0, std::abs(from))) break;
+    t.pooled.pairs += per_frame[j].pairs;
+    t.pooled.ideal += per_frame[j].ideal;
+    t.from_strain = strain[j];
+    ++t.frames;
+  }
+  return t;
+}
+
 }  // namespace flocsim

@@ -106,6 +106,18 @@ struct BandPairs {
 BandPairs centre_pairs_in_band(std::span<const Vec3> centers, const LeesEdwardsBox& box,
                                double r_lo, double r_hi);
 
+// Band counts of frames 0..k pooled over the trailing window: the frames j <= k whose strain
+// lies within `window` of frame k's (frame k itself always). pooled.pairs / pooled.ideal is g
+// over the band in that window. Throws std::invalid_argument for k out of range or spans of
+// different lengths.
+struct TrailingBand {
+  BandPairs pooled;
+  double from_strain = 0.0;  // strain of the earliest frame pooled
+  int frames = 0;
+};
+TrailingBand trailing_band(std::span<const double> strain, std::span<const BandPairs> per_frame,
+                           std::size_t k, double window);
+
 // g(r = Delta r / 2): g(0.01 L) with the default bins. Throws std::invalid_argument when empty.
 double g_first_bin(const PairDistribution& g);
 

@@ -433,6 +433,23 @@ TEST_F(Cli, RenderAndSheetWritePngs) {
   const Result sheet = run({"sheet", "a.h5", "a.h5", "--size", "64x64", "-o", "sheet.png"});
   ASSERT_EQ(sheet.status, 0) << sheet.err;
   EXPECT_TRUE(fs::exists(path("sheet.png")));
+  // Frames of one run (a floc forming), captioned with g over a trailing window of strain.
+  const Result frames = run({"sheet", "a.h5", "--frames", "0,10:20:10", "--g-window", "5",
+                             "--size", "64x64", "-o", "forming.png"});
+  ASSERT_EQ(frames.status, 0) << frames.err;
+  EXPECT_NE(frames.out.find("3 panels"), std::string::npos) << frames.out;
+  EXPECT_TRUE(fs::exists(path("forming.png")));
+  const Result two = run({"sheet", "a.h5", "a.h5", "--frames", "0", "-o", "x.png"});
+  EXPECT_EQ(two.status, 2);
+  EXPECT_NE(two.err.find("--frames draws frames of one trajectory"), std::string::npos) << two.err;
+  const Result labels = run({"sheet", "a.h5", "--frames", "0,10", "--labels", "one", "-o", "x.png"});
+  EXPECT_EQ(labels.status, 2);
+  EXPECT_NE(labels.err.find("1 labels for 2 frames"), std::string::npos) << labels.err;
+  EXPECT_EQ(run({"sheet", "a.h5", "--frames", "0,,10", "-o", "x.png"}).status, 2);
+  const Result g = run({"render", "a.h5", "--frames", "20", "--g-window", "10", "--size", "64x48",
+                        "--out", "png_g"});
+  ASSERT_EQ(g.status, 0) << g.err;
+  EXPECT_TRUE(fs::exists(path("png_g/frame_00020.png")));
 }
 
 }  // namespace

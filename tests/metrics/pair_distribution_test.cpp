@@ -354,5 +354,25 @@ TEST(CentrePairsInBand, CountsThroughTheShiftedImageAgainstBruteForceOverImages)
   EXPECT_THROW(centre_pairs_in_band(std::span(c).first(1), box, 1.0, 2.0), std::invalid_argument);
 }
 
+TEST(TrailingBand, PoolsTheFramesWithinTheWindowBeforeEachFrame) {
+  // Frames every 5 strain; a window of 10 pools frames k-2..k (strain 10 apart included), fewer
+  // at the start; pairs and ideal counts are summed, not their ratios averaged.
+  const std::vector<double> strain = {0, 5, 10, 15, 20};
+  const std::vector<BandPairs> counts = {{1, 0.5}, {0, 0.5}, {3, 0.5}, {2, 1.0}, {0, 1.0}};
+  const TrailingBand last = trailing_band(strain, counts, 4, 10.0);
+  EXPECT_EQ(last.frames, 3);
+  EXPECT_EQ(last.pooled.pairs, 5);
+  EXPECT_DOUBLE_EQ(last.pooled.ideal, 2.5);
+  EXPECT_EQ(last.from_strain, 10.0);
+  const TrailingBand start = trailing_band(strain, counts, 1, 10.0);
+  EXPECT_EQ(start.frames, 2);
+  EXPECT_EQ(start.pooled.pairs, 1);
+  const TrailingBand alone = trailing_band(strain, counts, 3, 0.0);  // the frame itself
+  EXPECT_EQ(alone.frames, 1);
+  EXPECT_EQ(alone.pooled.pairs, 2);
+  EXPECT_THROW(trailing_band(strain, counts, 5, 10.0), std::invalid_argument);
+  EXPECT_THROW(trailing_band(std::span(strain).first(4), counts, 0, 10.0), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace flocsim
