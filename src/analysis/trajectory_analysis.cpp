@@ -181,9 +181,13 @@ void analyse_structure(const TrajectoryReader& reader, const WindowFrames& w,
     const double fiber_contacts =
         2.0 * static_cast<double>(fibers_in_contact(pairs, s.segments_per_fiber).size()) /
         static_cast<double>(fibers);
+    const double segment_contacts = contacts_per_fiber(pairs, s.segments_per_fiber, fibers);
+    const auto large = std::count_if(spans.sizes.begin(), spans.sizes.end(), [&](int size) {
+      return size >= kLargeFlocShare * fibers;
+    });
     a.floc_series.push_back({frame.strain, static_cast<int>(spans.sizes.size()),
-                             spans.sizes.empty() ? 0 : spans.sizes.front(),
-                             spans.largest_spans(), fiber_contacts});
+                             static_cast<int>(large), spans.sizes.empty() ? 0 : spans.sizes.front(),
+                             spans.largest_spans(), fiber_contacts, segment_contacts});
     if (k < window.begin || k >= window.end) continue;
 
     const std::vector<Vec3> centres = fiber_centers(s);
@@ -201,7 +205,7 @@ void analyse_structure(const TrajectoryReader& reader, const WindowFrames& w,
     pp_sum += orientation_tensor(std::span<const Quat>(frame.q));
     spanning_frames += spans.largest_spans() ? 1 : 0;
     if (k + 1 == window.end && !spans.spans.empty()) a.largest_floc_spans = spans.spans[0];
-    n_c_segments.push_back(contacts_per_fiber(pairs, s.segments_per_fiber, fibers));
+    n_c_segments.push_back(segment_contacts);
     n_c_fibers.push_back(fiber_contacts);
     for (const int size : spans.sizes) ++flocs_of_size[size];
   }
@@ -299,6 +303,7 @@ TrajectoryAnalysis analyze_trajectory(const TrajectoryReader& reader,
                                       const AnalysisOptions& options) {
   const WindowFrames w = read_window(reader, options);
   TrajectoryAnalysis a;
+  a.fibers = static_cast<int>(reader.fibers());
   a.g_threshold = options.g_threshold;
   a.strain_reached = w.strain.back();
   a.from_strain = w.window.strain_begin;
@@ -370,13 +375,14 @@ AnalysisRecord to_record(const TrajectoryAnalysis& a) {
     r.datasets["floc_size_distribution"] = sizes;
   }
   if (!a.floc_series.empty()) {
-    // columns: strain, flocs, fibers in the largest, largest joined to its image (0/1),
-    // distinct other fibers touched per fiber
-    Array series{{a.floc_series.size(), 5}, {}};
+    // columns: strain, flocs, flocs of >= 10 % of the fibers, fibers in the largest, largest
+    // joined to its image (0/1), other fibers touched per fiber, segment pairs per fiber
+    Array series{{a.floc_series.size(), 7}, {}};
     for (const FlocFrame& f : a.floc_series)
       series.values.insert(series.values.end(),
-                           {f.strain, static_cast<double>(f.flocs), static_cast<double>(f.largest),
-                            f.largest_spans ? 1.0 : 0.0, f.n_c_fibers});
+                           {f.strain, static_cast<double>(f.flocs),
+                            static_cast<double>(f.large_flocs), static_cast<double>(f.largest),
+                            f.largest_spans ? 1.0 : 0.0, f.n_c_fibers, f.n_c_segment_pairs});
     r.datasets["floc_series"] = series;
   }
   r.attributes["flocs"] = static_cast<std::int64_t>(a.floc_sizes.size());
@@ -412,16 +418,19 @@ std::string to_json(const TrajectoryAnalysis& a) {
   }
   for (std::size_t k = 0; k < a.floc_series.size(); ++k) {
     const FlocFrame& f = a.floc_series[k];
-    series += fmt::format("{}[{}, {}, {}, {}, {}]", k ? ", " : "", num(f.strain), f.flocs,
-                          f.largest, f.largest_spans ? 1 : 0, num(f.n_c_fibers));
+    series += fmt::format("{}[{}, {}, {}, {}, {}, {}, {}]", k ? ", " : "", num(f.strain), f.flocs,
+                          f.large_flocs, f.largest, f.largest_spans ? 1 : 0, num(f.n_c_fibers),
+                          num(f.n_c_segment_pairs));
   }
   const std::string beside = fmt::format(
       "\"g_band\": {{\"from_L\": {}, \"to_L\": {}, \"mean\": {}, \"error\": {}}}, "
       "\"structure_factor\": {}, \"n_c_segment_pairs\": {}, \"n_c_fibers\": {}, "
-      "\"floc_size_distribution\": {}], \"floc_series\": {}], ",
+      "\"floc_size_distribution\": {}], \"floc_series_columns\": [\"strain\", \"flocs\", "
+      "\"large_flocs\", \"largest\", \"largest_spans\", \"n_c_fibers\", \"n_c_segment_pairs\"], "
+      "\"floc_series\": {}], \"fibers\": {}, ",
       kBandFromOverL, kBandToOverL, num(a.g_band.mean), num(a.g_band.error),
       json_structure_factor(a.S_lowest, &a.S_k_side), json_mean(a.n_c_segment_pairs),
-      json_mean(a.n_c_fibers), distribution, series);
+      json_mean(a.n_c_fibers), distribution, series, a.fibers);
   return fmt::format(
       "{{\"g_001L\": {}, \"flocculated\": {}, \"g_threshold\": {}, \"g_001L_pairs\": {}, "
       "\"g_001L_ideal_pairs\": {}, \"n_c\": {}, \"steady\": {}, "

@@ -42,18 +42,22 @@ struct FlocSizeCount {
 };
 
 // The contact structure of one frame (every frame of the run, not only the window).
+inline constexpr double kLargeFlocShare = 0.1;  // a floc of at least this share of the fibers
 struct FlocFrame {
   double strain = 0.0;
   int flocs = 0;               // flocs of two or more fibers
+  int large_flocs = 0;         // flocs of at least kLargeFlocShare N_fib fibers
   int largest = 0;             // fibers in the largest floc; 0 without flocs
   bool largest_spans = false;  // the largest floc is joined to its own periodic image
   double n_c_fibers = 0.0;     // distinct other fibers touched, per fiber
+  double n_c_segment_pairs = 0.0;  // 2 segment-pair contacts / N_fib
 };
 
 // g(r) averaged over this band of r/L (every shell in it, weighted by its ideal-gas count).
 inline constexpr double kBandFromOverL = 0.02, kBandToOverL = 0.2;
 
 struct TrajectoryAnalysis {
+  int fibers = 0;                 // N_fib
   double from_strain = 0.0, to_strain = 0.0;
   int frames = 0;                 // frames in the window
   PairDistribution g;             // g.pairs[0], g.ideal_pairs[0]: what g_001L rests on

@@ -162,7 +162,9 @@ TEST(TrajectoryAnalysis, CrossedFibersGiveContactsBothWaysFlocSizesAndTheFlocSer
     EXPECT_EQ(a_.floc_series[k].strain, k);
     EXPECT_EQ(a_.floc_series[k].flocs, 2);
     EXPECT_EQ(a_.floc_series[k].largest, 3);
+    EXPECT_EQ(a_.floc_series[k].large_flocs, 2);  // 2 and 3 fibers are both >= 10 % of 6
     EXPECT_FALSE(a_.floc_series[k].largest_spans);
+    EXPECT_NEAR(a_.floc_series[k].n_c_segment_pairs, 8.0 / 6.0, 1e-12);
   }
   // g over 0.02-0.2 L against a brute force over the 15 centre pairs (the centres lie far from
   // every face, so the plain distance is the minimum image): pairs in the band over the ideal
@@ -181,14 +183,16 @@ TEST(TrajectoryAnalysis, CrossedFibersGiveContactsBothWaysFlocSizesAndTheFlocSer
   const std::string json = to_json(a_);
   EXPECT_NE(json.find("\"n_c_fibers\": {\"mean\": 1, \"error\": 0}"), std::string::npos) << json;
   EXPECT_NE(json.find("\"floc_size_distribution\": [[2, 1, "), std::string::npos) << json;
-  EXPECT_NE(json.find("\"floc_series\": [[0, 2, 3, 0, 1], "), std::string::npos) << json;
+  EXPECT_NE(json.find("\"floc_series\": [[0, 2, 2, 3, 0, 1, 1.3333333333333333], "), std::string::npos)
+      << json;
+  EXPECT_NE(json.find("\"fibers\": 6, "), std::string::npos) << json;
   EXPECT_NE(json.find("{\"mode\": \"gradient\", \"k_side\": 1, \"S\": "), std::string::npos) << json;
   const std::string summary = summary_text(a_);
   EXPECT_NE(summary.find("1.000 +- 0.000 other fibers touched per fiber; 1.333 +- 0.000 segment pairs"),
             std::string::npos) << summary;
   EXPECT_NE(summary.find("2.0 flocs per frame holding 83% of the fibers"), std::string::npos) << summary;
   const AnalysisRecord record = to_record(a_);
-  EXPECT_EQ(record.datasets.at("floc_series").shape, (std::vector<std::size_t>{4, 5}));
+  EXPECT_EQ(record.datasets.at("floc_series").shape, (std::vector<std::size_t>{4, 7}));
 }
 
 TEST(BatchMean, BlocksOfCorrelatedFramesGiveTheSpreadOfTheirMeans) {
