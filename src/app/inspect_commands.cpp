@@ -1,4 +1,5 @@
 // `flocsim analyze` and `flocsim info`: read a trajectory, recompute or show its metrics.
+#include <cmath>
 #include <optional>
 
 #include <fmt/format.h>
@@ -102,6 +103,12 @@ int info_command(const std::string& file) {
   const auto params = reader.parameters();
   for (const auto& [name, value] : params)
     std::visit([&](const auto& v) { fmt::print("  {:<28} {}\n", name, v); }, value);
+  // nL^3 of the fibers placed (a scene may give suspension.fibers instead of the concentration).
+  const Params P = make_params(scene.model);
+  const double nL3 = P.N_fib * std::pow(P.L / P.box_side, 3);
+  fmt::print("derived         nL^3 {:.4g}, crowding factor N {:.4g} (= (pi/6) nL^3), b/R_U {:.6g} "
+             "(Eq. 9 from theta_eq)\n",
+             nL3, crowding_factor(nL3), u_fiber_curvature(P.l, scene.model.theta_eq));
   const std::int64_t n = reader.frames();
   // Every frame and observable is read, so that their checksums and shapes are verified: a
   // damaged file is reported here, not first by the analysis.

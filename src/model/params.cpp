@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include <fmt/format.h>
 
@@ -146,5 +147,18 @@ double u_fiber_radius(double l, double theta_eq) {
   if (h == 0.0) return std::numeric_limits<double>::infinity();
   return 0.5 * (l / std::sin(h) + l / std::tan(h));
 }
+
+double u_fiber_curvature(double l, double theta_eq) {
+  return 2.0 / l * std::tan(0.25 * std::abs(theta_eq));
+}
+
+double theta_eq_for_curvature(double l, double b_over_R_U) {
+  if (!(b_over_R_U >= 0.0 && b_over_R_U <= 2.0 / l))
+    throw ParamError("b/R_U", fmt::format("{}", b_over_R_U),
+                     fmt::format("needs 0 <= b/R_U <= 2/l = {:.6g} (theta_eq up to pi)", 2.0 / l));
+  return 4.0 * std::atan(0.5 * l * b_over_R_U);
+}
+
+double crowding_factor(double nL3) { return std::numbers::pi / 6.0 * nL3; }
 
 }  // namespace flocsim

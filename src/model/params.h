@@ -128,4 +128,16 @@ Params make_params(const ModelSpec& spec);
 // Radius of curvature of a U fiber, Eq. 9: R_U = (l/sin(theta/2) + l/tan(theta/2))/2 [b].
 double u_fiber_radius(double l, double theta_eq);
 
+// The dimensionless curvature of Fig. 7, b/R_U = 1/R_U with lengths in b. Eq. 9 is
+// R_U = (l/2) cot(theta_eq/4), so b/R_U = (2/l) tan(|theta_eq|/4): 0 for a straight fiber.
+double u_fiber_curvature(double l, double theta_eq);
+
+// theta_eq that gives the curvature b/R_U by Eq. 9: 4 atan(l b/R_U / 2) [rad]. Throws
+// ParamError unless 0 <= b/R_U <= 2/l (theta_eq up to pi).
+double theta_eq_for_curvature(double l, double b_over_R_U);
+
+// The crowding factor of papermakers (Kerekes and Schell), N = (2/3) C_v r_p^2, C_v the fibers'
+// volume fraction as straight cylinders of length L and diameter L/r_p: N = (pi/6) nL^3.
+double crowding_factor(double nL3);
+
 }  // namespace flocsim

@@ -377,6 +377,10 @@ TEST_F(Cli, InfoAndAnalyzeJson) {
   ASSERT_EQ(info.status, 0) << info.err;
   EXPECT_NE(info.out.find("segments_per_fiber"), std::string::npos);
   EXPECT_NE(info.out.find("strain reached"), std::string::npos);
+  // 8 fibers of L = 150 b in a box of 225 b: nL^3 = 8 (2/3)^3 = 2.370, N = (pi/6) 2.370 = 1.241;
+  // theta_eq 0.8 with l = 15: b/R_U = (2/15) tan(0.2) = 0.027028.
+  EXPECT_NE(info.out.find("nL^3 2.37, crowding factor N 1.241"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("b/R_U 0.027028"), std::string::npos) << info.out;
   const Result json = run({"analyze", "a.h5", "--json", "--from", "0.1"});
   ASSERT_EQ(json.status, 0) << json.err;
   for (const char* key : {"\"g_001L\"", "\"flocculated\"", "\"n_c\"", "\"steady\"", "\"eta_sp\"",

@@ -1,6 +1,7 @@
 #include "model/params.h"
 
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -164,6 +165,31 @@ TEST(Params, UFiberRadiusOfCurvature) {
   EXPECT_DOUBLE_EQ(u_fiber_radius(l, 0.6), 0.5 * (l / std::sin(0.3) + l / std::tan(0.3)));
   EXPECT_REL_NEAR(u_fiber_radius(l, 1e-4), 2.0 * l / 1e-4, 1e-8);
   EXPECT_TRUE(std::isinf(u_fiber_radius(l, 0.0)));
+}
+
+TEST(UFiberCurvature, Eq9AndBackAgainstHandValues) {
+  // l = 15 (N_seg 5, r_p 75), theta_eq = 0.8: Eq. 9 by hand, 0.5 (15 / sin 0.4 + 15 / tan 0.4)
+  // = 0.5 (38.51899 + 35.47834) = 36.99866 b, so b/R_U = 0.0270280. theta_eq = pi gives the
+  // half circle through the joints, R_U = l/2: b/R_U = 2/l, the largest allowed.
+  EXPECT_NEAR(u_fiber_radius(15.0, 0.8), 36.99866, 1e-5);
+  EXPECT_NEAR(u_fiber_curvature(15.0, 0.8), 0.0270280, 1e-7);
+  EXPECT_NEAR(u_fiber_curvature(15.0, 0.8), 1.0 / u_fiber_radius(15.0, 0.8), 1e-15);
+  EXPECT_EQ(u_fiber_curvature(15.0, 0.0), 0.0);
+  EXPECT_NEAR(u_fiber_curvature(15.0, std::numbers::pi), 2.0 / 15.0, 1e-15);
+  for (const double theta : {0.05, 0.3, 0.6, 0.8, 1.5, 3.0})
+    EXPECT_NEAR(theta_eq_for_curvature(15.0, u_fiber_curvature(15.0, theta)), theta, 1e-13);
+  EXPECT_NEAR(theta_eq_for_curvature(25.0, 0.02), 4.0 * std::atan(0.25), 1e-15);  // N_seg 3
+  EXPECT_THROW(theta_eq_for_curvature(15.0, 0.2), ParamError);   // beyond 2/l
+  EXPECT_THROW(theta_eq_for_curvature(15.0, -0.01), ParamError);
+}
+
+TEST(CrowdingFactor, StraightCylindersAtTheFig3Concentration) {
+  // N = (2/3) C_v r_p^2 with C_v = n pi (L / 2 r_p)^2 L: at nL^3 = 20, r_p = 75, a box of side
+  // 300 b holds 160 fibers of L = 150 b, volume pi 1^2 150 each: C_v = 160 * 471.24 / 2.7e7 =
+  // 2.7925e-3, N = (2/3) 2.7925e-3 * 5625 = 10.472 = (pi/6) 20.
+  const double C_v = 160.0 * std::numbers::pi * 150.0 / std::pow(300.0, 3);
+  EXPECT_NEAR(crowding_factor(20.0), 2.0 / 3.0 * C_v * 75.0 * 75.0, 1e-12);
+  EXPECT_NEAR(crowding_factor(20.0), 10.4720, 1e-4);
 }
 
 }  // namespace
