@@ -379,6 +379,26 @@ int collect(const fs::path& dir) {
       volume += shell;
     }
     row["g_002_02L"] = volume > 0 ? json(weighted / volume) : json(nullptr);
+    // Its error, <n_c> counted as distinct other fibers and S at the box's lowest wave numbers
+    // (the mean of its three modes), as `analyze` gives them: for several seeds from the spread
+    // between the runs, for one from batch means over the window.
+    const auto field = [&](const char* key, const char* part) {
+      return a.contains(key) && a.at(key).contains(part) ? a.at(key).at(part) : json(nullptr);
+    };
+    row["g_002_02L_error"] = field("g_band", "error");
+    row["n_c_fiber_pairs"] = field("n_c_fibers", "mean");
+    json S = nullptr;
+    if (a.contains("structure_factor")) {
+      double sum = 0.0;
+      bool defined = true;
+      for (const json& mode : a.at("structure_factor")) {
+        defined = defined && mode.at("S").is_number();
+        if (defined) sum += mode.at("S").get<double>();
+      }
+      if (defined && !a.at("structure_factor").empty())
+        S = sum / static_cast<double>(a.at("structure_factor").size());
+    }
+    row["S_k_min"] = S;
     std::string version_text;
     for (const std::string& v : run_versions) version_text += (version_text.empty() ? "" : " ") + v;
     row["flocsim_version"] = version_text;

@@ -45,9 +45,10 @@
 namespace flocsim {
 
 // The metric columns of a sweep table, after its varied keys (`flocsim sweep collect`).
-inline constexpr const char* kSweepMetrics[] = {"g_001L", "g_001L_error", "flocculated", "n_c",
-                                                "eta_sp", "pp_xz",        "flocs",       "seeds",
-                                                "wall_s", "g_002_02L"};
+inline constexpr const char* kSweepMetrics[] = {
+    "g_001L", "g_001L_error", "flocculated", "n_c",       "eta_sp",          "pp_xz",
+    "flocs",  "seeds",        "wall_s",      "g_002_02L", "g_002_02L_error", "n_c_fiber_pairs",
+    "S_k_min"};
 
 class SweepError : public std::runtime_error {
  public:

@@ -2,8 +2,9 @@
 """Checks a sweep table (DIR/sweep.csv and DIR/sweep.json) against the runs it came from.
 
 For every row: the runs' own `flocsim analyze A.h5 B.h5 --json` (run here, independently of the
-workflow) gives the same g_001L, g_001L_error, flocculated, n_c and eta_sp; pp_xz and flocs are
-the means of the runs'; g_002_02L is recomputed from the pooled g(r); the varied values are those
+workflow) gives the same g_001L, g_001L_error, flocculated, n_c, eta_sp, g_002_02L_error and
+n_c_fiber_pairs; pp_xz and flocs are the means of the runs'; g_002_02L is recomputed from the
+pooled g(r) and S_k_min from the three lowest modes' S; the varied values are those
 in each run's resolved scene; the seeds are the ones the sweep asked for; every run's trajectory
 was made by this flocsim. Numbers must agree exactly: the same program reads the same files.
 
@@ -45,7 +46,8 @@ varied = table["varied"]
 for key in varied:
     check(key in csv_rows[0], f"sweep.csv has no column {key}")
 for column in ("g_001L", "g_001L_error", "flocculated", "n_c", "eta_sp", "pp_xz", "flocs", "seeds",
-               "wall_s", "g_002_02L", "flocsim_version", "scene"):
+               "wall_s", "g_002_02L", "g_002_02L_error", "n_c_fiber_pairs", "S_k_min",
+               "flocsim_version", "scene"):
     check(column in csv_rows[0], f"sweep.csv has no column {column}")
 
 points = set()
@@ -61,6 +63,13 @@ for row, csv_row in zip(rows, csv_rows):
                                        text=True, check=True).stdout)
     for key in ("g_001L", "flocculated", "n_c", "eta_sp") + (("g_001L_error",) if len(files) > 1 else ()):
         check(same(row[key], direct[key]), f"{name}: {key} = {row[key]} in the table, {direct[key]} from analyze")
+    check(same(row["g_002_02L_error"], direct["g_band"]["error"]),
+          f"{name}: g_002_02L_error {row['g_002_02L_error']} vs {direct['g_band']['error']}")
+    check(same(row["n_c_fiber_pairs"], direct["n_c_fibers"]["mean"]),
+          f"{name}: n_c_fiber_pairs {row['n_c_fiber_pairs']} vs {direct['n_c_fibers']['mean']}")
+    S = [m["S"] for m in direct["structure_factor"]]
+    check(abs(row["S_k_min"] - sum(S) / len(S)) <= 1e-15 * max(1.0, abs(row["S_k_min"])),
+          f"{name}: S_k_min {row['S_k_min']} vs {sum(S) / len(S)}")
     runs = direct.get("runs", [direct])
     pp_xz = sum(r["pp"][0][2] for r in runs) / len(runs)
     flocs = sum(len(r["flocs"]) for r in runs) / len(runs)
