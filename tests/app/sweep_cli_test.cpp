@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <set>
 #include <string>
@@ -154,6 +155,27 @@ TEST_F(SweepCli, ValueTheSceneRejectsIsRefusedNamingKeyAndValue) {
 TEST_F(SweepCli, ZippedKeysNeedEqualLengths) {
   write_sweep("[[zip]]\nsuspension.fibers = [8, 10]\nsuspension.box = [1.5, 2.0, 2.5]\n");
   expect_refused({"suspension.box has 3 values and suspension.fibers has 2"});
+}
+
+TEST_F(SweepCli, EverySweepOfTheProjectExpands) {
+  // The studies' sweep files (sweeps/) stay valid as scene keys change: each expands, and the
+  // count of runs it prints is what its keys make (points x seeds, or a search's bracket ends).
+  const std::map<std::string, std::string> runs = {
+      {"example", "4 points, 8 runs"},          {"fig5_star", "12 points, 12 runs"},
+      {"mu_range", "7 points, 21 runs"},        {"mu_min", "2 points, 4 runs"},
+      {"fig8_kinetic", "5 points, 10 runs"},    {"fig8_mu_min", "2 points, 4 runs"},
+      {"fig9_attraction", "4 points, 8 runs"},  {"fig13_joints", "6 points, 12 runs"}};
+  std::set<std::string> found;
+  for (const auto& entry : fs::directory_iterator(fs::path(FLOCSIM_SOURCE_DIR) / "sweeps")) {
+    if (entry.path().extension() != ".toml") continue;
+    const std::string name = entry.path().stem().string();
+    found.insert(name);
+    const Result r = run("sweep expand '" + entry.path().string() + "'");
+    EXPECT_EQ(r.status, 0) << name << ": " << r.output;
+    ASSERT_TRUE(runs.count(name)) << name << " is not listed here";
+    EXPECT_NE(r.output.find(runs.at(name)), std::string::npos) << name << ": " << r.output;
+  }
+  EXPECT_EQ(found.size(), runs.size());
 }
 
 TEST_F(SweepCli, ExpansionCrossesZipsAndPoolsSeeds) {
