@@ -41,6 +41,8 @@ struct Totals {
   double kinetic_over_holding = 0;  // sliding contacts with mu_kin |F_N| > holding force
   double max_approach = 0;  // [b]
   double substepped = 0;    // steps taken in substeps (run.max_approach)
+  double retried = 0;       // steps taken again because they opened a joint
+  double max_joint_correction = 0;  // [b]
   int largest_cluster = 0;
   void add(const flocsim::StepDiagnostics& d) {
     contacts += d.contacts;
@@ -51,6 +53,8 @@ struct Totals {
     floor_binds += d.normal_floor_binds;
     kinetic_over_holding += d.kinetic_over_holding;
     if (d.substeps > 1) substepped += 1;
+    if (d.retries > 0) retried += 1;
+    max_joint_correction = std::max(max_joint_correction, d.max_joint_correction);
     largest_cluster = std::max(largest_cluster, d.largest_cluster);
     max_approach = std::max(max_approach, d.max_approach_per_step);
   }
@@ -148,6 +152,10 @@ int main(int argc, char** argv) {
   fmt::print("  contacts      worst approach in one (sub)step {:.3g} b = {:.3g} h_c; {:g} of {:g} steps "
              "taken in substeps\n",
              totals.max_approach, totals.max_approach / P.h_c, totals.substepped, n);
+  fmt::print("  joints        widest opening closed after a (sub)step {:.3g} l; {:g} steps taken again "
+             "in substeps for opening one beyond {:g} l\n",
+             totals.max_joint_correction / P.l, totals.retried,
+             flocsim::Simulation::kRetryJointOpening);
   const long rebuilds = sim.candidate_list_rebuilds() - rebuilds_before;
   fmt::print("  search        candidate list rebuilt {} times, every {:.1f} steps (skin {:.2f} of "
              "the cutoff)\n",

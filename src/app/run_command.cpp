@@ -229,27 +229,26 @@ int run_command(const RunOptions& o) {
     while (sim.state().step < total_steps) {
       sim.step();
       const std::int64_t step = sim.state().step;
-      if (step % 10 == 0 || step == total_steps) {
-        if (const auto bad = check_state(P, sim.state(), sim.diagnostics())) {
-          if (tty) fmt::print(stderr, "\n");
-          // With mu_kin > mu_stat the literal Eq. 7 reverses slips faster than any step follows
-          // (README.md, Friction): a smaller step does not help there, the other law does.
-          const bool reversing = P.spec.kinetic_law == KineticLaw::eq7 &&
-                                 P.spec.mu_kin > P.spec.mu_stat;
-          const std::string remedy =
-              reversing ? fmt::format("with mu_kin = {} > mu_stat = {}, contact.kinetic_law = "
-                                      "\"eq7\" reverses slips at thousands of b gammadot, which no "
-                                      "time step follows; contact.kinetic_law = \"no_reversal\" "
-                                      "holds such contacts instead (README.md, Friction)",
-                                      P.spec.mu_kin, P.spec.mu_stat)
-                        : std::string("try a smaller run.dt");
-          fmt::print(stderr,
-                     "flocsim: instability at step {} (strain {:.6g}): fiber {}, segment {}: {}. "
-                     "The last good checkpoint is kept in {}; {}.\n",
-                     bad->step, sim.state().strain, sim.state().fiber_of(bad->segment), bad->segment,
-                     bad->quantity, out, remedy);
-          return kExitRunFailure;
-        }
+      // Every step: what a step opened or turned is known only for that step.
+      if (const auto bad = check_state(P, sim.state(), sim.diagnostics())) {
+        if (tty) fmt::print(stderr, "\n");
+        // With mu_kin > mu_stat the literal Eq. 7 reverses slips faster than any step follows
+        // (README.md, Friction): a smaller step does not help there, the other law does.
+        const bool reversing = P.spec.kinetic_law == KineticLaw::eq7 &&
+                               P.spec.mu_kin > P.spec.mu_stat;
+        const std::string remedy =
+            reversing ? fmt::format("with mu_kin = {} > mu_stat = {}, contact.kinetic_law = "
+                                    "\"eq7\" reverses slips at thousands of b gammadot, which no "
+                                    "time step follows; contact.kinetic_law = \"no_reversal\" "
+                                    "holds such contacts instead (README.md, Friction)",
+                                    P.spec.mu_kin, P.spec.mu_stat)
+                      : std::string("try a smaller run.dt");
+        fmt::print(stderr,
+                   "flocsim: instability at step {} (strain {:.6g}): fiber {}, segment {}: {}. "
+                   "The last good checkpoint is kept in {}; {}.\n",
+                   bad->step, sim.state().strain, sim.state().fiber_of(bad->segment), bad->segment,
+                   bad->quantity, out, remedy);
+        return kExitRunFailure;
       }
       const bool frame = step % frame_steps == 0 || step == total_steps;
       const bool checkpoint = step % checkpoint_steps == 0 || step == total_steps;

@@ -80,13 +80,37 @@ void Simulation::step() {
   if (s_.step % ClusterFactorization::kEpochSteps == 0)
     for (auto& entry : factorization_of_cluster_) entry.second.start_epoch();
   const double dt = P_.spec.dt;
-  step_dt_ = dt;
-  taken_substeps_ = 0;
-  worst_taken_approach_ = 0.0;
+  const double strain_after = static_cast<double>(s_.step + 1) * dt;
+  const auto restart = [&] {
+    step_dt_ = dt;
+    taken_substeps_ = 0;
+    worst_taken_approach_ = 0.0;
+    worst_joint_correction_ = worst_rotation_ = 0.0;
+    worst_correction_segment_ = worst_rotation_segment_ = -1;
+  };
+  restart();
   split_ = false;
+  step_start_ = s_;
+  int retries = 0;
   try {
     evaluate();
-    advance(dt, s_.strain, static_cast<double>(s_.step + 1) * dt, 0);
+    advance(dt, s_.strain, strain_after, 0);
+    // A joint opened too far (or NaN): the step again from its start, in equal substeps.
+    for (const int n : {4, kMaxSubsteps}) {
+      if (worst_joint_correction_ <= kRetryJointOpening * P_.l) break;
+      ++retries;
+      s_ = step_start_;
+      restart();
+      substep_start_ = step_start_;
+      split_ = true;
+      for (int j = 0; j < n; ++j) {
+        step_dt_ = dt / n;
+        evaluate();
+        const double start = step_start_.strain;
+        const double end = j + 1 == n ? strain_after : start + (strain_after - start) * (j + 1) / n;
+        advance(dt / n, s_.strain, end, 1);
+      }
+    }
   } catch (const StepInterrupted&) {
     if (split_) s_ = substep_start_;  // some substeps were taken
     step_dt_ = dt;
@@ -94,7 +118,12 @@ void Simulation::step() {
   }
   step_dt_ = dt;
   diag_.substeps = taken_substeps_;
+  diag_.retries = retries;
   diag_.max_approach_per_step = worst_taken_approach_;
+  diag_.max_joint_correction = worst_joint_correction_;
+  diag_.max_correction_segment = worst_correction_segment_;
+  diag_.max_rotation_per_step = worst_rotation_;
+  diag_.max_rotation_segment = worst_rotation_segment_;
   ++s_.step;
 }
 
@@ -130,6 +159,15 @@ void Simulation::integrate(double dt, double strain_after) {
     case Integrator::heun: integrate_heun(dt, strain_after); break;
   }
   wrap();
+  // NaN counts as the largest.
+  if (!(diag_.max_joint_correction <= worst_joint_correction_)) {
+    worst_joint_correction_ = diag_.max_joint_correction;
+    worst_correction_segment_ = diag_.max_correction_segment;
+  }
+  if (!(diag_.max_rotation_per_step <= worst_rotation_)) {
+    worst_rotation_ = diag_.max_rotation_per_step;
+    worst_rotation_segment_ = diag_.max_rotation_segment;
+  }
   times_.integrate += seconds_since(t0);
 }
 

@@ -52,6 +52,9 @@ struct StepDiagnostics {
   // is detection-safe while it stays well below the contact range h_c.
   double max_approach_per_step = 0.0;
   int substeps = 1;  // the step was taken as this many (sub)steps (run.max_approach)
+  // The step was taken again from its start, in 4 then 16 substeps, this many times because it
+  // opened a joint beyond Simulation::kRetryJointOpening (0 for nearly every step).
+  int retries = 0;
   double max_joint_correction = 0.0;   // largest move that closed the joints after the step [b]
   int max_correction_segment = -1;     // ... of this segment
 };
@@ -158,11 +161,24 @@ class Simulation {
   std::vector<Vec3> bending_torque_;  // add_bending scratch
   State stage_start_;           // Heun: state at the start of the step
   State substep_start_;         // state at the start of a step taken in substeps
+  State step_start_;            // state at the start of the step, for a retry
   bool split_ = false;          // this step is being taken in substeps
   static constexpr int kMaxSubsteps = 16;      // substeps a (sub)step is split into, at most
   static constexpr int kMaxSubstepDepth = 2;   // levels of splitting: at most 256 per step
   int taken_substeps_ = 0;                     // (sub)steps integrated in this step
   double worst_taken_approach_ = 0.0;          // their largest approach [b]
+  // Over the (sub)steps of the step: the largest move that closed the joints [b] and turn [rad].
+  double worst_joint_correction_ = 0.0, worst_rotation_ = 0.0;
+  int worst_correction_segment_ = -1, worst_rotation_segment_ = -1;
+
+ public:
+  // A step whose (sub)steps opened some joint by more than this [l] is taken again from its
+  // start as 4, then 16, equal substeps. Stable steps open joints by < 1e-4 l (run_command's
+  // bound for stopping a run is 1e-2 l); a fast rotation of a segment across its axis opens
+  // them by ~ l (|w| dt)^2 / 2, which a larger step meets first.
+  static constexpr double kRetryJointOpening = 1e-3;
+
+ private:
   std::vector<Vec6> V_stage_;   // Heun: velocities of the first stage
   std::vector<Contact> contacts_;
   std::vector<std::vector<int>> contacts_of_fiber_;

@@ -1,5 +1,6 @@
 // Substeps on demand (Simulation::step, run.max_approach): a step whose solved velocities would
-// close a contact gap by more than max_approach h_c is taken as n equal substeps.
+// close a contact gap by more than max_approach h_c is taken as n equal substeps; a step that
+// opened a joint by more than Simulation::kRetryJointOpening l is taken again in substeps.
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -76,6 +77,50 @@ TEST(Substeps, OffOrUnderTheLimitAStepIsOneStep) {
     EXPECT_EQ(sim.diagnostics().substeps, 1) << "max_approach " << max_approach;
     // The pair did close by more than the 0.05 h_c of the test above: the limit was what split it.
     EXPECT_GT(sim.diagnostics().max_approach_per_step, 0.05 * P.h_c);
+  }
+}
+
+// One straight 2-segment fiber along the gradient z, where shear turns it fastest
+// (|w| ~ gammadot about y): forward Euler opens its joint by ~ l (|w| dt)^2 per step.
+Simulation spinning_fiber(double dt) {
+  ModelSpec spec;
+  spec.segments = 2;
+  spec.fibers = 1;
+  spec.box = 2.0;
+  spec.theta_eq = spec.phi_eq = 0.0;
+  spec.mu_stat = 0.0;
+  spec.dt = dt;
+  const Params P = make_params(spec);
+  State s;
+  s.segments_per_fiber = 2;
+  append_equilibrium_fiber(P, Vec3::Constant(0.5 * P.box_side), Quat::Identity(), s);
+  return Simulation(P, s);
+}
+
+TEST(Substeps, AStepThatOpensAJointIsTakenAgainInSubsteps) {
+  // gammadot dt = 0.1: the joint opens by ~1e-2 l in one step (each segment closed back by about
+  // half of it, over the 1e-3 l that retries), ~6e-4 l in 4 substeps: the step is taken again
+  // once and kept as 4 substeps.
+  const double dt = 0.1;
+  Simulation retried = spinning_fiber(dt);
+  retried.step();
+  EXPECT_EQ(retried.diagnostics().retries, 1);
+  EXPECT_EQ(retried.diagnostics().substeps, 4);
+  EXPECT_EQ(retried.state().strain, dt);
+  const double l = retried.params().l;
+  EXPECT_LE(retried.diagnostics().max_joint_correction, Simulation::kRetryJointOpening * l);
+  EXPECT_GT(retried.diagnostics().max_joint_correction, 1e-5 * l);  // it does open, less
+  // Independent: 4 plain steps of dt/4, none retried. The same solves in the same order; the
+  // strains agree to round-off, so 1e-12 b.
+  Simulation plain = spinning_fiber(dt / 4);
+  for (int j = 0; j < 4; ++j) {
+    plain.step();
+    EXPECT_EQ(plain.diagnostics().retries, 0);
+    EXPECT_EQ(plain.diagnostics().substeps, 1);
+  }
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_LE((retried.state().r[i] - plain.state().r[i]).norm(), 1e-12) << "segment " << i;
+    EXPECT_LE(retried.state().q[i].angularDistance(plain.state().q[i]), 1e-12) << "segment " << i;
   }
 }
 
