@@ -16,7 +16,11 @@ CHANGED = {"b": "straight fibers (theta_eq = phi_eq = 0)", "c": "no friction (mu
 
 
 def g_text(e):
-    return f"g(0.01L) = {e['g_001L']:.2f} +- {e['g_001L_error']:.2f} pooled over {len(e['seeds'])} seeds"
+    text = f"g(0.01L) = {e['g_001L']:.2f} +- {e['g_001L_error']:.2f} pooled over {len(e['seeds'])} seeds"
+    if "g_002_02L" in e:  # the measures beside the criterion (flocsim analyze)
+        text += (f"; beside it g(0.02-0.2L) = {e['g_002_02L']:.2f} +- {e['g_002_02L_error']:.2f}, "
+                 f"S(k_min) = {e['S_k_min']:.2f} (ideal gas 1 for both)")
+    return text
 
 
 def main():
@@ -41,7 +45,9 @@ def main():
                        "flocsim": g_text(e), "agrees": not e["flocculated"]})
     claims.append({"claim": "Fig. 3(a) at steady state has <n_c> ~ 3",
                    "paper": "<n_c> ~ 3 (Fig. 4(b))",
-                   "flocsim": f"<n_c> = {a['n_c']:.2f} (segment-pair contacts per fiber)",
+                   "flocsim": f"<n_c> = {a['n_c']:.2f} (segment-pair contacts per fiber)" + (
+                       f"; {a['n_c_fiber_pairs']:.2f} distinct other fibers per fiber"
+                       if "n_c_fiber_pairs" in a else ""),
                    "agrees": abs(a["n_c"] - 3.0) < 1.0})
     claims.append({"claim": "Fig. 3(a) holds two flocs",
                    "paper": "two fiber flocs in the box",

@@ -97,6 +97,17 @@ for c in "abcd":
     entry = {k: pooled[k] for k in ("g_001L", "g_001L_error", "g_001L_pairs", "g_001L_ideal_pairs",
                                     "n_c", "eta_sp", "flocculated", "steady", "seeds",
                                     "close_pairs", "close_pairs_kept")}
+    # Beside the verdict (flocsim analyze): g over 0.02-0.2 L, S(k) at the box's lowest wave
+    # numbers (mean of its three modes), <n_c> as distinct other fibers; means of the runs with
+    # the standard error from their spread.
+    entry["box"] = pooled["runs"][0]["box"]  # zeta = side / L
+    entry["g_002_02L"] = pooled["g_band"]["mean"]
+    entry["g_002_02L_error"] = pooled["g_band"]["error"]
+    S = [m["S"] for m in pooled["structure_factor"]]
+    entry["S_k_min"] = sum(S) / len(S)
+    entry["S_k_min_modes"] = {m["mode"]: [m["S"], m["error"]] for m in pooled["structure_factor"]}
+    entry["n_c_fiber_pairs"] = pooled["n_c_fibers"]["mean"]
+    entry["n_c_fiber_pairs_error"] = pooled["n_c_fibers"]["error"]
     entry["runs"] = {}
     total, any_lower = 0.0, False
     for seed, run, path in zip(pooled["seeds"], pooled["runs"], pooled["files"]):

@@ -46,6 +46,7 @@ def run_summary(path, run):
     return {
         "file": os.path.basename(path),
         "fibers": n,
+        "box": run["box"],
         "strain_reached": run["strain_reached"],
         "window": [run["from_strain"], run["to_strain"]],
         "g_001L": run["g_001L"],
@@ -145,7 +146,7 @@ def main():
         ("drawn run: " if k == 0 else "") + os.path.basename(p) for k, p in enumerate(args.jsons)]
     plot(runs, labels, args.out)
     summaries = [run_summary(p, r) for p, r in zip(args.jsons, runs)]
-    summary = {"case": "fig3a", "box": 2, "runs": summaries, "claims": claims(summaries)}
+    summary = {"case": "fig3a", "box": runs[0]["box"], "runs": summaries, "claims": claims(summaries)}
     with open(os.path.join(args.out, "summary.json"), "w") as f:
         json.dump(summary, f, indent=2)
     for c in summary["claims"]:

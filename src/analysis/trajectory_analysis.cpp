@@ -313,6 +313,7 @@ TrajectoryAnalysis analyze_trajectory(const TrajectoryReader& reader,
   analyse_observables(reader, a);
   analyse_flocs(w.frames.back(), a);
   const double L = attribute_double(reader.parameters(), "fiber_length");
+  a.box = reader.box_side() / L;
   const auto spread = [&](const Frame& f) {
     State s;
     s.segments_per_fiber = reader.segments_per_fiber();
@@ -427,10 +428,10 @@ std::string to_json(const TrajectoryAnalysis& a) {
       "\"structure_factor\": {}, \"n_c_segment_pairs\": {}, \"n_c_fibers\": {}, "
       "\"floc_size_distribution\": {}], \"floc_series_columns\": [\"strain\", \"flocs\", "
       "\"large_flocs\", \"largest\", \"largest_spans\", \"n_c_fibers\", \"n_c_segment_pairs\"], "
-      "\"floc_series\": {}], \"fibers\": {}, ",
+      "\"floc_series\": {}], \"fibers\": {}, \"box\": {}, ",
       kBandFromOverL, kBandToOverL, num(a.g_band.mean), num(a.g_band.error),
       json_structure_factor(a.S_lowest, &a.S_k_side), json_mean(a.n_c_segment_pairs),
-      json_mean(a.n_c_fibers), distribution, series, a.fibers);
+      json_mean(a.n_c_fibers), distribution, series, a.fibers, json_number(a.box));
   return fmt::format(
       "{{\"g_001L\": {}, \"flocculated\": {}, \"g_threshold\": {}, \"g_001L_pairs\": {}, "
       "\"g_001L_ideal_pairs\": {}, \"n_c\": {}, \"steady\": {}, "

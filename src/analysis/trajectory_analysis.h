@@ -58,6 +58,7 @@ inline constexpr double kBandFromOverL = 0.02, kBandToOverL = 0.2;
 
 struct TrajectoryAnalysis {
   int fibers = 0;                 // N_fib
+  double box = 0.0;               // zeta = box side / L
   double from_strain = 0.0, to_strain = 0.0;
   int frames = 0;                 // frames in the window
   PairDistribution g;             // g.pairs[0], g.ideal_pairs[0]: what g_001L rests on

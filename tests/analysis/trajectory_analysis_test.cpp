@@ -185,7 +185,7 @@ TEST(TrajectoryAnalysis, CrossedFibersGiveContactsBothWaysFlocSizesAndTheFlocSer
   EXPECT_NE(json.find("\"floc_size_distribution\": [[2, 1, "), std::string::npos) << json;
   EXPECT_NE(json.find("\"floc_series\": [[0, 2, 2, 3, 0, 1, 1.3333333333333333], "), std::string::npos)
       << json;
-  EXPECT_NE(json.find("\"fibers\": 6, "), std::string::npos) << json;
+  EXPECT_NE(json.find("\"fibers\": 6, \"box\": 3, "), std::string::npos) << json;
   EXPECT_NE(json.find("{\"mode\": \"gradient\", \"k_side\": 1, \"S\": "), std::string::npos) << json;
   const std::string summary = summary_text(a_);
   EXPECT_NE(summary.find("1.000 +- 0.000 other fibers touched per fiber; 1.333 +- 0.000 segment pairs"),
