@@ -60,12 +60,13 @@ def run_summary(path, run):
         "largest_share": mean([x / n for x in w["largest"]]),
         "largest_spans_share": mean(w["largest_spans"]),
         "n_c_steady": run["steady"],
+        "elastic_energy_per_fiber": run["elastic_energy"],
         "floc_size_distribution": run["floc_size_distribution"],
     }
 
 
 def plot(runs, labels, out):
-    fig, axes = plt.subplots(3, 1, figsize=(7.5, 8.5), sharex=True)
+    fig, axes = plt.subplots(4, 1, figsize=(7.5, 10.5), sharex=True)
     for k, (run, label) in enumerate(zip(runs, labels)):
         c = columns(run)
         n = run["fibers"]
@@ -80,6 +81,8 @@ def plot(runs, labels, out):
             axes[1].plot(*zip(*spanning), "o", ms=2.5, color=colour)
         axes[2].plot(c["strain"], c["n_c_segment_pairs"], color=colour, lw=width)
         axes[2].plot(c["strain"], c["n_c_fibers"], color=colour, lw=width, ls="--")
+        if "elastic_energy" in c:
+            axes[3].plot(c["strain"], c["elastic_energy"], color=colour, lw=width)
     axes[0].axhline(2, color="0.3", lw=0.8, ls=":")
     axes[0].set_ylabel("flocs (>= 10 % of fibers;\nfaint: >= 2 fibers)")
     axes[0].legend(fontsize=7, loc="upper right")
@@ -87,7 +90,8 @@ def plot(runs, labels, out):
     axes[1].set_ylim(0, 1.02)
     axes[2].axhline(PAPER_N_C, color="0.3", lw=0.8, ls=":")
     axes[2].set_ylabel("<n_c>: segment pairs (solid),\nother fibers (dashed)")
-    axes[2].set_xlabel("strain")
+    axes[3].set_ylabel("elastic energy per fiber\n[eta0 gammadot b^3]")
+    axes[3].set_xlabel("strain")
     axes[0].set_title("Fig. 3(a), 2 L box: flocs against strain (dotted: the paper's two flocs, <n_c> ~ 3)",
                       fontsize=9)
     fig.tight_layout()

@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "dynamics/elastic.h"
 #include "dynamics/neighbor_search.h"
 #include "io/scene.h"
 #include "metrics/contact_graph.h"
@@ -166,7 +167,7 @@ void analyse_structure(const TrajectoryReader& reader, const WindowFrames& w,
   std::vector<SegmentPair> pairs;
   int spanning_frames = 0;
   std::vector<Vec3> first_centres, last_centres;  // of the window's first and last frames
-  std::vector<double> g_band, n_c_segments, n_c_fibers;
+  std::vector<double> g_band, n_c_segments, n_c_fibers, elastic;
   std::array<std::vector<double>, 3> S_lowest;
   std::map<int, std::int64_t> flocs_of_size;  // summed over the window frames
   const FrameWindow& window = w.window;
@@ -185,9 +186,10 @@ void analyse_structure(const TrajectoryReader& reader, const WindowFrames& w,
     const auto large = std::count_if(spans.sizes.begin(), spans.sizes.end(), [&](int size) {
       return size >= kLargeFlocShare * fibers;
     });
+    const double energy = bending_energy(P, s) / static_cast<double>(fibers);
     a.floc_series.push_back({frame.strain, static_cast<int>(spans.sizes.size()),
                              static_cast<int>(large), spans.sizes.empty() ? 0 : spans.sizes.front(),
-                             spans.largest_spans(), fiber_contacts, segment_contacts});
+                             spans.largest_spans(), fiber_contacts, segment_contacts, energy});
     if (k < window.begin || k >= window.end) continue;
 
     const std::vector<Vec3> centres = fiber_centers(s);
@@ -206,6 +208,7 @@ void analyse_structure(const TrajectoryReader& reader, const WindowFrames& w,
     spanning_frames += spans.largest_spans() ? 1 : 0;
     if (k + 1 == window.end && !spans.spans.empty()) a.largest_floc_spans = spans.spans[0];
     n_c_segments.push_back(segment_contacts);
+    elastic.push_back(energy);
     n_c_fibers.push_back(fiber_contacts);
     for (const int size : spans.sizes) ++flocs_of_size[size];
   }
@@ -214,6 +217,7 @@ void analyse_structure(const TrajectoryReader& reader, const WindowFrames& w,
   a.pp = pp_sum / window_frames;
   a.n_c_segment_pairs = batch_mean(n_c_segments);
   a.n_c_fibers = batch_mean(n_c_fibers);
+  a.elastic_energy = batch_mean(elastic);
   for (const auto& [size, count] : flocs_of_size)
     a.floc_size_distribution.push_back(
         {size, static_cast<double>(count) / window_frames,
@@ -363,6 +367,8 @@ AnalysisRecord to_record(const TrajectoryAnalysis& a) {
   r.attributes["n_c_segment_pairs_error"] = a.n_c_segment_pairs.error;
   r.attributes["n_c_fibers"] = a.n_c_fibers.mean;
   r.attributes["n_c_fibers_error"] = a.n_c_fibers.error;
+  r.attributes["elastic_energy"] = a.elastic_energy.mean;
+  r.attributes["elastic_energy_error"] = a.elastic_energy.error;
   for (int m = 0; m < 3; ++m) {
     r.attributes[fmt::format("S_{}", kModeNames[m])] = a.S_lowest[m].mean;
     r.attributes[fmt::format("S_{}_error", kModeNames[m])] = a.S_lowest[m].error;
@@ -377,13 +383,15 @@ AnalysisRecord to_record(const TrajectoryAnalysis& a) {
   }
   if (!a.floc_series.empty()) {
     // columns: strain, flocs, flocs of >= 10 % of the fibers, fibers in the largest, largest
-    // joined to its image (0/1), other fibers touched per fiber, segment pairs per fiber
-    Array series{{a.floc_series.size(), 7}, {}};
+    // joined to its image (0/1), other fibers touched per fiber, segment pairs per fiber,
+    // elastic energy per fiber
+    Array series{{a.floc_series.size(), 8}, {}};
     for (const FlocFrame& f : a.floc_series)
       series.values.insert(series.values.end(),
                            {f.strain, static_cast<double>(f.flocs),
                             static_cast<double>(f.large_flocs), static_cast<double>(f.largest),
-                            f.largest_spans ? 1.0 : 0.0, f.n_c_fibers, f.n_c_segment_pairs});
+                            f.largest_spans ? 1.0 : 0.0, f.n_c_fibers, f.n_c_segment_pairs,
+                            f.elastic_energy});
     r.datasets["floc_series"] = series;
   }
   r.attributes["flocs"] = static_cast<std::int64_t>(a.floc_sizes.size());
@@ -419,19 +427,21 @@ std::string to_json(const TrajectoryAnalysis& a) {
   }
   for (std::size_t k = 0; k < a.floc_series.size(); ++k) {
     const FlocFrame& f = a.floc_series[k];
-    series += fmt::format("{}[{}, {}, {}, {}, {}, {}, {}]", k ? ", " : "", num(f.strain), f.flocs,
-                          f.large_flocs, f.largest, f.largest_spans ? 1 : 0, num(f.n_c_fibers),
-                          num(f.n_c_segment_pairs));
+    series += fmt::format("{}[{}, {}, {}, {}, {}, {}, {}, {}]", k ? ", " : "", num(f.strain),
+                          f.flocs, f.large_flocs, f.largest, f.largest_spans ? 1 : 0,
+                          num(f.n_c_fibers), num(f.n_c_segment_pairs), num(f.elastic_energy));
   }
   const std::string beside = fmt::format(
       "\"g_band\": {{\"from_L\": {}, \"to_L\": {}, \"mean\": {}, \"error\": {}}}, "
       "\"structure_factor\": {}, \"n_c_segment_pairs\": {}, \"n_c_fibers\": {}, "
       "\"floc_size_distribution\": {}], \"floc_series_columns\": [\"strain\", \"flocs\", "
-      "\"large_flocs\", \"largest\", \"largest_spans\", \"n_c_fibers\", \"n_c_segment_pairs\"], "
+      "\"large_flocs\", \"largest\", \"largest_spans\", \"n_c_fibers\", \"n_c_segment_pairs\", "
+      "\"elastic_energy\"], \"elastic_energy\": {}, "
       "\"floc_series\": {}], \"fibers\": {}, \"box\": {}, ",
       kBandFromOverL, kBandToOverL, num(a.g_band.mean), num(a.g_band.error),
       json_structure_factor(a.S_lowest, &a.S_k_side), json_mean(a.n_c_segment_pairs),
-      json_mean(a.n_c_fibers), distribution, series, a.fibers, json_number(a.box));
+      json_mean(a.n_c_fibers), distribution, json_mean(a.elastic_energy), series, a.fibers,
+      json_number(a.box));
   return fmt::format(
       "{{\"g_001L\": {}, \"flocculated\": {}, \"g_threshold\": {}, \"g_001L_pairs\": {}, "
       "\"g_001L_ideal_pairs\": {}, \"n_c\": {}, \"steady\": {}, "
@@ -484,6 +494,9 @@ std::string summary_text(const TrajectoryAnalysis& a) {
                      "segment pairs (from the window frames)\n",
                      a.n_c_fibers.mean, a.n_c_fibers.error, a.n_c_segment_pairs.mean,
                      a.n_c_segment_pairs.error);
+  if (std::isfinite(a.elastic_energy.mean))
+    s += fmt::format("  elastic       {:.4g} +- {:.2g} eta0 gammadot b^3 per fiber stored in the joints\n",
+                     a.elastic_energy.mean, a.elastic_energy.error);
   if (a.eta_sp) s += fmt::format("  eta_sp        {:.4g}\n", *a.eta_sp);
   s += fmt::format("  <pp>_xz       {:+.4f}   diag ({:.3f}, {:.3f}, {:.3f})\n", a.pp(0, 2), a.pp(0, 0),
                    a.pp(1, 1), a.pp(2, 2));

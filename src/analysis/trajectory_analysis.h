@@ -51,6 +51,7 @@ struct FlocFrame {
   bool largest_spans = false;  // the largest floc is joined to its own periodic image
   double n_c_fibers = 0.0;     // distinct other fibers touched, per fiber
   double n_c_segment_pairs = 0.0;  // 2 segment-pair contacts / N_fib
+  double elastic_energy = 0.0;     // bending and twisting energy per fiber [eta0 gammadot b^3]
 };
 
 // g(r) averaged over this band of r/L (every shell in it, weighted by its ideal-gas count).
@@ -97,6 +98,9 @@ struct TrajectoryAnalysis {
   std::array<double, 3> S_k_side{};  // |k| s / 2 pi of each mode in the window's last frame
   std::vector<FlocSizeCount> floc_size_distribution;  // by size, ascending
   WindowMean n_c_segment_pairs, n_c_fibers;
+  // Elastic energy stored in the fibers' joints per fiber (dynamics/elastic.h) [eta0 gammadot
+  // b^3]: what an elastically interlocked floc holds while the shear deforms it.
+  WindowMean elastic_energy;
   std::vector<FlocFrame> floc_series;  // every frame of the run
   // Metrics that do not exist for this run, each with the reason (a single fiber has no centre
   // pairs: g(r) is then empty and g_001L NaN). Empty for the runs of the paper.

@@ -183,7 +183,7 @@ TEST(TrajectoryAnalysis, CrossedFibersGiveContactsBothWaysFlocSizesAndTheFlocSer
   const std::string json = to_json(a_);
   EXPECT_NE(json.find("\"n_c_fibers\": {\"mean\": 1, \"error\": 0}"), std::string::npos) << json;
   EXPECT_NE(json.find("\"floc_size_distribution\": [[2, 1, "), std::string::npos) << json;
-  EXPECT_NE(json.find("\"floc_series\": [[0, 2, 2, 3, 0, 1, 1.3333333333333333], "), std::string::npos)
+  EXPECT_NE(json.find("\"floc_series\": [[0, 2, 2, 3, 0, 1, 1.3333333333333333, "), std::string::npos)
       << json;
   EXPECT_NE(json.find("\"fibers\": 6, \"box\": 3, "), std::string::npos) << json;
   EXPECT_NE(json.find("{\"mode\": \"gradient\", \"k_side\": 1, \"S\": "), std::string::npos) << json;
@@ -192,7 +192,55 @@ TEST(TrajectoryAnalysis, CrossedFibersGiveContactsBothWaysFlocSizesAndTheFlocSer
             std::string::npos) << summary;
   EXPECT_NE(summary.find("2.0 flocs per frame holding 83% of the fibers"), std::string::npos) << summary;
   const AnalysisRecord record = to_record(a_);
-  EXPECT_EQ(record.datasets.at("floc_series").shape, (std::vector<std::size_t>{4, 7}));
+  EXPECT_EQ(record.datasets.at("floc_series").shape, (std::vector<std::size_t>{4, 8}));
+}
+
+TEST(TrajectoryAnalysis, ElasticEnergyOfABentFiberIsHalfKappaAlphaSquared) {
+  // Two inherently straight 3-segment fibers (theta_eq = phi_eq = 0), far apart: one straight,
+  // one with its last segment turned by alpha about x at the joint. Only that joint stores
+  // energy, kappa_b alpha^2 / 2 (Eq. 3 for a small or large pure bend: psi = alpha e1), so the
+  // energy per fiber is kappa_b alpha^2 / 4, in every frame.
+  ModelSpec spec;
+  spec.segments = 3;
+  spec.fibers = 2;
+  spec.box = 3.0;
+  spec.theta_eq = spec.phi_eq = 0.0;
+  const Params P = make_params(spec);
+  const double l = P.l, side = P.box_side, alpha = 0.3;
+  State s;
+  s.segments_per_fiber = 3;
+  const Vec3 c(0.3 * side, 0.3 * side, 0.3 * side);
+  for (int k = 0; k < 3; ++k) {  // straight, along z
+    s.r.push_back(c + Vec3(0.0, 0.0, 2.0 * l * (k - 1)));
+    s.q.push_back(Quat::Identity());
+  }
+  const Vec3 d(0.7 * side, 0.7 * side, 0.4 * side);
+  s.r.push_back(d);
+  s.q.push_back(Quat::Identity());
+  s.r.push_back(d + Vec3(0.0, 0.0, 2.0 * l));
+  s.q.push_back(Quat::Identity());
+  const Quat bent(Eigen::AngleAxisd(alpha, Vec3::UnitX()));
+  s.r.push_back(d + Vec3(0.0, 0.0, 3.0 * l) + l * (bent * Vec3::UnitZ()));  // from the joint
+  s.q.push_back(bent);
+  const std::string path = std::string(FLOCSIM_BINARY_DIR) + "/bent.h5";
+  {
+    TrajectoryWriter w = TrajectoryWriter::create(
+        path, P,
+        "name = \"bent\"\n[fiber]\nsegments = 3\ntheta_eq = 0\nphi_eq = 0\n[suspension]\nbox = 3\n");
+    for (int frame = 0; frame < 3; ++frame) {
+      s.step = frame;
+      s.strain = frame;
+      w.append_frame(s, LeesEdwardsBox::at_strain(side, s.strain), FrameObservables{});
+    }
+    w.write_checkpoint(s);
+  }
+  const TrajectoryAnalysis a = analyze_trajectory(TrajectoryReader::open(path),
+                                                  AnalysisOptions{0.0, 0.02, 3.0});
+  const double expected = P.kappa_b * alpha * alpha / 4.0;
+  EXPECT_NEAR(a.elastic_energy.mean, expected, 1e-9 * expected);
+  ASSERT_EQ(a.floc_series.size(), 3u);
+  EXPECT_NEAR(a.floc_series[2].elastic_energy, expected, 1e-9 * expected);
+  EXPECT_NE(summary_text(a).find("per fiber stored in the joints"), std::string::npos);
 }
 
 TEST(BatchMean, BlocksOfCorrelatedFramesGiveTheSpreadOfTheirMeans) {
