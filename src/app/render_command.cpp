@@ -25,6 +25,8 @@
 
 namespace flocsim::app {
 
+#ifdef FLOCSIM_HAVE_RENDER
+
 namespace {
 
 struct FrameRange {
@@ -58,11 +60,6 @@ FrameRange parse_frames(const std::string& spec, std::int64_t frames) {
   return {a, b, s};
 }
 
-}  // namespace
-
-#ifdef FLOCSIM_HAVE_RENDER
-
-namespace {
 
 // "0,10,20" or "0:80:10" or both mixed: frame indices in the order given.
 std::vector<std::int64_t> parse_frame_list(const std::string& spec, std::int64_t frames) {
