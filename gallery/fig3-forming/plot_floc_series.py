@@ -98,8 +98,12 @@ def plot(runs, labels, out):
     fig.savefig(os.path.join(out, "flocs_over_strain.png"), dpi=110)
 
 
-def claims(summaries):
-    first = summaries[0]
+STEADY_FROM = 300  # runs shorter than this are drawn, but not judged against the steady state
+
+
+def claims(all_summaries):
+    first = all_summaries[0]
+    summaries = [s for s in all_summaries if s["strain_reached"] >= STEADY_FROM] or all_summaries
     reached = min(s["strain_reached"] for s in summaries)
     steady_note = ("" if reached >= 1000 else
                    f"; the runs reach strain {reached:.0f}, short of the paper's steady state (> 1000)")
@@ -108,11 +112,23 @@ def claims(summaries):
     fib = mean([s["n_c_fiber_pairs"]["mean"] for s in summaries])
     windows = ", ".join(f"{s['window'][0]:.0f}-{s['window'][1]:.0f}" for s in summaries)
     spans = mean([s["largest_spans_share"] for s in summaries])
+    S_grad = first["S_k_min"]["gradient"]
     return [
+        {"claim": "Fig. 3(a) is flocculated by the criterion g(0.01L) >= 3",
+         "paper": "g(0.01L) ~ 9 for the flocculated suspension (Fig. 4(a)); >= 3 is flocculated",
+         "flocsim": f"the drawn run alone over strain {first['window'][0]:.0f}-{first['window'][1]:.0f}: "
+                    f"g(0.01L) = {first['g_001L']:.2f} (the first bin, r < 0.02 L = 3 b, holds a "
+                    f"handful of centre pairs or none), while g(0.02-0.2L) = {first['g_002_02L']:.2f} "
+                    f"+- {first['g_002_02L_error']:.2f} and S(k) along the gradient = "
+                    f"{S_grad['S']:.1f} +- {S_grad['error']:.1f} (ideal gas 1 for both) show the flocs "
+                    f"the pictures show; one run's g(0.01L) decides nothing (pooled realisations: "
+                    f"gallery/fig3)",
+         "agrees": first["g_001L"] >= 3.0},
         {"claim": "Fig. 3(a) holds two flocs",
          "paper": "two fiber flocs apparent in the simulation box",
          "flocsim": f"{large:.2f} flocs of >= 10 % of the fibers per frame over the windows (strain "
-                    f"{windows}; {len(summaries)} run(s)); the largest is joined to its own image in "
+                    f"{windows}; {len(summaries)} run(s) reaching strain {STEADY_FROM} or more); the "
+                    f"largest is joined to its own image in "
                     f"{100 * spans:.0f} % of those frames{steady_note}",
          "agrees": 1.5 <= large <= 2.5},
         {"claim": "<n_c> ~ 3 at steady state, counted as segment-pair contacts per fiber (DESIGN)",
