@@ -101,18 +101,10 @@ void Simulation::step() {
       ++retries;
       s_ = step_start_;
       restart();
-      substep_start_ = step_start_;
-      split_ = true;
-      for (int j = 0; j < n; ++j) {
-        step_dt_ = dt / n;
-        evaluate();
-        const double start = step_start_.strain;
-        const double end = j + 1 == n ? strain_after : start + (strain_after - start) * (j + 1) / n;
-        advance(dt / n, s_.strain, end, 1);
-      }
+      take_in_substeps(n, dt, step_start_.strain, strain_after, 0);
     }
   } catch (const StepInterrupted&) {
-    if (split_) s_ = substep_start_;  // some substeps were taken
+    if (split_) s_ = step_start_;  // some substeps were taken
     step_dt_ = dt;
     throw;
   }
@@ -141,7 +133,13 @@ void Simulation::advance(double dt, double strain_before, double strain_after, i
     return;
   }
   const int n = static_cast<int>(std::min<double>(kMaxSubsteps, std::ceil(approach / limit)));
-  if (!split_) substep_start_ = s_;  // nothing integrated yet
+  take_in_substeps(n, dt, strain_before, strain_after, depth);
+}
+
+// The (sub)step of dt from strain_before to strain_after as n equal substeps, each found,
+// solved and advanced (split again if it must be) afresh.
+void Simulation::take_in_substeps(int n, double dt, double strain_before, double strain_after,
+                                  int depth) {
   split_ = true;
   for (int j = 0; j < n; ++j) {
     step_dt_ = dt / n;

@@ -140,6 +140,7 @@ class Simulation {
   void integrate_euler(double dt, double strain_after);
   void integrate_heun(double dt, double strain_after);
   void close_joints(int fiber);
+  void take_in_substeps(int n, double dt, double strain_before, double strain_after, int depth);
   void wrap();
 
   bool solve_cluster(const std::vector<int>& fibers, int thread, ClusterFactorization* cache,
@@ -160,8 +161,8 @@ class Simulation {
   std::vector<Vec3> chain_;     // close_joints scratch
   std::vector<Vec3> bending_torque_;  // add_bending scratch
   State stage_start_;           // Heun: state at the start of the step
-  State substep_start_;         // state at the start of a step taken in substeps
-  State step_start_;            // state at the start of the step, for a retry
+  State step_start_;            // state at the start of the step: for a retry, or an interrupt
+                                // while it is taken in substeps
   bool split_ = false;          // this step is being taken in substeps
   static constexpr int kMaxSubsteps = 16;      // substeps a (sub)step is split into, at most
   static constexpr int kMaxSubstepDepth = 2;   // levels of splitting: at most 256 per step

@@ -103,6 +103,23 @@ TEST(TrajectoryAnalysis, PlantedFlocIsFlocculatedAndAlignedFibersGiveXX) {
   EXPECT_EQ(a.frames, 2);
 }
 
+// `s` written as `frames` identical frames at strains 0, 1, ... (a frozen state) to
+// FLOCSIM_BINARY_DIR/<name>.h5 under `scene_text`, analysed from strain 0.
+TrajectoryAnalysis analyse_frozen(const std::string& name, const Params& P,
+                                  const std::string& scene_text, State s, int frames) {
+  const std::string path = std::string(FLOCSIM_BINARY_DIR) + "/" + name + ".h5";
+  {
+    TrajectoryWriter w = TrajectoryWriter::create(path, P, scene_text);
+    for (int frame = 0; frame < frames; ++frame) {
+      s.step = frame;
+      s.strain = frame;
+      w.append_frame(s, LeesEdwardsBox::at_strain(P.box_side, s.strain), FrameObservables{});
+    }
+    w.write_checkpoint(s);
+  }
+  return analyze_trajectory(TrajectoryReader::open(path), AnalysisOptions{0.0, 0.02, 3.0});
+}
+
 TEST(TrajectoryAnalysis, CrossedFibersGiveContactsBothWaysFlocSizesAndTheFlocSeries) {
   // Six straight 3-segment fibers, frozen over 4 frames. 0 (along x) is crossed at the middle of
   // its middle segment by 1 (along y, just above it), and 1 likewise by 2 (along x, above 1):
@@ -133,20 +150,9 @@ TEST(TrajectoryAnalysis, CrossedFibersGiveContactsBothWaysFlocSizesAndTheFlocSer
   fiber(Vec3(0.7 * side, 0.2 * side, 0.8 * side), along_x);
   fiber(b, along_x);
   fiber(b + Vec3(-l, 0, rise), along_y);  // over the joint of 4's segments 0 and 1
-  const std::string path = std::string(FLOCSIM_BINARY_DIR) + "/crossed.h5";
-  {
-    // The analysis finds contacts with the segments of the stored scene: 3 per fiber.
-    TrajectoryWriter w = TrajectoryWriter::create(
-        path, P, "name = \"crossed\"\n[fiber]\nsegments = 3\n[suspension]\nbox = 3\n");
-    for (int frame = 0; frame < 4; ++frame) {
-      s.step = frame;
-      s.strain = frame;
-      w.append_frame(s, LeesEdwardsBox::at_strain(side, s.strain), FrameObservables{});
-    }
-    w.write_checkpoint(s);
-  }
-  const TrajectoryAnalysis a_ = analyze_trajectory(TrajectoryReader::open(path),
-                                                   AnalysisOptions{0.0, 0.02, 3.0});
+  // The analysis finds contacts with the segments of the stored scene: 3 per fiber.
+  const TrajectoryAnalysis a_ = analyse_frozen(
+      "crossed", P, "name = \"crossed\"\n[fiber]\nsegments = 3\n[suspension]\nbox = 3\n", s, 4);
   EXPECT_NEAR(a_.n_c_segment_pairs.mean, 8.0 / 6.0, 1e-12);
   EXPECT_NEAR(a_.n_c_fibers.mean, 1.0, 1e-12);
   EXPECT_NEAR(a_.n_c_fibers.error, 0.0, 1e-12);  // every frame the same
@@ -222,20 +228,9 @@ TEST(TrajectoryAnalysis, ElasticEnergyOfABentFiberIsHalfKappaAlphaSquared) {
   const Quat bent(Eigen::AngleAxisd(alpha, Vec3::UnitX()));
   s.r.push_back(d + Vec3(0.0, 0.0, 3.0 * l) + l * (bent * Vec3::UnitZ()));  // from the joint
   s.q.push_back(bent);
-  const std::string path = std::string(FLOCSIM_BINARY_DIR) + "/bent.h5";
-  {
-    TrajectoryWriter w = TrajectoryWriter::create(
-        path, P,
-        "name = \"bent\"\n[fiber]\nsegments = 3\ntheta_eq = 0\nphi_eq = 0\n[suspension]\nbox = 3\n");
-    for (int frame = 0; frame < 3; ++frame) {
-      s.step = frame;
-      s.strain = frame;
-      w.append_frame(s, LeesEdwardsBox::at_strain(side, s.strain), FrameObservables{});
-    }
-    w.write_checkpoint(s);
-  }
-  const TrajectoryAnalysis a = analyze_trajectory(TrajectoryReader::open(path),
-                                                  AnalysisOptions{0.0, 0.02, 3.0});
+  const TrajectoryAnalysis a = analyse_frozen(
+      "bent", P,
+      "name = \"bent\"\n[fiber]\nsegments = 3\ntheta_eq = 0\nphi_eq = 0\n[suspension]\nbox = 3\n", s, 3);
   const double expected = P.kappa_b * alpha * alpha / 4.0;
   EXPECT_NEAR(a.elastic_energy.mean, expected, 1e-9 * expected);
   ASSERT_EQ(a.floc_series.size(), 3u);
