@@ -6,5 +6,5 @@ bash scripts/install-deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)"
 ctest --test-dir build --output-on-failure -j"$(nproc)"
-# A short libFuzzer run of the scene parser and the trajectory reader (clang from install-deps).
-if command -v clang++-14 > /dev/null; then bash scripts/fuzz.sh 30; fi
+# The fixed libFuzzer sequence of the scene parser and the trajectory reader (clang from install-deps).
+if command -v clang++-14 > /dev/null; then bash scripts/fuzz.sh; fi
