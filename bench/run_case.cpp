@@ -4,6 +4,7 @@
 //
 //   ./build/bench/run_case scenes/fig3a.toml --strain 50 [--set key=value ...] [--threads N]
 //   ./build/bench/run_case scenes/fig3a.toml --state tests/data/fig3a_floc_state.h5 --strain 2
+//   ./build/bench/run_case SCENE --strain 4 --stick-slip      # also the contacts' slip episodes
 //
 // --state starts from the last frame of a trajectory (its own scene, with the --set overrides,
 // then sets the model) and shears a further --strain; otherwise the scene's fibers are placed from run.seed and sheared
@@ -11,8 +12,10 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -60,6 +63,74 @@ struct Totals {
   }
 };
 
+// Slip episodes of the contacts, followed by segment pair from step to step: how many steps a
+// contact slides before it sticks again, and how close to the Coulomb bound its friction is on
+// the step it sticks again, |F| / (mu_stat |F_N|). Where an episode's slip relaxes the load that
+// released it far below the bound within one step, the step, not the physics, sets how long the
+// contact slid (the sliding fraction then grows with dt); a contact that sticks again near the
+// bound chatters at it, as the dt -> 0 limit of the release rule does.
+class StickSlip {
+ public:
+  explicit StickSlip(double mu_stat) : mu_stat_(mu_stat) {}
+
+  void add(const std::vector<flocsim::Contact>& contacts, double strain) {
+    std::map<std::pair<int, int>, Track> next;
+    for (const flocsim::Contact& c : contacts) {
+      Track t;
+      if (auto it = tracks_.find({c.seg_a, c.seg_b}); it != tracks_.end()) t = it->second;
+      ++contact_steps_;
+      if (!c.stuck) {
+        if (t.sliding_steps == 0) {
+          ++episodes_;
+          if (t.last_restick >= 0.0) restick_to_release_.push_back(strain - t.last_restick);
+        }
+        ++t.sliding_steps;
+      } else if (t.sliding_steps > 0) {
+        ++lengths_[static_cast<std::size_t>(std::min(t.sliding_steps, 4)) - 1];
+        const double bound = mu_stat_ * std::abs(c.F_N);
+        if (bound > 0.0) restick_ratio_.push_back(c.friction.norm() / bound);
+        t.sliding_steps = 0;
+        t.last_restick = strain;
+      }
+      next[{c.seg_a, c.seg_b}] = t;
+    }
+    tracks_ = std::move(next);
+  }
+
+  void print() {
+    std::array<double, 4> share{};
+    const double ended = static_cast<double>(lengths_[0] + lengths_[1] + lengths_[2] + lengths_[3]);
+    for (std::size_t k = 0; k < 4; ++k) share[k] = 100.0 * static_cast<double>(lengths_[k]) / ended;
+    fmt::print("  stick-slip    {} slip episodes in {:.4g} contact-steps; of those that ended, "
+               "{:.1f} % lasted 1 step, {:.1f} % 2, {:.1f} % 3, {:.1f} % 4 or more\n",
+               episodes_, static_cast<double>(contact_steps_), share[0], share[1], share[2],
+               share[3]);
+    const auto quartiles = [](std::vector<double>& v) {
+      if (v.empty()) return std::array<double, 3>{0.0, 0.0, 0.0};
+      std::sort(v.begin(), v.end());
+      const auto at = [&](double q) { return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))]; };
+      return std::array<double, 3>{at(0.25), at(0.5), at(0.75)};
+    };
+    const auto r = quartiles(restick_ratio_);
+    const auto g = quartiles(restick_to_release_);
+    fmt::print("  stick-slip    |F| / (mu_stat |F_N|) on the step a contact sticks again: quartiles "
+               "{:.3f} {:.3f} {:.3f} ({} episodes); strain from sticking again to the next slip: "
+               "quartiles {:.3g} {:.3g} {:.3g}\n",
+               r[0], r[1], r[2], restick_ratio_.size(), g[0], g[1], g[2]);
+  }
+
+ private:
+  struct Track {
+    int sliding_steps = 0;      // steps of the episode under way
+    double last_restick = -1.0;  // strain at which the last episode ended
+  };
+  double mu_stat_;
+  std::map<std::pair<int, int>, Track> tracks_;
+  long contact_steps_ = 0, episodes_ = 0;
+  std::array<long, 4> lengths_{};  // episodes of 1, 2, 3, >= 4 steps
+  std::vector<double> restick_ratio_, restick_to_release_;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -69,6 +140,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   std::optional<double> strain;
   int threads = 1;
+  bool stick_slip = false;
   app.add_option("scene", scene_path, "scene file (TOML)")->required()->check(CLI::ExistingFile);
   app.add_option("--strain", strain, "strain to shear (default: the scene's run.strain)")
       ->check(CLI::PositiveNumber);
@@ -76,6 +148,9 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--set", overrides, "override a scene key, section.key=value");
   app.add_option("--threads", threads, "worker threads")->check(CLI::Range(1, 256));
+  app.add_flag("--stick-slip", stick_slip,
+               "also follow the contacts' slip episodes (their lengths, and how near the bound a "
+               "contact sticks again)");
   CLI11_PARSE(app, argc, argv);
 
   flocsim::Scene scene;
@@ -114,11 +189,13 @@ int main(int argc, char** argv) {
   std::fflush(stdout);
 
   Totals totals;
+  StickSlip episodes(P.spec.mu_stat);
   const long rebuilds_before = sim.candidate_list_rebuilds();
   const auto t0 = std::chrono::steady_clock::now();
   for (std::int64_t k = 1; k <= steps; ++k) {
     sim.step();
     totals.add(sim.diagnostics());
+    if (stick_slip) episodes.add(sim.contacts(), sim.state().strain);
     if (k % std::max<std::int64_t>(1, steps / 10) == 0 && k < steps) {
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       fmt::print("  strain {:8.3f}  {:6.1f} s  {:.3g} strain/s  largest cluster {}\n",
@@ -161,6 +238,7 @@ int main(int argc, char** argv) {
              "the cutoff)\n",
              rebuilds, n / std::max(1.0, static_cast<double>(rebuilds)),
              flocsim::NeighborSearch::kSkinOfCutoff);
+  if (stick_slip) episodes.print();
   fmt::print("  peak memory   {:.1f} MiB (resident)\n", peak_rss_mib());
   return 0;
 }

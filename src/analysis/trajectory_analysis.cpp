@@ -463,6 +463,16 @@ std::string to_json(const TrajectoryAnalysis& a) {
       json_g_r(a.g), undefined);
 }
 
+namespace {
+
+// "mean +- error", or the mean alone where one frame leaves no error (batch_mean).
+std::string mean_and_error(const WindowMean& m, int digits) {
+  if (!std::isfinite(m.error)) return fmt::format("{:.{}f} (one frame: no error)", m.mean, digits);
+  return fmt::format("{:.{}f} +- {:.{}f}", m.mean, digits, m.error, digits);
+}
+
+}  // namespace
+
 std::string summary_text(const TrajectoryAnalysis& a) {
   std::string s;
   s += fmt::format("  window        strain {:.4g} .. {:.4g} ({} frames; run reached {:.4g})\n",
@@ -476,13 +486,13 @@ std::string summary_text(const TrajectoryAnalysis& a) {
                      a.g.pairs.front(), a.g.ideal_pairs.front());
   for (const std::string& line : a.undefined) s += "  undefined     " + line + "\n";
   if (std::isfinite(a.g_band.mean))
-    s += fmt::format("  g over band   {:.3f} +- {:.3f}  (g(r) over {}-{} L; ideal gas 1)\n",
-                     a.g_band.mean, a.g_band.error, kBandFromOverL, kBandToOverL);
+    s += fmt::format("  g over band   {}  (g(r) over {}-{} L; ideal gas 1)\n",
+                     mean_and_error(a.g_band, 3), kBandFromOverL, kBandToOverL);
   if (std::isfinite(a.S_lowest[0].mean))
-    s += fmt::format("  S(k) lowest   flow {:.2f} +- {:.2f}, vorticity {:.2f} +- {:.2f}, gradient "
-                     "{:.2f} +- {:.2f}  (fiber centres; ideal gas 1)\n",
-                     a.S_lowest[0].mean, a.S_lowest[0].error, a.S_lowest[1].mean,
-                     a.S_lowest[1].error, a.S_lowest[2].mean, a.S_lowest[2].error);
+    s += fmt::format("  S(k) lowest   flow {}, vorticity {}, gradient {}  (fiber centres; ideal "
+                     "gas 1)\n",
+                     mean_and_error(a.S_lowest[0], 2), mean_and_error(a.S_lowest[1], 2),
+                     mean_and_error(a.S_lowest[2], 2));
   const PlateauTest& pt = a.n_c_plateau;
   s += pt.samples < PlateauCriterion{}.min_samples
            ? fmt::format("  <n_c>         {:.3f}  (steady state not judged: {} frames in the window, "
@@ -490,13 +500,14 @@ std::string summary_text(const TrajectoryAnalysis& a) {
            : fmt::format("  <n_c>         {:.3f}  ({}: change {:+.1f}% over the window)\n", a.n_c,
                          pt.steady ? "steady" : "NOT steady yet", 100.0 * pt.relative_change);
   if (std::isfinite(a.n_c_fibers.mean))
-    s += fmt::format("  <n_c> 2 ways  {:.3f} +- {:.3f} other fibers touched per fiber; {:.3f} +- {:.3f} "
-                     "segment pairs (from the window frames)\n",
-                     a.n_c_fibers.mean, a.n_c_fibers.error, a.n_c_segment_pairs.mean,
-                     a.n_c_segment_pairs.error);
+    s += fmt::format("  <n_c> 2 ways  {} other fibers touched per fiber; {} segment pairs (from "
+                     "the window frames)\n",
+                     mean_and_error(a.n_c_fibers, 3), mean_and_error(a.n_c_segment_pairs, 3));
   if (std::isfinite(a.elastic_energy.mean))
-    s += fmt::format("  elastic       {:.4g} +- {:.2g} eta0 gammadot b^3 per fiber stored in the joints\n",
-                     a.elastic_energy.mean, a.elastic_energy.error);
+    s += fmt::format("  elastic       {} eta0 gammadot b^3 per fiber stored in the joints\n",
+                     std::isfinite(a.elastic_energy.error)
+                         ? fmt::format("{:.4g} +- {:.2g}", a.elastic_energy.mean, a.elastic_energy.error)
+                         : fmt::format("{:.4g} (one frame: no error)", a.elastic_energy.mean));
   if (a.eta_sp) s += fmt::format("  eta_sp        {:.4g}\n", *a.eta_sp);
   s += fmt::format("  <pp>_xz       {:+.4f}   diag ({:.3f}, {:.3f}, {:.3f})\n", a.pp(0, 2), a.pp(0, 0),
                    a.pp(1, 1), a.pp(2, 2));
