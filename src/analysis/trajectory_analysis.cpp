@@ -280,6 +280,13 @@ void analyse_flocs(const Frame& last, TrajectoryAnalysis& a) {
 
 }  // namespace
 
+std::optional<double> largest_floc_halved_at(const std::vector<FlocFrame>& series) {
+  if (series.empty() || series.front().largest < 2) return std::nullopt;
+  for (const FlocFrame& f : series)
+    if (2 * f.largest <= series.front().largest) return f.strain;
+  return std::nullopt;
+}
+
 WindowMean batch_mean(std::span<const double> per_frame) {
   WindowMean m;
   const std::size_t n = per_frame.size();
@@ -326,6 +333,7 @@ TrajectoryAnalysis analyze_trajectory(const TrajectoryReader& reader,
   };
   a.largest_center_distance_first = spread(reader.read_frame(0));
   a.largest_center_distance_last = spread(w.frames.back());
+  a.largest_floc_halved_at = largest_floc_halved_at(a.floc_series);
   return a;
 }
 
@@ -437,10 +445,11 @@ std::string to_json(const TrajectoryAnalysis& a) {
       "\"floc_size_distribution\": {}], \"floc_series_columns\": [\"strain\", \"flocs\", "
       "\"large_flocs\", \"largest\", \"largest_spans\", \"n_c_fibers\", \"n_c_segment_pairs\", "
       "\"elastic_energy\"], \"elastic_energy\": {}, "
-      "\"floc_series\": {}], \"fibers\": {}, \"box\": {}, ",
+      "\"floc_series\": {}], \"largest_floc_halved_at\": {}, \"fibers\": {}, \"box\": {}, ",
       kBandFromOverL, kBandToOverL, num(a.g_band.mean), num(a.g_band.error),
       json_structure_factor(a.S_lowest, &a.S_k_side), json_mean(a.n_c_segment_pairs),
-      json_mean(a.n_c_fibers), distribution, json_mean(a.elastic_energy), series, a.fibers,
+      json_mean(a.n_c_fibers), distribution, json_mean(a.elastic_energy), series,
+      a.largest_floc_halved_at ? num(*a.largest_floc_halved_at) : std::string("null"), a.fibers,
       json_number(a.box));
   return fmt::format(
       "{{\"g_001L\": {}, \"flocculated\": {}, \"g_threshold\": {}, \"g_001L_pairs\": {}, "
@@ -533,6 +542,14 @@ std::string summary_text(const TrajectoryAnalysis& a) {
     s += fmt::format("  box spanning  largest floc joined to its own image in {:.0f}% of window "
                      "frames (last frame: {})\n",
                      100.0 * a.largest_floc_spans_share, axes_text(a.largest_floc_spans));
+  if (!a.floc_series.empty() && a.floc_series.front().largest >= 2) {
+    const FlocFrame &first = a.floc_series.front(), &last = a.floc_series.back();
+    s += fmt::format("  floc kept     the first frame's largest floc holds {} fibers, the last frame's "
+                     "{}; {}\n", first.largest, last.largest,
+                     a.largest_floc_halved_at
+                         ? fmt::format("half or fewer from strain {:.4g}", *a.largest_floc_halved_at)
+                         : fmt::format("never half or fewer up to strain {:.4g}", last.strain));
+  }
   if (a.frames >= 2 && a.close_pairs > 0)
     s += fmt::format("  close pairs   {:.0f}% of the {} centre pairs within 0.1 L at strain {:.4g} are "
                      "within it at {:.4g}\n",

@@ -102,10 +102,19 @@ struct TrajectoryAnalysis {
   // b^3]: what an elastically interlocked floc holds while the shear deforms it.
   WindowMean elastic_energy;
   std::vector<FlocFrame> floc_series;  // every frame of the run
+  // A run that starts as one floc (`flocsim extract`): the strain of the first frame whose
+  // largest floc holds at most half the fibers of the first frame's; unset if none does, or if
+  // the first frame has no floc.
+  std::optional<double> largest_floc_halved_at;
   // Metrics that do not exist for this run, each with the reason (a single fiber has no centre
   // pairs: g(r) is then empty and g_001L NaN). Empty for the runs of the paper.
   std::vector<std::string> undefined;
 };
+
+// The first strain of `series` at which the largest floc holds at most half the fibers it held in
+// the first frame (a floc's strength: how long it keeps its fibers); nullopt if it never does or
+// the first frame has no floc.
+std::optional<double> largest_floc_halved_at(const std::vector<FlocFrame>& series);
 
 TrajectoryAnalysis analyze_trajectory(const TrajectoryReader& reader, const AnalysisOptions& options);
 

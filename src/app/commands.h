@@ -2,6 +2,7 @@
 // 0 success, 2 bad usage or input, 3 run-time failure (instability), 128 + signal if interrupted.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,6 +36,17 @@ struct AnalyzeOptions {
 int analyze_command(const AnalyzeOptions& options);
 
 int info_command(const std::string& file);
+
+// `flocsim extract`: one floc of a frame, alone in a box of its own, as configuration text that
+// a scene's initial.file starts a run from (metrics/floc_unwrap.h: extract_floc).
+struct ExtractOptions {
+  std::string file;
+  std::int64_t frame = -1;  // negative: from the end
+  int floc = 0;             // find_flocs() id: 0 = the largest
+  double margin = 1.0;      // free space around the floc on every side [L]
+  std::string out;
+};
+int extract_command(const ExtractOptions& options);
 
 struct RenderCommandOptions {
   std::string file;

@@ -1,12 +1,17 @@
-// `flocsim analyze` and `flocsim info`: read a trajectory, recompute or show its metrics.
+// `flocsim analyze`, `flocsim info` and `flocsim extract`: read a trajectory, recompute or show
+// its metrics, take a floc out of it.
 #include <cmath>
+#include <fstream>
 #include <optional>
 
 #include <fmt/format.h>
 
 #include "app/commands.h"
+#include "dynamics/neighbor_search.h"
+#include "io/configuration_file.h"
 #include "io/h5md.h"
 #include "io/scene.h"
+#include "metrics/floc_unwrap.h"
 #include "analysis/trajectory_analysis.h"
 #include "analysis/trajectory_flocs.h"
 
@@ -129,6 +134,53 @@ int info_command(const std::string& file) {
   } else {
     fmt::print("analysis        none (run `flocsim analyze {}`)\n", file);
   }
+  return kExitOk;
+}
+
+int extract_command(const ExtractOptions& o) {
+  const TrajectoryReader reader = TrajectoryReader::open(o.file);
+  const Scene scene = parse_scene(reader.scene_text(), o.file + ":/parameters/scene");
+  const Params P = make_params(scene.model);
+  const std::int64_t n = reader.frames();
+  const std::int64_t k = o.frame < 0 ? n + o.frame : o.frame;
+  if (k < 0 || k >= n) {
+    fmt::print(stderr, "flocsim extract: --frame {}: {} has frames 0 to {} (negative: from the end)\n",
+               o.frame, o.file, n - 1);
+    return kExitBadInput;
+  }
+  const Frame f = reader.read_frame(k);
+  State s;
+  s.segments_per_fiber = P.N_seg;
+  s.r = f.r;
+  s.q = f.q;
+  s.strain = f.strain;
+  std::vector<Contact> contacts;
+  NeighborSearch(P, 1).find(s, f.box, contacts);
+  ExtractedFloc e;
+  try {
+    e = extract_floc(s, f.box, contacts, o.floc, P.l, 1.0, o.margin * P.L);
+  } catch (const std::invalid_argument& error) {
+    fmt::print(stderr, "flocsim extract: --floc {}: frame {} of {}: {}\n", o.floc, k, o.file,
+               error.what());
+    return kExitBadInput;
+  }
+  std::ofstream out(o.out);
+  if (out) {
+    out << "# flocsim configuration: floc " << o.floc << " (" << e.fibers.size()
+        << " fibers) of " << o.file << " frame " << k << " (strain " << f.strain << ")"
+        << (e.spanned ? ", cut open: it was joined to its own image" : "") << "\n";
+    write_configuration_text(out, e.state, e.box_side);
+  }
+  if (!out) {
+    fmt::print(stderr, "flocsim extract: cannot write {}\n", o.out);
+    return kExitRunFailure;
+  }
+  fmt::print("{}: floc {} of frame {} (strain {:.6g}): {} of {} fibers{}; alone in a box of side "
+             "{:.4g} b = {:.3g} L (margin {:g} L); start a run from it with initial.configuration "
+             "= \"file\", initial.file = \"{}\" and no suspension.concentration\n",
+             o.out, o.floc, k, f.strain, e.fibers.size(), P.N_fib,
+             e.spanned ? ", cut open (it was joined to its own image)" : "", e.box_side,
+             e.box_side / P.L, o.margin, o.out);
   return kExitOk;
 }
 

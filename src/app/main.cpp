@@ -78,6 +78,23 @@ int main(int argc, char** argv) {
   auto* info_cmd = cli.add_subcommand("info", "Parameters, frames, strain reached, last metrics.");
   info_cmd->add_option("file", info_file, "Trajectory (.h5)")->required()->check(CLI::ExistingFile);
 
+  ExtractOptions extract;
+  auto* extract_cmd = cli.add_subcommand(
+      "extract", "Take one floc of a frame out of its box: its fibers contiguous (one copy of each, "
+                 "cut open if the floc is joined to its own image), centred alone in a box of its "
+                 "own, written as configuration text for a scene's initial.file (floc strength: "
+                 "shear it alone and watch it lose fibers).");
+  extract_cmd->add_option("file", extract.file, "Trajectory (.h5)")->required()
+      ->check(CLI::ExistingFile);
+  extract_cmd->add_option("--frame", extract.frame, "Frame: 0, 1, ... from the first; -1 the last")
+      ->capture_default_str();
+  extract_cmd->add_option("--floc", extract.floc, "Floc id of the frame: 0 the largest, 1 the next")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  extract_cmd->add_option("--margin", extract.margin,
+                          "Free space around the floc on every side [L]")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  extract_cmd->add_option("-o,--out", extract.out, "Configuration text file to write")->required();
+
   RenderCommandOptions render;
   auto* render_cmd = cli.add_subcommand(
       "render", "Draw trajectory frames as PNG images (headless OSMesa), optionally an MP4.");
@@ -170,6 +187,7 @@ int main(int argc, char** argv) {
     if (*run_cmd) return run_command(run);
     if (*analyze_cmd) return analyze_command(analyze);
     if (*info_cmd) return info_command(info_file);
+    if (*extract_cmd) return extract_command(extract);
     if (*render_cmd) return render_command(render);
     if (*sheet_cmd) return sheet_command(sheet);
     if (*sweep_cmd) return sweep_command(sweep);

@@ -1,6 +1,8 @@
 #include "metrics/floc_unwrap.h"
 
 #include <cmath>
+#include <limits>
+#include <string>
 
 #include "dynamics/neighbor_search.h"
 #include "metrics/percolation.h"
@@ -50,6 +52,47 @@ FlocUnwrap unwrap_flocs(const State& s, const LeesEdwardsBox& box,
       out.shift[u] = lattice(unwrapped[u] + into_box - com[u], out.image[u]);
     }
   }
+  return out;
+}
+
+ExtractedFloc extract_floc(const State& s, const LeesEdwardsBox& box,
+                           const std::vector<Contact>& contacts, int floc, double half_length,
+                           double radius, double margin) {
+  const FlocPercolation percolation = floc_percolation(s, box, contacts);
+  if (floc < 0 || floc >= static_cast<int>(percolation.sizes.size()))
+    throw std::invalid_argument("no floc " + std::to_string(floc) + " (the frame has " +
+                                std::to_string(percolation.sizes.size()) + ")");
+  ExtractedFloc out;
+  const auto& spans = percolation.spans[static_cast<std::size_t>(floc)];
+  out.spanned = spans[0] || spans[1] || spans[2];
+  out.state.segments_per_fiber = s.segments_per_fiber;
+  const double L = box.side;
+  for (int f = 0; f < s.fibers(); ++f) {
+    if (percolation.floc_of_fiber[static_cast<std::size_t>(f)] != floc) continue;
+    out.fibers.push_back(f);
+    // The walk's centre minus the stored one, rounded to its lattice vector so that every
+    // segment moves by the same exact vector.
+    const Vec3 d = percolation.unwrapped[static_cast<std::size_t>(f)] - fiber_center(s, f);
+    const double nz = std::round(d.z() / L), my = std::round(d.y() / L);
+    const double mx = std::round((d.x() - nz * box.offset) / L);
+    const Vec3 shift(mx * L + nz * box.offset, my * L, nz * L);
+    for (int i = s.first_segment(f); i < s.first_segment(f) + s.segments_per_fiber; ++i) {
+      out.state.r.push_back(s.r[static_cast<std::size_t>(i)] + shift);
+      out.state.q.push_back(s.q[static_cast<std::size_t>(i)]);
+    }
+  }
+  Vec3 low = Vec3::Constant(std::numeric_limits<double>::infinity()), high = -low;
+  for (int i = 0; i < out.state.segments(); ++i) {
+    const Vec3 half = half_length * axis(out.state.q[static_cast<std::size_t>(i)]);
+    const Vec3& centre = out.state.r[static_cast<std::size_t>(i)];
+    for (const Vec3& end : {Vec3(centre - half), Vec3(centre + half)}) {
+      low = low.cwiseMin(end - Vec3::Constant(radius));
+      high = high.cwiseMax(end + Vec3::Constant(radius));
+    }
+  }
+  out.box_side = (high - low).maxCoeff() + 2.0 * margin;
+  const Vec3 to_centre = Vec3::Constant(0.5 * out.box_side) - 0.5 * (low + high);
+  for (Vec3& r : out.state.r) r += to_centre;
   return out;
 }
 

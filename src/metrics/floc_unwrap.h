@@ -11,6 +11,7 @@
 #pragma once
 
 #include <array>
+#include <stdexcept>
 #include <vector>
 
 #include "dynamics/box.h"
@@ -41,5 +42,23 @@ FlocUnwrap unwrap_flocs(const State& s, const LeesEdwardsBox& box,
 
 // The same with the contacts of the state found here.
 FlocUnwrap unwrap_flocs(const Params& P, const State& s, const LeesEdwardsBox& box);
+
+// One floc taken out of its box, to be sheared alone (a floc's strength: how fast it loses its
+// fibers in unbounded shear). Its fibers, each moved by a lattice vector, are contiguous along
+// its contacts: the walk of metrics/percolation.h from its first fiber. A floc joined to its own
+// image has no finite form; it comes out cut open where that walk did not cross, one copy of
+// each fiber (the contacts across the cut are lost, and `spanned` says so). The copy is centred
+// in a cube of side = its extent (segment ends and radius, along the widest axis) + 2 `margin`.
+struct ExtractedFloc {
+  State state;              // the floc's fibers only, in their stored order; strain 0, step 0
+  double box_side = 0.0;    // [b]
+  std::vector<int> fibers;  // their indices in the source state
+  bool spanned = false;     // it was joined to its own image (cut open)
+};
+// `floc` is an id of find_flocs() (0 = the largest); `radius` b and half-length l of the
+// segments [b]. Throws std::invalid_argument for an id with no floc.
+ExtractedFloc extract_floc(const State& s, const LeesEdwardsBox& box,
+                           const std::vector<Contact>& contacts, int floc, double half_length,
+                           double radius, double margin);
 
 }  // namespace flocsim

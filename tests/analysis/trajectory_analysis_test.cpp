@@ -339,5 +339,19 @@ TEST(PooledAnalysis, RefusesRunsOfDifferentSuspensionsAndOneSeedTwice) {
   EXPECT_THROW(pool_analyses({"a.h5", "b.h5"}, {one, extra}, {run, run}), TrajectoryError);
 }
 
+TEST(LargestFlocHalvedAt, TheFirstFrameWithHalfTheFibersOrFewer) {
+  const auto series = [](std::vector<std::pair<double, int>> largest) {
+    std::vector<FlocFrame> out;
+    for (const auto& [strain, n] : largest) out.push_back({strain, n > 0 ? 1 : 0, 0, n});
+    return out;
+  };
+  // 10 fibers: 6 is more than half, 5 is half (lost half its fibers), 7 later does not undo it.
+  EXPECT_EQ(largest_floc_halved_at(series({{0, 10}, {1, 6}, {2, 5}, {3, 7}})), 2.0);
+  EXPECT_EQ(largest_floc_halved_at(series({{0, 10}, {1, 9}, {2, 6}})), std::nullopt);
+  // Without a floc at the start there is nothing to lose.
+  EXPECT_EQ(largest_floc_halved_at(series({{0, 0}, {1, 0}})), std::nullopt);
+  EXPECT_EQ(largest_floc_halved_at({}), std::nullopt);
+}
+
 }  // namespace
 }  // namespace flocsim

@@ -1,6 +1,7 @@
 // `flocsim run` from a given configuration ([initial]): a run's frame, or the text format, is the
 // new run's first frame bit for bit; a resumed run does not read the file again; bad files stop
-// with exit status 2 naming the file; the shipped star scene runs and its star is one floc.
+// with exit status 2 naming the file; the shipped star scene runs and its star is one floc; a
+// floc extracted from a run (`flocsim extract`) starts a run of that floc alone.
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -166,6 +167,41 @@ TEST_F(InitialConfigurationCli, TheStarSceneRunsAsOneFlocOfFive) {
   const TrajectoryReader t = TrajectoryReader::open(path("fig5_star.h5"));
   EXPECT_EQ(t.fibers(), 5);
   EXPECT_EQ(t.segments_per_fiber(), 7);
+}
+
+TEST_F(InitialConfigurationCli, AnExtractedFlocStartsARunOfItAlone) {
+  // The saved Fig. 3(a) state: a 93-fiber floc joined to its own image along the flow.
+  const std::string state = std::string(FLOCSIM_TEST_DATA_DIR) + "/fig3a_floc_state.h5";
+  const Result e = run("extract '" + state + "' -o floc.txt --margin 0.5");
+  ASSERT_EQ(e.status, 0) << e.err;
+  EXPECT_NE(e.out.find("93 of 160 fibers, cut open"), std::string::npos) << e.out;
+  const ConfigurationFile c = read_configuration_file(path("floc.txt"));
+  EXPECT_EQ(c.state.fibers(), 93);
+
+  // The floc alone, Fig. 3(a)'s fibers, sheared briefly: every fiber placed, the same floc.
+  write("alone.toml",
+        "[fiber]\nsegments = 5\naspect_ratio = 75\nstiffness = 0.05\ntheta_eq = 0.8\n"
+        "phi_eq = 0.7\n[contact]\nmu_stat = 20\n[run]\ndt = 1e-3\nstrain = 0.02\n"
+        "frame_every = 0.01\ncheckpoint_every = 0.01\n[render]\nsnapshots = \"none\"\n"
+        "[initial]\nconfiguration = \"file\"\nfile = \"floc.txt\"\n");
+  const Result r = run("run alone.toml --quiet");
+  ASSERT_EQ(r.status, 0) << r.err;
+  {
+    const TrajectoryReader t = TrajectoryReader::open(path("alone.h5"));  // closed before analyze
+    EXPECT_EQ(t.fibers(), 93);
+    EXPECT_DOUBLE_EQ(t.box_side(), c.box_side);
+  }
+  const Result json = run("analyze alone.h5 --json");
+  EXPECT_NE(json.out.find("\"largest_floc_halved_at\": null"), std::string::npos) << json.err;
+  const Result text = run("analyze alone.h5");
+  EXPECT_NE(text.out.find("the first frame's largest floc holds 93 fibers"), std::string::npos)
+      << text.out;
+
+  // A floc the frame does not have: exit 2, saying how many it has.
+  const Result missing = run("extract '" + state + "' -o none.txt --floc 40");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.err.find("--floc 40"), std::string::npos) << missing.err;
+  EXPECT_FALSE(std::filesystem::exists(path("none.txt")));
 }
 
 }  // namespace

@@ -1,8 +1,11 @@
 // Whole flocs: a planted floc across the top face of a Lees–Edwards box comes out contiguous,
-// each fiber moved by a lattice vector; a floc closed through the boundary stays wrapped.
+// each fiber moved by a lattice vector; a floc closed through the boundary stays wrapped. A floc
+// extracted into a box of its own is contiguous, centred, and cut open if it spanned.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "metrics/floc_unwrap.h"
 
@@ -84,6 +87,76 @@ TEST(FlocUnwrap, FlocJoinedToItsOwnImageSpansAndStaysWrapped) {
   EXPECT_FALSE(u.spans[0][1]);
   EXPECT_FALSE(u.spans[0][2]);
   for (const Vec3& shift : u.shift) EXPECT_EQ(shift, Vec3::Zero());
+}
+
+// Checks of an extracted floc: each segment moved by the same vector as the rest of its fiber
+// (a lattice vector of the source box plus the common translation), every segment end and its
+// radius at least `margin` inside the new box, and the box as tight as that allows.
+void expect_centred(const ExtractedFloc& e, double half_length, double radius, double margin) {
+  double widest = 0.0;
+  for (int axis_index = 0; axis_index < 3; ++axis_index) {
+    double low = 1e300, high = -1e300;
+    for (int i = 0; i < e.state.segments(); ++i) {
+      const Vec3 half = half_length * axis(e.state.q[static_cast<std::size_t>(i)]);
+      for (double sign : {-1.0, 1.0}) {
+        const double x = e.state.r[static_cast<std::size_t>(i)][axis_index] + sign * half[axis_index];
+        low = std::min(low, x - radius);
+        high = std::max(high, x + radius);
+      }
+    }
+    // 1e-9 b: coordinates of order 100 b moved by sums of a few such numbers.
+    EXPECT_GE(low, margin - 1e-9) << "axis " << axis_index;
+    EXPECT_LE(high, e.box_side - margin + 1e-9) << "axis " << axis_index;
+    widest = std::max(widest, high - low);
+  }
+  EXPECT_NEAR(e.box_side, widest + 2.0 * margin, 1e-9);
+}
+
+TEST(ExtractFloc, AFlocAcrossTheTopFaceComesOutWholeAndCentred) {
+  const LeesEdwardsBox box{30.0, 9.0, 1.0};
+  const Vec3 step(1.0, 0.0, 2.2);
+  std::vector<Vec3> stored;
+  for (int i = 0; i < 4; ++i) stored.push_back(Vec3(10, 15, 27) + i * step);
+  for (Vec3& c : stored) c += box.wrap_shift(c);
+  stored.insert(stored.begin(), Vec3(20, 5, 10));  // an isolated fiber first: not extracted
+  const State s = rods(stored);
+  const ExtractedFloc e = extract_floc(
+      s, box, {touching(3, 4), touching(5, 6), touching(7, 8)}, 0, 2.0, 1.0, 6.0);
+
+  EXPECT_FALSE(e.spanned);
+  ASSERT_EQ(e.fibers, (std::vector<int>{1, 2, 3, 4}));
+  ASSERT_EQ(e.state.fibers(), 4);
+  EXPECT_EQ(e.state.strain, 0.0);
+  // Contiguous: consecutive centres differ by the planted step (1e-12 b, as above), and each
+  // fiber's segments keep their own geometry (a rod of half-length 2 along x).
+  for (int f = 0; f + 1 < 4; ++f)
+    EXPECT_NEAR((fiber_center(e.state, f + 1) - fiber_center(e.state, f) - step).norm(), 0.0, 1e-12);
+  for (int f = 0; f < 4; ++f)
+    EXPECT_NEAR((e.state.r[static_cast<std::size_t>(2 * f + 1)] -
+                 e.state.r[static_cast<std::size_t>(2 * f)] - Vec3(4, 0, 0)).norm(), 0.0, 1e-12);
+  expect_centred(e, 2.0, 1.0, 6.0);
+  // Wrong ids are refused, naming how many flocs there are.
+  EXPECT_THROW(extract_floc(s, box, {touching(3, 4)}, 1, 2.0, 1.0, 6.0), std::invalid_argument);
+}
+
+TEST(ExtractFloc, AFlocJoinedToItsOwnImageComesOutCutOpen) {
+  const LeesEdwardsBox box{12.0, 0.0, 1.0};
+  const State s = rods({{2, 6, 6}, {6, 6, 6}, {10, 6, 6}, {6, 1, 1}});
+  const ExtractedFloc e =
+      extract_floc(s, box, {touching(1, 2), touching(3, 4), touching(5, 0)}, 0, 2.0, 1.0, 3.0);
+  EXPECT_TRUE(e.spanned);
+  ASSERT_EQ(e.fibers, (std::vector<int>{0, 1, 2}));
+  // One copy of each rod, end to end along x as the walk reached them: the three centres are
+  // 4 b apart in some order (the ring is cut at one of its three contacts), spanning 8 b.
+  std::vector<double> x;
+  for (int f = 0; f < 3; ++f) x.push_back(fiber_center(e.state, f).x());
+  std::sort(x.begin(), x.end());
+  EXPECT_NEAR(x[1] - x[0], 4.0, 1e-12);
+  EXPECT_NEAR(x[2] - x[1], 4.0, 1e-12);
+  expect_centred(e, 2.0, 1.0, 3.0);
+  // Rods 8 b long (two segments of half-length 2) with centres over 8 b: ends 16 b apart, 18 b
+  // with the radius, the widest axis; so the box is 18 + 2 * 3.
+  EXPECT_NEAR(e.box_side, 24.0, 1e-12);
 }
 
 }  // namespace
