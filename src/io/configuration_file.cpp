@@ -243,6 +243,9 @@ void apply_configuration_size(Scene& scene, int fibers, double box_side,
   m.fibers = fibers;
   m.box = zeta;
   m.concentration = fibers / (zeta * zeta * zeta);
+  // Now set, by the configuration: the scene written with the run shows them (format_scene).
+  for (const char* key : {"suspension.fibers", "suspension.box", "suspension.concentration"})
+    scene.where_set.try_emplace(key, source);
   try {
     make_params(m);
   } catch (const ParamError& e) {

@@ -921,6 +921,14 @@ std::string format_keys(const Scene& scene) {
       out += "\n[" + k.section + "]\n";
     }
     append_comment(out, k.doc);
+    // A configuration file fixes N_fib and the box (configuration_file.h): a scene that leaves
+    // them to it says so, where a value would contradict the file once it is read.
+    if (scene.initial.configuration == InitialKind::file && k.section == "suspension" &&
+        (k.name == "fibers" || k.name == "box" || k.name == "concentration") &&
+        !scene.where_set.count("suspension." + k.name)) {
+      out += "# " + k.name + ": from initial.file\n";
+      continue;
+    }
     const auto value = k.show(scene);
     out += value ? k.name + " = " + *value + "\n" : "# " + k.name + " = (unset)\n";
   }

@@ -83,7 +83,8 @@ struct Scene {
   std::string text;                    // the source text, verbatim (overrides not applied)
   std::vector<std::string> overrides;  // "section.key=value", in the order applied
   // Where each key that the file or an override set was set ("file:line", "--set ..."), by
-  // "section.key"; keys left at their defaults are absent.
+  // "section.key"; keys left at their defaults are absent. N_fib and the box that a configuration
+  // fixes (configuration_file.h) are set by it, named by its source.
   std::map<std::string, std::string> where_set;
   ModelSpec model;
   RunConfig run;

@@ -148,6 +148,24 @@ TEST(ConfigurationFile, AFrameAtAFractionalStrainIsRefused) {
   EXPECT_EQ(error_of(last), "no error");
 }
 
+TEST(ConfigurationFile, ASceneWrittenBeforeTheFileIsReadLeavesTheBoxToTheFile) {
+  // What a sweep writes for each of its runs: the scene formatted before the file is read. Its
+  // N_fib and box are the file's, so the written scene must not give them values.
+  test::TempDir dir;
+  const TextCase c = text_case(dir);
+  const std::string text = format_scene(file_scene(c.path));
+  EXPECT_NE(text.find("# box: from initial.file"), std::string::npos) << text;
+  EXPECT_EQ(text.find("\nbox = "), std::string::npos) << text;
+  Scene again = parse_scene(text, "point/scene.toml");
+  const State s = resolve_initial_configuration(again);
+  EXPECT_TRUE(same_bits(s, c.s));
+  EXPECT_EQ(make_params(again.model).box_side, c.P.box_side);
+  // A scene that sets the box keeps it in the text, and it must still agree with the file.
+  const std::string set = format_scene(file_scene(c.path, "[suspension]\nbox = 1.5\n"));
+  EXPECT_NE(set.find("\nbox = 1.5\n"), std::string::npos);
+  expect_refused(parse_scene(set, "point/scene.toml"), c.path, "suspension.box = 1.5");
+}
+
 TEST(ConfigurationFile, TheSceneMustAgreeWithTheFile) {
   test::TempDir dir;
   const TextCase c = text_case(dir);
