@@ -1,12 +1,14 @@
 #!/usr/bin/python3
-"""Fig. 5 of the paper from a flocsim star sweep (sweeps/fig5_star.toml).
+"""Fig. 5 of the paper from flocsim star sweeps (sweeps/fig5_star.toml, sweeps/star_stiff.toml).
 
-  /usr/bin/python3 gallery/fig5-star/plot_star.py SWEEP_DIR [--frames DIR] [--out DIR]
+  /usr/bin/python3 gallery/fig5-star/plot_star.py SWEEP_DIR [SWEEP_DIR ...] [--frames DIR]
+      [--out DIR] [--paper-max S_EFF] [--title TEXT]
 
-reads SWEEP_DIR/search.json (one bisection on mu_stat per S_eff), plan.json and the point
-analyses, and writes OUT/mu_crit.png (mu_crit against S_eff, each bracket as an error bar),
-OUT/star_sheet.png (from --frames DIR/{intact,dispersed}/frame_*.png, when given) and
-OUT/summary.json (brackets, runs, claims).
+reads each SWEEP_DIR/search.json (one bisection on mu_stat per S_eff), plan.json and the point
+analyses, and writes OUT/mu_crit.png (mu_crit against S_eff, each bracket as an error bar; where
+two sweeps bisect the same S_eff, the narrower bracket; above --paper-max shaded as the
+experiments' range), OUT/star_sheet.png (from --frames DIR/{intact,dispersed}/frame_*.png, when
+given) and OUT/summary.json (brackets, runs, claims).
 """
 import argparse
 import glob
@@ -21,6 +23,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 # The friction coefficient of cellulose fibers the paper compares with (Sec. 3.2).
 MU_CELLULOSE = 0.5
+# S_eff of wood fibers sheared in water by the paper's estimate (Sec. 3.2: "S_eff ~ 4").
+S_EFF_WOOD = 4.0
 
 
 def load(path):
@@ -30,33 +34,54 @@ def load(path):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("sweep_dir")
+    parser.add_argument("sweep_dirs", nargs="+", metavar="SWEEP_DIR")
     parser.add_argument("--frames", help="folder with intact/ and dispersed/ frame PNGs")
     parser.add_argument("--out", default="gallery/fig5-star")
+    parser.add_argument("--paper-max", type=float,
+                        help="shade S_eff above this (the paper: experiments lie at S_eff > 1)")
+    parser.add_argument("--title", default="Star test floc, strain 100 (Fig. 5)")
     a = parser.parse_args()
-    d = a.sweep_dir
-    search = load(os.path.join(d, "search.json"))
-    plan = load(os.path.join(d, "plan.json"))
-    table = load(os.path.join(d, "sweep.json"))
-    run_of_point = {p["id"]: p["runs"][0]["id"] for p in plan["points"]}
-    wall_of_point = {r["point"]: r["wall_s"] for r in table["rows"]}
 
-    rows = []
-    for one in search["searches"]:
-        s_eff = one["values"]["fiber.stiffness"]
-        runs = []
-        for rnd in one["rounds"]:
-            for r in rnd:
-                p = load(os.path.join(d, "points", r["point"] + ".json"))
-                runs.append({"mu_stat": r["value"], "intact": r["single_floc"], "point": r["point"],
-                             "run": run_of_point[r["point"]],
-                             "largest_cluster": max(p["flocs"]) if p["flocs"] else 1,
-                             "spread_first_L": p["largest_center_distance_first"],
-                             "spread_last_L": p["largest_center_distance_last"],
-                             "wall_s": wall_of_point.get(r["point"])})
-        runs.sort(key=lambda r: r["mu_stat"])
-        rows.append({"S_eff": s_eff, "found": one["found"], "mu_crit_low": one.get("low"),
-                     "mu_crit_high": one.get("high"), "runs": runs})
+    by_s_eff = {}
+    sweeps, versions, wall = [], set(), 0.0
+    for d in a.sweep_dirs:
+        search = load(os.path.join(d, "search.json"))
+        plan = load(os.path.join(d, "plan.json"))
+        table = load(os.path.join(d, "sweep.json"))
+        sweeps.append("sweeps/" + os.path.basename(plan.get("sweep_file", plan["sweep"] + ".toml")))
+        versions.update(r["flocsim_version"] for r in table["rows"])
+        run_of_point = {p["id"]: p["runs"][0]["id"] for p in plan["points"]}
+        wall_of_point = {r["point"]: r["wall_s"] for r in table["rows"]}
+        for one in search["searches"]:
+            s_eff = one["values"]["fiber.stiffness"]
+            runs = []
+            for rnd in one["rounds"]:
+                for r in rnd:
+                    p = load(os.path.join(d, "points", r["point"] + ".json"))
+                    runs.append({"mu_stat": r["value"], "intact": r["single_floc"],
+                                 "sweep": plan["sweep"], "point": r["point"],
+                                 "run": run_of_point[r["point"]],
+                                 "largest_cluster": max(p["flocs"]) if p["flocs"] else 1,
+                                 "spread_first_L": p["largest_center_distance_first"],
+                                 "spread_last_L": p["largest_center_distance_last"],
+                                 "wall_s": wall_of_point.get(r["point"])})
+                    wall += wall_of_point.get(r["point"]) or 0.0
+            row = {"S_eff": s_eff, "found": one["found"], "mu_crit_low": one.get("low"),
+                   "mu_crit_high": one.get("high"), "sweep": plan["sweep"], "runs": runs}
+            kept = by_s_eff.get(s_eff)
+            if kept is None:
+                by_s_eff[s_eff] = row
+                continue
+            # Two bisections of one S_eff: the narrower found bracket, with the runs of both.
+            row["runs"] += kept["runs"]
+            width = lambda r: (r["mu_crit_high"] - r["mu_crit_low"]) if r["found"] else float("inf")
+            if width(row) < width(kept):
+                by_s_eff[s_eff] = row
+            else:
+                kept["runs"] = row["runs"]
+    rows = list(by_s_eff.values())
+    for row in rows:
+        row["runs"].sort(key=lambda r: r["mu_stat"])
     rows.sort(key=lambda r: r["S_eff"])
     found = [r for r in rows if r["found"]]
     if not found:
@@ -84,11 +109,16 @@ def main():
         xs = [x0, found[-1]["S_eff"]]
         ax.plot(xs, [y0 * x0 / v for v in xs], color="0.6", ls="--", lw=0.8, label="~ 1 / S_eff")
     ax.axhline(MU_CELLULOSE, color="0.5", ls=":", label="mu of cellulose fibers ~ 0.5")
+    if a.paper_max is not None and found[-1]["S_eff"] > a.paper_max:
+        ax.axvspan(a.paper_max, found[-1]["S_eff"] * 1.3, color="0.92", zorder=0,
+                   label=f"S_eff > {a.paper_max:g}: experiments' range (Sec. 3.2)")
+        ax.axvline(S_EFF_WOOD, color="tab:brown", ls="-.", lw=0.8,
+                   label="wood fibers in water, S_eff ~ 4")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("S_eff")
     ax.set_ylabel("critical mu_stat")
-    ax.set_title("Star test floc, strain 100 (Fig. 5)")
+    ax.set_title(a.title)
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(os.path.join(a.out, "mu_crit.png"), dpi=130)
@@ -132,10 +162,22 @@ def main():
                     if stiff else "no S_eff >= 1 in the sweep",
          "agrees": approach},
     ]
-    wall = sum(r["wall_s"] or 0 for row in rows for r in row["runs"])
-    versions = sorted({r["flocsim_version"] for r in table["rows"]})
-    summary = {"sweep": "sweeps/fig5_star.toml", "scene": "scenes/fig5_star.toml",
-               "flocsim_version": " ".join(versions),
+    wood = [r for r in found if r["S_eff"] >= S_EFF_WOOD]
+    if wood:
+        at = min(wood, key=lambda r: r["S_eff"])
+        claims.append(
+            {"claim": "at the S_eff of wood fibers sheared in water (~4) the friction of cellulose "
+                      "fibers (~0.5) holds the star",
+             "paper": "typical wood fibers sheared in water give S_eff ~ 4 ... the coefficient of "
+                      "friction necessary to see flocculation ... may indeed approach the values "
+                      "measured experimentally (~0.5); not simulated (it needed gammadot dt < 1e-8)",
+             "flocsim": f"mu_crit in [{at['mu_crit_low']:g}, {at['mu_crit_high']:g}] at S_eff "
+                        f"{at['S_eff']:g}" + "".join(
+                            f"; [{r['mu_crit_low']:g}, {r['mu_crit_high']:g}] at {r['S_eff']:g}"
+                            for r in wood if r is not at),
+             "agrees": at["mu_crit_high"] <= MU_CELLULOSE})
+    summary = {"sweep": ", ".join(sweeps), "scene": "scenes/fig5_star.toml",
+               "flocsim_version": " ".join(sorted(versions)),
                "intact": "the five fibers are one contact cluster at strain 100 "
                          "(`flocsim analyze --json`: \"single_floc\")",
                "runs": sum(len(r["runs"]) for r in rows), "wall_s_all_runs": round(wall, 1),

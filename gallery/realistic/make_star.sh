@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# The star test floc beyond the paper's Fig. 5: mu_crit(S_eff) from S_eff = 0.01 to 10, on one
+# plot with the paper's range (issue "do real wood fibers flocculate by friction alone?").
+#   1. runs sweeps/fig5_star.toml (S_eff 0.01-3, brackets of 0.2) and sweeps/star_stiff.toml
+#      (S_eff 1-10, brackets of 0.01); a stopped sweep resumes where it was, a finished one is
+#      only read,
+#   2. draws the star at strain 0, 50 and 100 at the two ends of the S_eff = 4 bracket,
+#   3. plots both sweeps together (the narrower bracket where they share an S_eff) and writes
+#      gallery/realistic/star/{mu_crit.png,star_sheet.png,summary.json} with the claims.
+# Runs go to runs/fig5_star and runs/star_stiff (not in git).
+#   bash gallery/realistic/make_star.sh
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+FLOCSIM=${FLOCSIM:-./build/flocsim}
+OUT=${OUT:-gallery/realistic/star}
+[ -x "$FLOCSIM" ] || { echo "realistic/star: build flocsim first (README.md)" >&2; exit 2; }
+mkdir -p "$OUT"
+
+start=$(date +%s)
+"$FLOCSIM" sweep run sweeps/fig5_star.toml -o runs/fig5_star --cores "${CORES:-2}"
+"$FLOCSIM" sweep run sweeps/star_stiff.toml -o runs/star_stiff --cores "${CORES:-2}"
+echo "realistic/star: sweeps done in $(( $(date +%s) - start )) s (a resumed sweep counts this part only)"
+
+frames=$(mktemp -d)
+trap 'rm -rf "$frames"' EXIT
+read -r intact dispersed < <(/usr/bin/python3 - runs/star_stiff 4 <<'PY'
+import json, sys
+d, s_eff = sys.argv[1], float(sys.argv[2])
+search = json.load(open(f"{d}/search.json"))
+plan = json.load(open(f"{d}/plan.json"))
+runs = {p["id"]: p["runs"][0]["id"] for p in plan["points"]}
+one = next(s for s in search["searches"] if s["values"]["fiber.stiffness"] == s_eff)
+point = {r["value"]: r["point"] for rnd in one["rounds"] for r in rnd}
+print(f"{d}/runs/{runs[point[one['high']]]}/run.h5", f"{d}/runs/{runs[point[one['low']]]}/run.h5")
+PY
+)
+for name in intact dispersed; do
+  file=${!name}
+  "$FLOCSIM" render "$file" --frames 0:100:50 --view flow-gradient --color fiber --size 520x520 \
+    --out "$frames/$name" > /dev/null
+done
+/usr/bin/python3 gallery/fig5-star/plot_star.py runs/fig5_star runs/star_stiff --frames "$frames" \
+  --out "$OUT" --paper-max 1 --title "Star test floc, strain 100: S_eff 0.01 to 10"
