@@ -121,6 +121,7 @@ def main():
     ax.set_title(a.title)
     ax.legend(fontsize=8)
     fig.tight_layout()
+    os.makedirs(a.out, exist_ok=True)
     fig.savefig(os.path.join(a.out, "mu_crit.png"), dpi=130)
 
     if a.frames:
@@ -145,13 +146,18 @@ def main():
     falls = all(lows[k + 1] <= highs[k] for k in range(len(found) - 1)) and highs[-1] < lows[0]
     stiff = [r for r in found if r["S_eff"] >= 1]
     approach = bool(stiff) and max(r["mu_crit_high"] for r in stiff) <= 2 * MU_CELLULOSE
+    # Where neighbouring stiffnesses give the same bracket, mu_crit has stopped falling there.
+    flat = [(found[k]["S_eff"], found[k + 1]["S_eff"]) for k in range(len(found) - 1)
+            if (found[k]["mu_crit_low"], found[k]["mu_crit_high"]) ==
+            (found[k + 1]["mu_crit_low"], found[k + 1]["mu_crit_high"])]
+    flat_text = "".join(f"; the same bracket at S_eff {x:g} and {y:g}: flat there" for x, y in flat)
     claims = [
         {"claim": "mu_crit of the star falls as S_eff rises",
          "paper": "As the stiffness increases, the coefficient of friction necessary to hold the "
                   "floc together decreases (Fig. 5)",
          "flocsim": "mu_crit in [" + "], [".join(f"{r['mu_crit_low']:g}, {r['mu_crit_high']:g}"
                                                  for r in found) + "] at S_eff = " +
-                    ", ".join(f"{r['S_eff']:g}" for r in found),
+                    ", ".join(f"{r['S_eff']:g}" for r in found) + flat_text,
          "agrees": falls},
         {"claim": "at S_eff > 1 the friction needed approaches that of cellulose fibers (~0.5)",
          "paper": "for large values of S_eff (> 1) the coefficient of friction necessary ... may "

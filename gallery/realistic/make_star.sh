@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The star test floc beyond the paper's Fig. 5: mu_crit(S_eff) from S_eff = 0.01 to 10, on one
 # plot with the paper's range (issue "do real wood fibers flocculate by friction alone?").
-#   1. runs sweeps/fig5_star.toml (S_eff 0.01-3, brackets of 0.2) and sweeps/star_stiff.toml
-#      (S_eff 1-10, brackets of 0.01); a stopped sweep resumes where it was, a finished one is
-#      only read,
+#   1. runs sweeps/star_stiff.toml (S_eff 1-10, brackets of 0.01; a stopped sweep resumes where
+#      it was) beside the paper's range of runs/fig5_star (S_eff 0.01-3, brackets of 0.2), which
+#      gallery/fig5-star/make.sh makes,
 #   2. draws the star at strain 0, 50 and 100 at the two ends of the S_eff = 4 bracket,
 #   3. plots both sweeps together (the narrower bracket where they share an S_eff) and writes
 #      gallery/realistic/star/{mu_crit.png,star_sheet.png,summary.json} with the claims.
@@ -16,10 +16,10 @@ OUT=${OUT:-gallery/realistic/star}
 [ -x "$FLOCSIM" ] || { echo "realistic/star: build flocsim first (README.md)" >&2; exit 2; }
 mkdir -p "$OUT"
 
+[ -f runs/fig5_star/search.json ] || { echo "realistic/star: run gallery/fig5-star/make.sh first" >&2; exit 2; }
 start=$(date +%s)
-"$FLOCSIM" sweep run sweeps/fig5_star.toml -o runs/fig5_star --cores "${CORES:-2}"
 "$FLOCSIM" sweep run sweeps/star_stiff.toml -o runs/star_stiff --cores "${CORES:-2}"
-echo "realistic/star: sweeps done in $(( $(date +%s) - start )) s (a resumed sweep counts this part only)"
+echo "realistic/star: sweep done in $(( $(date +%s) - start )) s (a resumed sweep counts this part only)"
 
 frames=$(mktemp -d)
 trap 'rm -rf "$frames"' EXIT
