@@ -24,20 +24,5 @@ echo "fig5-star: sweep done in $(( $(date +%s) - start )) s (a resumed sweep cou
 # The pictures: the runs at the two ends of the S_eff = 0.1 bracket.
 frames=$(mktemp -d)
 trap 'rm -rf "$frames"' EXIT
-read -r intact dispersed < <(/usr/bin/python3 - "$DIR" 0.1 <<'PY'
-import json, sys
-d, s_eff = sys.argv[1], float(sys.argv[2])
-search = json.load(open(f"{d}/search.json"))
-plan = json.load(open(f"{d}/plan.json"))
-runs = {p["id"]: p["runs"][0]["id"] for p in plan["points"]}
-one = next(s for s in search["searches"] if s["values"]["fiber.stiffness"] == s_eff)
-point = {r["value"]: r["point"] for rnd in one["rounds"] for r in rnd}
-print(f"{d}/runs/{runs[point[one['high']]]}/run.h5", f"{d}/runs/{runs[point[one['low']]]}/run.h5")
-PY
-)
-for name in intact dispersed; do
-  file=${!name}
-  "$FLOCSIM" render "$file" --frames 0:100:50 --view flow-gradient --color fiber --size 520x520 \
-    --out "$frames/$name" > /dev/null
-done
+bash gallery/fig5-star/draw_bracket.sh "$FLOCSIM" "$DIR" 0.1 "$frames"
 /usr/bin/python3 gallery/fig5-star/plot_star.py "$DIR" --frames "$frames" --out "$OUT"

@@ -23,21 +23,6 @@ echo "realistic/star: sweep done in $(( $(date +%s) - start )) s (a resumed swee
 
 frames=$(mktemp -d)
 trap 'rm -rf "$frames"' EXIT
-read -r intact dispersed < <(/usr/bin/python3 - runs/star_stiff 4 <<'PY'
-import json, sys
-d, s_eff = sys.argv[1], float(sys.argv[2])
-search = json.load(open(f"{d}/search.json"))
-plan = json.load(open(f"{d}/plan.json"))
-runs = {p["id"]: p["runs"][0]["id"] for p in plan["points"]}
-one = next(s for s in search["searches"] if s["values"]["fiber.stiffness"] == s_eff)
-point = {r["value"]: r["point"] for rnd in one["rounds"] for r in rnd}
-print(f"{d}/runs/{runs[point[one['high']]]}/run.h5", f"{d}/runs/{runs[point[one['low']]]}/run.h5")
-PY
-)
-for name in intact dispersed; do
-  file=${!name}
-  "$FLOCSIM" render "$file" --frames 0:100:50 --view flow-gradient --color fiber --size 520x520 \
-    --out "$frames/$name" > /dev/null
-done
+bash gallery/fig5-star/draw_bracket.sh "$FLOCSIM" runs/star_stiff 4 "$frames"
 /usr/bin/python3 gallery/fig5-star/plot_star.py runs/fig5_star runs/star_stiff --frames "$frames" \
   --out "$OUT" --paper-max 1 --title "Star test floc, strain 100: S_eff 0.01 to 10"

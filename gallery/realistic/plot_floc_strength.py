@@ -14,6 +14,8 @@ import json
 import os
 import sys
 
+from sweep_runs import sweep_runs
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -24,11 +26,6 @@ QUARTER, HALF = 0.75, 0.5
 # A fiber that leaves the floc's edge meets the floc's periodic image after a strain of about
 # box side / 1.5 L (scenes/floc_strength.toml); dispersal is compared before that.
 EDGE_FROM_CENTRE_L = 1.5
-
-
-def load(path):
-    with open(path) as f:
-        return json.load(f)
 
 
 def first_strain_at_or_below(series, share):
@@ -55,29 +52,22 @@ def main():
     parser.add_argument("sweep_dir")
     parser.add_argument("--out", default="gallery/realistic/floc_strength")
     a = parser.parse_args()
-    plan = load(os.path.join(a.sweep_dir, "plan.json"))
-    table = load(os.path.join(a.sweep_dir, "sweep.json"))
-    wall = {r["point"]: r["wall_s"] for r in table["rows"]}
-
+    runs, versions = sweep_runs(a.sweep_dir, ["strain", "largest", "elastic_energy"])
     points = []
-    for p in plan["points"]:
-        run = load(os.path.join(a.sweep_dir, "runs", p["runs"][0]["id"], "run.json"))
-        cols = run["floc_series_columns"]
-        strain_i, largest_i = cols.index("strain"), cols.index("largest")
-        energy_i = cols.index("elastic_energy")
-        series = [(row[strain_i], row[largest_i]) for row in run["floc_series"]]
-        energy = [(row[strain_i], row[energy_i]) for row in run["floc_series"]]
+    for r in runs:
+        run, ser = r["analysis"], r["series"]
+        series = list(zip(ser["strain"], ser["largest"]))
+        energy = list(zip(ser["strain"], ser["elastic_energy"]))
         n0 = series[0][1]
         points.append({
-            "S_eff": float(p["values"]["fiber.stiffness"]),
-            "mu_stat": float(p["values"]["contact.mu_stat"]),
-            "run": p["runs"][0]["id"], "fibers_first": n0,
+            "S_eff": r["values"]["fiber.stiffness"], "mu_stat": r["values"]["contact.mu_stat"],
+            "run": r["run"], "fibers_first": n0,
             "fibers_end": series[-1][1], "strain_reached": run["strain_reached"],
             "share_kept_end": series[-1][1] / n0,
             "quarter_at": first_strain_at_or_below(series, QUARTER),
             "halved_at": run["largest_floc_halved_at"],
             "elastic_energy_first": energy[0][1], "elastic_energy_end": energy[-1][1],
-            "box_L": run["box"], "wall_s": wall.get(p["id"]),
+            "box_L": run["box"], "wall_s": r["wall_s"],
             "_series": series, "_energy": energy})
     points.sort(key=lambda q: (q["S_eff"], q["mu_stat"]))
     if len({q["fibers_first"] for q in points}) != 1:
@@ -154,7 +144,7 @@ def main():
         "sweep": "sweeps/floc_strength.toml", "scene": "scenes/floc_strength.toml",
         "floc": "the 93-fiber floc of tests/data/fig3a_floc_state.h5 (Fig. 3(a), strain 150), "
                 "joined to its own image in the 2 L box, cut open by `flocsim extract --margin 2`",
-        "flocsim_version": " ".join(sorted({r["flocsim_version"] for r in table["rows"]})),
+        "flocsim_version": " ".join(versions),
         "box_L": box_L, "image_reached_at_strain": round(reencounter, 3),
         "runs": len(points), "wall_s_all_runs": round(sum(q["wall_s"] or 0 for q in points), 1),
         "points": [{k: v for k, v in q.items() if not k.startswith("_")} for q in points],
