@@ -1,20 +1,22 @@
 #!/usr/bin/python3
 """Flow cessation from a flocsim sweep (sweeps/flow_cessation.toml).
 
-  /usr/bin/python3 gallery/realistic/plot_flow_cessation.py SWEEP_DIR [--out DIR]
+  /usr/bin/python3 gallery/realistic/plot_flow_cessation.py SWEEP_DIR [--long JSON] [--out DIR]
 
 reads SWEEP_DIR/plan.json and each run's own analysis (runs/<id>/run.json: the per-frame elastic
 energy and contacts of `flocsim analyze --json`), and writes OUT/flow_cessation.png (elastic
 energy per fiber and <n_c> against the time since the shear stopped, one line per point) and
 OUT/summary.json (per point: the energy at the start and the end, the share kept, how much it
-still changes over the last fifth of the run; the claims).
+still changes over the last fifth of the run; the claims). --long is `flocsim analyze --json` of
+a longer run of the fibers' own case (S_eff 0.05, mu_stat 20): the claim is judged on it where
+given, since that floc still relaxes at the sweep's end.
 """
 import argparse
 import json
 import os
 import sys
 
-from sweep_runs import sweep_runs
+from sweep_runs import load, sweep_runs
 
 import matplotlib
 
@@ -31,6 +33,7 @@ TRAPPED_OVER_FRICTIONLESS = 2.0
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("sweep_dir")
+    parser.add_argument("--long", help="analyze --json of a longer run of S_eff 0.05, mu_stat 20")
     parser.add_argument("--out", default="gallery/realistic/flow_cessation")
     a = parser.parse_args()
     runs, versions = sweep_runs(a.sweep_dir, ["strain", "elastic_energy", "n_c_segment_pairs"])
@@ -62,6 +65,7 @@ def main():
     ax.set_xlabel("time since the shear stopped [1/gammadot]")
     ax.set_ylabel("elastic energy / its value when the shear stopped")
     ax.set_yscale("log")
+    ax.set_ylim(1e-9, 2.0)  # below: the fibers at their equilibrium shapes, to round-off
     ax.set_title("The Fig. 3(a) suspension at strain 150, shear stopped")
     ax.legend(fontsize=7)
     ax_n.set_xlabel("time since the shear stopped [1/gammadot]")
@@ -81,14 +85,32 @@ def main():
                 f"{100 * q['change_over_last_fifth']:+.2g} % over the last fifth")
 
     own, frictionless = at(0.05, 20.0), at(0.05, 0.0)
-    trapped = (abs(own["change_over_last_fifth"]) < PLATEAU_CHANGE and
-               own["share_kept"] > TRAPPED_OVER_FRICTIONLESS * frictionless["share_kept"])
+    judged = own
+    long = None
+    if a.long:
+        run = load(a.long)
+        cols = run["floc_series_columns"]
+        t_i, e_i = cols.index("strain"), cols.index("elastic_energy")
+        time = [r[t_i] - run["floc_series"][0][t_i] for r in run["floc_series"]]
+        energy = [r[e_i] for r in run["floc_series"]]
+        last_fifth = next(k for k, t in enumerate(time) if t >= 0.8 * time[-1])
+        long = {"S_eff": 0.05, "mu_stat": 20.0, "time": time[-1], "energy_first": energy[0],
+                "energy_end": energy[-1], "share_kept": energy[-1] / energy[0],
+                "change_over_last_fifth": (energy[-1] - energy[last_fifth]) / energy[last_fifth]}
+        judged = long
+        ax.plot(time, [e / energy[0] for e in energy], ":", color="tab:blue", lw=1.0,
+                label="S_eff 0.05, mu_stat 20, longer run (dt 1e-3)")
+        ax.legend(fontsize=7)
+        fig.savefig(os.path.join(a.out, "flow_cessation.png"), dpi=120)
+    trapped = (abs(judged["change_over_last_fifth"]) < PLATEAU_CHANGE and
+               judged["share_kept"] > TRAPPED_OVER_FRICTIONLESS * frictionless["share_kept"])
     claims = [
         {"claim": "a floc formed in shear stays trapped in an elastically strained configuration "
                   "when the shear stops",
          "paper": "Flocs formed in simple shear become trapped in elastically strained "
                   "configurations upon cessation of shear (Sec. 3.1, after Schmid et al. 2000)",
-         "flocsim": text(own) + "; without friction: " + text(frictionless) +
+         "flocsim": text(own) + ("; the longer run: " + text(long) if long else "") +
+                    "; without friction: " + text(frictionless) +
                     f". Read as trapped if the energy changes by less than "
                     f"{100 * PLATEAU_CHANGE:g} % over the last fifth and friction keeps more "
                     f"than {TRAPPED_OVER_FRICTIONLESS:g} times the frictionless share",
@@ -101,7 +123,7 @@ def main():
         "flocsim_version": " ".join(versions),
         "runs": len(points), "wall_s_all_runs": round(sum(q["wall_s"] or 0 for q in points), 1),
         "points": [{k: v for k, v in q.items() if not k.startswith("_")} for q in points],
-        "claims": claims}
+        "longer_run": long, "claims": claims}
     with open(os.path.join(a.out, "summary.json"), "w") as f:
         json.dump(summary, f, indent=1)
         f.write("\n")
