@@ -50,12 +50,15 @@ def run_summary(path, run):
         "strain_reached": run["strain_reached"],
         "window": [run["from_strain"], run["to_strain"]],
         "g_001L": run["g_001L"],
+        "g_001L_pairs": run["g_001L_pairs"], "g_001L_ideal_pairs": run["g_001L_ideal_pairs"],
         "g_002_02L": run["g_band"]["mean"], "g_002_02L_error": run["g_band"]["error"],
         "S_k_min": S,
         "n_c": run["n_c"],
         "n_c_segment_pairs": run["n_c_segment_pairs"],
         "n_c_fiber_pairs": run["n_c_fibers"],
         "large_flocs_per_frame": mean(w["large_flocs"]),
+        "two_large_flocs_share": mean([1.0 if x == 2 else 0.0 for x in w["large_flocs"]]),
+        "large_flocs_last_frame": w["large_flocs"][-1] if w["large_flocs"] else None,
         "flocs_per_frame": mean(w["flocs"]),
         "largest_share": mean([x / n for x in w["largest"]]),
         "largest_spans_share": mean(w["largest_spans"]),
@@ -117,19 +120,22 @@ def claims(all_summaries):
         {"claim": "Fig. 3(a) is flocculated by the criterion g(0.01L) >= 3",
          "paper": "g(0.01L) ~ 9 for the flocculated suspension (Fig. 4(a)); >= 3 is flocculated",
          "flocsim": f"the drawn run alone over strain {first['window'][0]:.0f}-{first['window'][1]:.0f}: "
-                    f"g(0.01L) = {first['g_001L']:.2f} (the first bin, r < 0.02 L = 3 b, holds a "
-                    f"handful of centre pairs or none), while g(0.02-0.2L) = {first['g_002_02L']:.2f} "
-                    f"+- {first['g_002_02L_error']:.2f} and S(k) along the gradient = "
-                    f"{S_grad['S']:.1f} +- {S_grad['error']:.1f} (ideal gas 1 for both) show the flocs "
-                    f"the pictures show; one run's g(0.01L) decides nothing (pooled realisations: "
-                    f"gallery/fig3)",
+                    f"g(0.01L) = {first['g_001L']:.2f} (the first bin, r < 0.02 L = 3 b, holds "
+                    f"{first['g_001L_pairs']:.0f} centre pairs of the window's frames against "
+                    f"{first['g_001L_ideal_pairs']:.1f} for an ideal gas), while g(0.02-0.2L) = "
+                    f"{first['g_002_02L']:.2f} +- {first['g_002_02L_error']:.2f} and S(k) along the "
+                    f"gradient = {S_grad['S']:.1f} +- {S_grad['error']:.1f} (ideal gas 1 for both); "
+                    f"one run's g(0.01L) decides nothing (pooled realisations: gallery/fig3)",
          "agrees": first["g_001L"] >= 3.0},
         {"claim": "Fig. 3(a) holds two flocs",
          "paper": "two fiber flocs apparent in the simulation box",
          "flocsim": f"{large:.2f} flocs of >= 10 % of the fibers per frame over the windows (strain "
                     f"{windows}; {len(summaries)} run(s) reaching strain {STEADY_FROM} or more); the "
                     f"largest is joined to its own image in "
-                    f"{100 * spans:.0f} % of those frames{steady_note}",
+                    f"{100 * spans:.0f} % of those frames; exactly two in "
+                    f"{100 * mean([s['two_large_flocs_share'] for s in summaries]):.0f} % of them, and "
+                    f"{', '.join(str(s['large_flocs_last_frame']) for s in summaries)} in the last "
+                    f"frame{steady_note}",
          "agrees": 1.5 <= large <= 2.5},
         {"claim": "<n_c> ~ 3 at steady state, counted as segment-pair contacts per fiber (DESIGN)",
          "paper": "<n_c> ~ 3 (Fig. 4(b))",
