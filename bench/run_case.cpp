@@ -108,12 +108,15 @@ class StickSlip {
     const auto quartiles = [](std::vector<double>& v) {
       if (v.empty()) return std::array<double, 3>{0.0, 0.0, 0.0};
       std::sort(v.begin(), v.end());
-      const auto at = [&](double q) { return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))]; };
+      const auto at = [&](double q) {
+        return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+      };
       return std::array<double, 3>{at(0.25), at(0.5), at(0.75)};
     };
     const auto r = quartiles(restick_ratio_);
     const auto g = quartiles(restick_to_release_);
-    fmt::print("  stick-slip    |F| / (mu_stat |F_N|) on the step a contact sticks again: quartiles "
+    fmt::print("  stick-slip    |F| / (mu_stat |F_N|) on the step a contact sticks again: "
+               "quartiles "
                "{:.3f} {:.3f} {:.3f} ({} episodes); strain from sticking again to the next slip: "
                "quartiles {:.3g} {:.3g} {:.3g}\n",
                r[0], r[1], r[2], restick_ratio_.size(), g[0], g[1], g[2]);

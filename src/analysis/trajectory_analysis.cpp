@@ -515,7 +515,8 @@ std::string summary_text(const TrajectoryAnalysis& a) {
   if (std::isfinite(a.elastic_energy.mean))
     s += fmt::format("  elastic       {} eta0 gammadot b^3 per fiber stored in the joints\n",
                      std::isfinite(a.elastic_energy.error)
-                         ? fmt::format("{:.4g} +- {:.2g}", a.elastic_energy.mean, a.elastic_energy.error)
+                         ? fmt::format("{:.4g} +- {:.2g}", a.elastic_energy.mean,
+                                       a.elastic_energy.error)
                          : fmt::format("{:.4g} (one frame: no error)", a.elastic_energy.mean));
   if (a.eta_sp) s += fmt::format("  eta_sp        {:.4g}\n", *a.eta_sp);
   s += fmt::format("  <pp>_xz       {:+.4f}   diag ({:.3f}, {:.3f}, {:.3f})\n", a.pp(0, 2), a.pp(0, 0),
@@ -544,10 +545,12 @@ std::string summary_text(const TrajectoryAnalysis& a) {
                      100.0 * a.largest_floc_spans_share, axes_text(a.largest_floc_spans));
   if (!a.floc_series.empty() && a.floc_series.front().largest >= 2) {
     const FlocFrame &first = a.floc_series.front(), &last = a.floc_series.back();
-    s += fmt::format("  floc kept     the first frame's largest floc holds {} fibers, the last frame's "
+    s += fmt::format("  floc kept     the first frame's largest floc holds {} fibers, the last "
+                     "frame's "
                      "{}; {}\n", first.largest, last.largest,
                      a.largest_floc_halved_at
-                         ? fmt::format("half or fewer from strain {:.4g}", *a.largest_floc_halved_at)
+                         ? fmt::format("half or fewer from strain {:.4g}",
+                                       *a.largest_floc_halved_at)
                          : fmt::format("never half or fewer up to strain {:.4g}", last.strain));
   }
   if (a.frames >= 2 && a.close_pairs > 0)

@@ -144,7 +144,8 @@ int extract_command(const ExtractOptions& o) {
   const std::int64_t n = reader.frames();
   const std::int64_t k = o.frame < 0 ? n + o.frame : o.frame;
   if (k < 0 || k >= n) {
-    fmt::print(stderr, "flocsim extract: --frame {}: {} has frames 0 to {} (negative: from the end)\n",
+    fmt::print(stderr,
+               "flocsim extract: --frame {}: {} has frames 0 to {} (negative: from the end)\n",
                o.frame, o.file, n - 1);
     return kExitBadInput;
   }

@@ -80,10 +80,11 @@ int main(int argc, char** argv) {
 
   ExtractOptions extract;
   auto* extract_cmd = cli.add_subcommand(
-      "extract", "Take one floc of a frame out of its box: its fibers contiguous (one copy of each, "
-                 "cut open if the floc is joined to its own image), centred alone in a box of its "
-                 "own, written as configuration text for a scene's initial.file (floc strength: "
-                 "shear it alone and watch it lose fibers).");
+      "extract",
+      "Take one floc of a frame out of its box: its fibers contiguous (one copy of each, "
+      "cut open if the floc is joined to its own image), centred alone in a box of its own, "
+      "written as configuration text for a scene's initial.file (floc strength: shear it alone "
+      "and watch it lose fibers).");
   extract_cmd->add_option("file", extract.file, "Trajectory (.h5)")->required()
       ->check(CLI::ExistingFile);
   extract_cmd->add_option("--frame", extract.frame, "Frame: 0, 1, ... from the first; -1 the last")

@@ -99,7 +99,8 @@ void expect_centred(const ExtractedFloc& e, double half_length, double radius, d
     for (int i = 0; i < e.state.segments(); ++i) {
       const Vec3 half = half_length * axis(e.state.q[static_cast<std::size_t>(i)]);
       for (double sign : {-1.0, 1.0}) {
-        const double x = e.state.r[static_cast<std::size_t>(i)][axis_index] + sign * half[axis_index];
+        const double x =
+            e.state.r[static_cast<std::size_t>(i)][axis_index] + sign * half[axis_index];
         low = std::min(low, x - radius);
         high = std::max(high, x + radius);
       }
@@ -130,7 +131,8 @@ TEST(ExtractFloc, AFlocAcrossTheTopFaceComesOutWholeAndCentred) {
   // Contiguous: consecutive centres differ by the planted step (1e-12 b, as above), and each
   // fiber's segments keep their own geometry (a rod of half-length 2 along x).
   for (int f = 0; f + 1 < 4; ++f)
-    EXPECT_NEAR((fiber_center(e.state, f + 1) - fiber_center(e.state, f) - step).norm(), 0.0, 1e-12);
+    EXPECT_NEAR((fiber_center(e.state, f + 1) - fiber_center(e.state, f) - step).norm(), 0.0,
+                1e-12);
   for (int f = 0; f < 4; ++f)
     EXPECT_NEAR((e.state.r[static_cast<std::size_t>(2 * f + 1)] -
                  e.state.r[static_cast<std::size_t>(2 * f)] - Vec3(4, 0, 0)).norm(), 0.0, 1e-12);
