@@ -10,11 +10,10 @@ point) and OUT/summary.json (per point: when the floc was down to 3/4 and to 1/2
 the claims).
 """
 import argparse
-import json
 import os
 import sys
 
-from sweep_runs import sweep_runs
+from sweep_runs import sweep_runs, write_summary
 
 import matplotlib
 
@@ -149,13 +148,7 @@ def main():
         "runs": len(points), "wall_s_all_runs": round(sum(q["wall_s"] or 0 for q in points), 1),
         "points": [{k: v for k, v in q.items() if not k.startswith("_")} for q in points],
         "claims": claims}
-    with open(os.path.join(a.out, "summary.json"), "w") as f:
-        json.dump(summary, f, indent=1)
-        f.write("\n")
-    for c in claims:
-        print(f"{'agrees' if c['agrees'] else 'DISAGREES'}: {c['claim']}")
-    for q in points:
-        print("  " + text(q))
+    write_summary(a.out, summary, [text(q) for q in points])
     return 0
 
 

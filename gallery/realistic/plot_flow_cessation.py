@@ -12,11 +12,10 @@ a longer run of the fibers' own case (S_eff 0.05, mu_stat 20): the claim is judg
 given, since that floc still relaxes at the sweep's end.
 """
 import argparse
-import json
 import os
 import sys
 
-from sweep_runs import load, sweep_runs
+from sweep_runs import load, sweep_runs, write_summary
 
 import matplotlib
 
@@ -28,6 +27,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 # frictionless fibers keep.
 PLATEAU_CHANGE = 0.1
 TRAPPED_OVER_FRICTIONLESS = 2.0
+
+
+def trend(time, energy):
+    """The energy at the start and the end, the share kept, and its change over the last fifth."""
+    last_fifth = next(k for k, t in enumerate(time) if t >= 0.8 * time[-1])
+    return {"time": time[-1], "energy_first": energy[0], "energy_end": energy[-1],
+            "share_kept": energy[-1] / energy[0],
+            "change_over_last_fifth": (energy[-1] - energy[last_fifth]) / energy[last_fifth]}
 
 
 def main():
@@ -42,16 +49,21 @@ def main():
         ser = r["series"]
         time = [t - ser["strain"][0] for t in ser["strain"]]
         energy, n_c = ser["elastic_energy"], ser["n_c_segment_pairs"]
-        last_fifth = next(k for k, t in enumerate(time) if t >= 0.8 * time[-1])
         points.append({
             "S_eff": r["values"]["fiber.stiffness"], "mu_stat": r["values"]["contact.mu_stat"],
-            "run": r["run"], "time": time[-1],
-            "energy_first": energy[0], "energy_end": energy[-1],
-            "share_kept": energy[-1] / energy[0],
-            "change_over_last_fifth": (energy[-1] - energy[last_fifth]) / energy[last_fifth],
+            "run": r["run"], **trend(time, energy),
             "n_c_first": n_c[0], "n_c_end": n_c[-1], "wall_s": r["wall_s"],
             "_time": time, "_energy": energy, "_n_c": n_c})
     points.sort(key=lambda q: (q["S_eff"], q["mu_stat"]))
+
+    long = None  # the longer run of the fibers' own case
+    if a.long:
+        run = load(a.long)
+        cols = run["floc_series_columns"]
+        t_i, e_i = cols.index("strain"), cols.index("elastic_energy")
+        long_time = [r[t_i] - run["floc_series"][0][t_i] for r in run["floc_series"]]
+        long_energy = [r[e_i] for r in run["floc_series"]]
+        long = {"S_eff": 0.05, "mu_stat": 20.0, **trend(long_time, long_energy)}
 
     fig, (ax, ax_n) = plt.subplots(1, 2, figsize=(10.0, 4.0))
     colours = {0.0: "tab:gray", 0.5: "tab:red", 20.0: "tab:blue"}
@@ -65,6 +77,9 @@ def main():
     ax.set_xlabel("time since the shear stopped [1/gammadot]")
     ax.set_ylabel("elastic energy / its value when the shear stopped")
     ax.set_yscale("log")
+    if long:
+        ax.plot(long_time, [e / long_energy[0] for e in long_energy], ":", color="tab:blue",
+                lw=1.0, label="S_eff 0.05, mu_stat 20, longer run (dt 1e-3)")
     ax.set_ylim(1e-9, 2.0)  # below: the fibers at their equilibrium shapes, to round-off
     ax.set_title("The Fig. 3(a) suspension at strain 150, shear stopped")
     ax.legend(fontsize=7)
@@ -85,23 +100,7 @@ def main():
                 f"{100 * q['change_over_last_fifth']:+.2g} % over the last fifth")
 
     own, frictionless = at(0.05, 20.0), at(0.05, 0.0)
-    judged = own
-    long = None
-    if a.long:
-        run = load(a.long)
-        cols = run["floc_series_columns"]
-        t_i, e_i = cols.index("strain"), cols.index("elastic_energy")
-        time = [r[t_i] - run["floc_series"][0][t_i] for r in run["floc_series"]]
-        energy = [r[e_i] for r in run["floc_series"]]
-        last_fifth = next(k for k, t in enumerate(time) if t >= 0.8 * time[-1])
-        long = {"S_eff": 0.05, "mu_stat": 20.0, "time": time[-1], "energy_first": energy[0],
-                "energy_end": energy[-1], "share_kept": energy[-1] / energy[0],
-                "change_over_last_fifth": (energy[-1] - energy[last_fifth]) / energy[last_fifth]}
-        judged = long
-        ax.plot(time, [e / energy[0] for e in energy], ":", color="tab:blue", lw=1.0,
-                label="S_eff 0.05, mu_stat 20, longer run (dt 1e-3)")
-        ax.legend(fontsize=7)
-        fig.savefig(os.path.join(a.out, "flow_cessation.png"), dpi=120)
+    judged = long or own
     trapped = (abs(judged["change_over_last_fifth"]) < PLATEAU_CHANGE and
                judged["share_kept"] > TRAPPED_OVER_FRICTIONLESS * frictionless["share_kept"])
     claims = [
@@ -124,13 +123,7 @@ def main():
         "runs": len(points), "wall_s_all_runs": round(sum(q["wall_s"] or 0 for q in points), 1),
         "points": [{k: v for k, v in q.items() if not k.startswith("_")} for q in points],
         "longer_run": long, "claims": claims}
-    with open(os.path.join(a.out, "summary.json"), "w") as f:
-        json.dump(summary, f, indent=1)
-        f.write("\n")
-    for c in claims:
-        print(f"{'agrees' if c['agrees'] else 'DISAGREES'}: {c['claim']}")
-    for q in points:
-        print("  " + text(q))
+    write_summary(a.out, summary, [text(q) for q in points])
     return 0
 
 

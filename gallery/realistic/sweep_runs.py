@@ -24,3 +24,15 @@ def sweep_runs(sweep_dir, columns):
         out.append({"values": {k: float(v) for k, v in p["values"].items()}, "run": run_id,
                     "wall_s": wall.get(p["id"]), "analysis": run, "series": series})
     return out, sorted({r["flocsim_version"] for r in table["rows"]})
+
+
+def write_summary(out_dir, summary, lines):
+    """Writes OUT_DIR/summary.json (ending in its claims) and prints each claim's verdict, then
+    the given lines."""
+    with open(os.path.join(out_dir, "summary.json"), "w") as f:
+        json.dump(summary, f, indent=1)
+        f.write("\n")
+    for c in summary["claims"]:
+        print(f"{'agrees' if c['agrees'] else 'DISAGREES'}: {c['claim']}")
+    for line in lines:
+        print("  " + line)

@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 #include <stdexcept>
+#include <string_view>
 #include <variant>
 
 #include <fmt/format.h>
@@ -474,10 +475,17 @@ std::string to_json(const TrajectoryAnalysis& a) {
 
 namespace {
 
-// "mean +- error", or the mean alone where one frame leaves no error (batch_mean).
-std::string mean_and_error(const WindowMean& m, int digits) {
-  if (!std::isfinite(m.error)) return fmt::format("{:.{}f} (one frame: no error)", m.mean, digits);
-  return fmt::format("{:.{}f} +- {:.{}f}", m.mean, digits, m.error, digits);
+// "mean +- error" (each with its fmt spec, e.g. ".3f"), or the mean alone where one frame leaves
+// no error (batch_mean).
+std::string mean_and_error(const WindowMean& m, std::string_view mean_spec,
+                           std::string_view error_spec) {
+  const std::string mean = fmt::format(fmt::runtime(fmt::format("{{:{}}}", mean_spec)), m.mean);
+  if (!std::isfinite(m.error)) return mean + " (one frame: no error)";
+  return mean + " +- " + fmt::format(fmt::runtime(fmt::format("{{:{}}}", error_spec)), m.error);
+}
+
+std::string mean_and_error(const WindowMean& m, std::string_view spec) {
+  return mean_and_error(m, spec, spec);
 }
 
 }  // namespace
@@ -496,12 +504,12 @@ std::string summary_text(const TrajectoryAnalysis& a) {
   for (const std::string& line : a.undefined) s += "  undefined     " + line + "\n";
   if (std::isfinite(a.g_band.mean))
     s += fmt::format("  g over band   {}  (g(r) over {}-{} L; ideal gas 1)\n",
-                     mean_and_error(a.g_band, 3), kBandFromOverL, kBandToOverL);
+                     mean_and_error(a.g_band, ".3f"), kBandFromOverL, kBandToOverL);
   if (std::isfinite(a.S_lowest[0].mean))
     s += fmt::format("  S(k) lowest   flow {}, vorticity {}, gradient {}  (fiber centres; ideal "
                      "gas 1)\n",
-                     mean_and_error(a.S_lowest[0], 2), mean_and_error(a.S_lowest[1], 2),
-                     mean_and_error(a.S_lowest[2], 2));
+                     mean_and_error(a.S_lowest[0], ".2f"), mean_and_error(a.S_lowest[1], ".2f"),
+                     mean_and_error(a.S_lowest[2], ".2f"));
   const PlateauTest& pt = a.n_c_plateau;
   s += pt.samples < PlateauCriterion{}.min_samples
            ? fmt::format("  <n_c>         {:.3f}  (steady state not judged: {} frames in the window, "
@@ -511,13 +519,10 @@ std::string summary_text(const TrajectoryAnalysis& a) {
   if (std::isfinite(a.n_c_fibers.mean))
     s += fmt::format("  <n_c> 2 ways  {} other fibers touched per fiber; {} segment pairs (from "
                      "the window frames)\n",
-                     mean_and_error(a.n_c_fibers, 3), mean_and_error(a.n_c_segment_pairs, 3));
+                     mean_and_error(a.n_c_fibers, ".3f"), mean_and_error(a.n_c_segment_pairs, ".3f"));
   if (std::isfinite(a.elastic_energy.mean))
     s += fmt::format("  elastic       {} eta0 gammadot b^3 per fiber stored in the joints\n",
-                     std::isfinite(a.elastic_energy.error)
-                         ? fmt::format("{:.4g} +- {:.2g}", a.elastic_energy.mean,
-                                       a.elastic_energy.error)
-                         : fmt::format("{:.4g} (one frame: no error)", a.elastic_energy.mean));
+                     mean_and_error(a.elastic_energy, ".4g", ".2g"));
   if (a.eta_sp) s += fmt::format("  eta_sp        {:.4g}\n", *a.eta_sp);
   s += fmt::format("  <pp>_xz       {:+.4f}   diag ({:.3f}, {:.3f}, {:.3f})\n", a.pp(0, 2), a.pp(0, 0),
                    a.pp(1, 1), a.pp(2, 2));
@@ -545,9 +550,9 @@ std::string summary_text(const TrajectoryAnalysis& a) {
                      100.0 * a.largest_floc_spans_share, axes_text(a.largest_floc_spans));
   if (!a.floc_series.empty() && a.floc_series.front().largest >= 2) {
     const FlocFrame &first = a.floc_series.front(), &last = a.floc_series.back();
-    s += fmt::format("  floc kept     the first frame's largest floc holds {} fibers, the last "
-                     "frame's "
-                     "{}; {}\n", first.largest, last.largest,
+    s += fmt::format("  floc kept     the first frame's largest floc holds {} fibers, the "
+                     "last frame's {}; {}\n",
+                     first.largest, last.largest,
                      a.largest_floc_halved_at
                          ? fmt::format("half or fewer from strain {:.4g}",
                                        *a.largest_floc_halved_at)

@@ -149,17 +149,14 @@ int extract_command(const ExtractOptions& o) {
                o.frame, o.file, n - 1);
     return kExitBadInput;
   }
-  const Frame f = reader.read_frame(k);
-  State s;
-  s.segments_per_fiber = P.N_seg;
-  s.r = f.r;
-  s.q = f.q;
-  s.strain = f.strain;
+  const State s = reader.read_state(k);
+  const LeesEdwardsBox box =
+      LeesEdwardsBox::at_strain(reader.box_side(), s.strain, P.spec.shear_rate);
   std::vector<Contact> contacts;
-  NeighborSearch(P, 1).find(s, f.box, contacts);
+  NeighborSearch(P, 1).find(s, box, contacts);
   ExtractedFloc e;
   try {
-    e = extract_floc(s, f.box, contacts, o.floc, P.l, 1.0, o.margin * P.L);
+    e = extract_floc(s, box, contacts, o.floc, P.l, 1.0, o.margin * P.L);
   } catch (const std::invalid_argument& error) {
     fmt::print(stderr, "flocsim extract: --floc {}: frame {} of {}: {}\n", o.floc, k, o.file,
                error.what());
@@ -168,7 +165,7 @@ int extract_command(const ExtractOptions& o) {
   std::ofstream out(o.out);
   if (out) {
     out << "# flocsim configuration: floc " << o.floc << " (" << e.fibers.size()
-        << " fibers) of " << o.file << " frame " << k << " (strain " << f.strain << ")"
+        << " fibers) of " << o.file << " frame " << k << " (strain " << s.strain << ")"
         << (e.spanned ? ", cut open: it was joined to its own image" : "") << "\n";
     write_configuration_text(out, e.state, e.box_side);
   }
@@ -179,7 +176,7 @@ int extract_command(const ExtractOptions& o) {
   fmt::print("{}: floc {} of frame {} (strain {:.6g}): {} of {} fibers{}; alone in a box of side "
              "{:.4g} b = {:.3g} L (margin {:g} L); start a run from it with initial.configuration "
              "= \"file\", initial.file = \"{}\" and no suspension.concentration\n",
-             o.out, o.floc, k, f.strain, e.fibers.size(), P.N_fib,
+             o.out, o.floc, k, s.strain, e.fibers.size(), P.N_fib,
              e.spanned ? ", cut open (it was joined to its own image)" : "", e.box_side,
              e.box_side / P.L, o.margin, o.out);
   return kExitOk;

@@ -9,6 +9,20 @@
 
 namespace flocsim {
 
+namespace {
+
+// The Lees–Edwards lattice vector (mx L + nz delta, my L, nz L) nearest to v, exact, and its
+// integers in n.
+Vec3 nearest_lattice_vector(const LeesEdwardsBox& box, const Vec3& v, std::array<int, 3>& n) {
+  const double L = box.side;
+  const double nz = std::round(v.z() / L), my = std::round(v.y() / L);
+  const double mx = std::round((v.x() - nz * box.offset) / L);
+  n = {static_cast<int>(mx), static_cast<int>(my), static_cast<int>(nz)};
+  return Vec3(mx * L + nz * box.offset, my * L, nz * L);
+}
+
+}  // namespace
+
 FlocUnwrap unwrap_flocs(const State& s, const LeesEdwardsBox& box,
                         const std::vector<Contact>& contacts) {
   const int nf = s.fibers();
@@ -21,13 +35,8 @@ FlocUnwrap unwrap_flocs(const State& s, const LeesEdwardsBox& box,
 
   std::vector<Vec3> com(static_cast<std::size_t>(nf), Vec3::Zero());
   for (int f = 0; f < nf; ++f) com[static_cast<std::size_t>(f)] = fiber_center(s, f);
-  const double L = box.side;
-  // Integers of the lattice vector nearest to v, and the exact vector.
-  auto lattice = [&](const Vec3& v, std::array<int, 3>& n) {
-    const double nz = std::round(v.z() / L), my = std::round(v.y() / L);
-    const double mx = std::round((v.x() - nz * box.offset) / L);
-    n = {static_cast<int>(mx), static_cast<int>(my), static_cast<int>(nz)};
-    return Vec3(mx * L + nz * box.offset, my * L, nz * L);
+  const auto lattice = [&](const Vec3& v, std::array<int, 3>& n) {
+    return nearest_lattice_vector(box, v, n);
   };
   // The percolation walk has carried every fiber's centre along its floc's contacts.
   std::vector<std::vector<int>> members_of(percolation.sizes.size());
@@ -66,16 +75,14 @@ ExtractedFloc extract_floc(const State& s, const LeesEdwardsBox& box,
   const auto& spans = percolation.spans[static_cast<std::size_t>(floc)];
   out.spanned = spans[0] || spans[1] || spans[2];
   out.state.segments_per_fiber = s.segments_per_fiber;
-  const double L = box.side;
   for (int f = 0; f < s.fibers(); ++f) {
     if (percolation.floc_of_fiber[static_cast<std::size_t>(f)] != floc) continue;
     out.fibers.push_back(f);
     // The walk's centre minus the stored one, rounded to its lattice vector so that every
     // segment moves by the same exact vector.
-    const Vec3 d = percolation.unwrapped[static_cast<std::size_t>(f)] - fiber_center(s, f);
-    const double nz = std::round(d.z() / L), my = std::round(d.y() / L);
-    const double mx = std::round((d.x() - nz * box.offset) / L);
-    const Vec3 shift(mx * L + nz * box.offset, my * L, nz * L);
+    std::array<int, 3> image{};
+    const Vec3 shift = nearest_lattice_vector(
+        box, percolation.unwrapped[static_cast<std::size_t>(f)] - fiber_center(s, f), image);
     for (int i = s.first_segment(f); i < s.first_segment(f) + s.segments_per_fiber; ++i) {
       out.state.r.push_back(s.r[static_cast<std::size_t>(i)] + shift);
       out.state.q.push_back(s.q[static_cast<std::size_t>(i)]);
