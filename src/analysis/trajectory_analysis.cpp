@@ -160,7 +160,7 @@ void analyse_structure(const TrajectoryReader& reader, const WindowFrames& w,
   std::optional<PairDistributionAccumulator> g;
   if (pairs_defined) g.emplace(reader.box_side(), L, options.bin_width);
   State s;
-  s.segments_per_fiber = reader.segments_per_fiber();
+  s.set_fiber_lengths(reader.fiber_lengths());
   const int fibers = static_cast<int>(reader.fibers());
   Mat3 pp_sum = Mat3::Zero();
   NeighborSearch search(P, 1);  // one cell list for every frame
@@ -181,9 +181,9 @@ void analyse_structure(const TrajectoryReader& reader, const WindowFrames& w,
     pairs.clear();
     for (const Contact& c : contacts) pairs.push_back({c.seg_a, c.seg_b});
     const double fiber_contacts =
-        2.0 * static_cast<double>(fibers_in_contact(pairs, s.segments_per_fiber).size()) /
+        2.0 * static_cast<double>(fibers_in_contact(pairs, SegmentFibers(s)).size()) /
         static_cast<double>(fibers);
-    const double segment_contacts = contacts_per_fiber(pairs, s.segments_per_fiber, fibers);
+    const double segment_contacts = contacts_per_fiber(pairs, SegmentFibers(s), fibers);
     const auto large = std::count_if(spans.sizes.begin(), spans.sizes.end(), [&](int size) {
       return size >= kLargeFlocShare * fibers;
     });
@@ -328,7 +328,7 @@ TrajectoryAnalysis analyze_trajectory(const TrajectoryReader& reader,
   a.box = reader.box_side() / L;
   const auto spread = [&](const Frame& f) {
     State s;
-    s.segments_per_fiber = reader.segments_per_fiber();
+    s.set_fiber_lengths(reader.fiber_lengths());
     s.r = f.r;
     return largest_center_distance(s, f.box) / L;
   };

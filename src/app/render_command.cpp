@@ -128,7 +128,7 @@ struct DrawableTrajectory {
   // frame's first bin holds a fraction of a pair at N = 160, so one frame alone says nothing.
   void count_frame_pairs() {
     State s;
-    s.segments_per_fiber = reader.segments_per_fiber();
+    s.set_fiber_lengths(reader.fiber_lengths());
     for (std::int64_t k = 0; k < reader.frames(); ++k) {
       const Frame f = reader.read_frame(k);
       s.r = f.r;
@@ -200,7 +200,7 @@ struct DrawableTrajectory {
   std::vector<std::string> unwrap(const Frame& f, const std::vector<int>& tracked,
                                   render::Frame& rf) const {
     State s;
-    s.segments_per_fiber = reader.segments_per_fiber();
+    s.set_fiber_lengths(reader.fiber_lengths());
     s.r = f.r;
     s.q = f.q;
     const FlocUnwrap u = unwrap_flocs(P, s, f.box);

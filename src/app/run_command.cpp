@@ -71,8 +71,8 @@ FrameObservables observe(const Simulation& sim) {
   pairs.reserve(sim.contacts().size());
   for (const Contact& c : sim.contacts()) pairs.push_back({c.seg_a, c.seg_b});
   FrameObservables obs;
-  obs.contacts_per_fiber = contacts_per_fiber(pairs, s.segments_per_fiber, s.fibers());
-  const Flocs flocs = find_flocs(s.fibers(), fibers_in_contact(pairs, s.segments_per_fiber));
+  obs.contacts_per_fiber = contacts_per_fiber(pairs, SegmentFibers(s), s.fibers());
+  const Flocs flocs = find_flocs(s.fibers(), fibers_in_contact(pairs, SegmentFibers(s)));
   obs.floc_id.assign(flocs.floc_of_fiber.begin(), flocs.floc_of_fiber.end());
   obs.stress = particle_stress(sim);
   const Mat3 pp = orientation_tensor(s);

@@ -28,9 +28,10 @@ int rows_per_joint(const Params& P) {
 
 void write_joint_rows(const Params& P, const State& s, int fiber, double dt, ConstraintRow* out) {
   const double beta_over_dt = P.spec.drift_beta / dt;
-  const Vec3 K = joint_stiffness(P);
-  const int first = s.first_segment(fiber);
-  for (int i = first; i + 1 < first + s.segments_per_fiber; ++i) {
+  // The fiber's own stiffness; a component that another class has and this one lacks keeps its
+  // slot as an empty row (J = 0, lambda = 0), so that every joint has rows_per_joint(P) rows.
+  const Vec3 K = joint_stiffness(P, P.fiber(fiber)), K_any = joint_stiffness(P);
+  for (int i = s.first_segment(fiber); i + 1 < s.end_segment(fiber); ++i) {
     const Vec3 p_i = axis(s.q[i]), p_n = axis(s.q[i + 1]);
     const Vec3 G_i = P.l * p_i, G_n = -P.l * p_n;  // joint point relative to each centre
     const Vec3 g = s.r[i] + G_i - (s.r[i + 1] + G_n);
@@ -57,11 +58,16 @@ void write_joint_rows(const Params& P, const State& s, int fiber, double dt, Con
     }
     if (P.spec.bending == Bending::implicit) {
       for (int k = 0; k < 3; ++k) {
-        if (K[k] <= 0.0) continue;
-        const Vec3 e_k = s.q[i + 1] * Vec3::Unit(k);
+        if (K_any[k] <= 0.0) continue;
         ConstraintRow row;
         row.seg_a = i;
         row.seg_b = i + 1;
+        if (K[k] <= 0.0) {
+          row.compliance = 1.0;
+          *out++ = row;
+          continue;
+        }
+        const Vec3 e_k = s.q[i + 1] * Vec3::Unit(k);
         row.J_a.tail<3>() = -e_k;
         row.J_b.tail<3>() = e_k;
         row.compliance = 1.0 / (K[k] * dt);

@@ -15,7 +15,10 @@
 
 namespace flocsim {
 
-// Joint stiffness diagonal (e1, e2, e3 of the body frame of segment i+1) [eta0 gammadot b^3].
+// Joint stiffness diagonal (e1, e2, e3 of the body frame of segment i+1) of a fiber of class
+// `c` [eta0 gammadot b^3].
+Vec3 joint_stiffness(const Params& P, const FiberClass& c);
+// The largest of each component over the classes: a component with a row at any joint.
 Vec3 joint_stiffness(const Params& P);
 
 // Adds the elastic torques of every joint to `torque` (one entry per segment).

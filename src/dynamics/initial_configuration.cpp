@@ -32,21 +32,21 @@ constexpr int kAttemptsPerFiber = 2000;
 
 // True if segment `i` of `s` overlaps any earlier fiber or a non-adjacent segment of its own.
 bool overlaps(const Params& P, const LeesEdwardsBox& box, const State& s, int fiber) {
-  const int first = s.first_segment(fiber);
-  const double reach = P.L + 2.0;  // centres of overlapping fibers are closer than this
+  const int first = s.first_segment(fiber), end = s.end_segment(fiber);
+  const double reach = P.longest_fiber() + 2.0;  // centres of overlapping fibers are closer
   const Vec3 c = fiber_center(s, fiber);
-  for (int i = first; i < first + P.N_seg; ++i) {
+  for (int i = first; i < end; ++i) {
     const Vec3 p_i = axis(s.q[i]);
-    for (int j = i + 2; j < first + P.N_seg; ++j) {
+    for (int j = i + 2; j < end; ++j) {
       const auto k = spherocylinder_contact(s.r[i], p_i, P.l, s.r[j], axis(s.q[j]), P.l);
       if (k.gap <= 0.0) return true;
     }
   }
   for (int f = 0; f < fiber; ++f) {
     if (box.minimum_image(fiber_center(s, f) - c).norm() > reach) continue;
-    for (int i = first; i < first + P.N_seg; ++i) {
+    for (int i = first; i < end; ++i) {
       const Vec3 p_i = axis(s.q[i]);
-      for (int j = s.first_segment(f); j < s.first_segment(f) + P.N_seg; ++j) {
+      for (int j = s.first_segment(f); j < s.end_segment(f); ++j) {
         const Vec3 rj = s.r[i] + box.minimum_image(s.r[j] - s.r[i]);
         const auto k = spherocylinder_contact(s.r[i], p_i, P.l, rj, axis(s.q[j]), P.l);
         if (k.gap <= 0.0) return true;
@@ -62,30 +62,33 @@ State random_suspension(const Params& P, std::uint64_t seed) {
   SplitMix64 rng(seed);
   const LeesEdwardsBox box = LeesEdwardsBox::at_strain(P.box_side, 0.0);
   State s;
-  s.segments_per_fiber = P.N_seg;
-  s.r.reserve(static_cast<std::size_t>(P.N_fib) * P.N_seg);
-  s.q.reserve(static_cast<std::size_t>(P.N_fib) * P.N_seg);
+  s.set_fiber_lengths(P.fiber_lengths());  // the whole layout; segments follow fiber by fiber
+  s.r.reserve(static_cast<std::size_t>(P.total_segments()));
+  s.q.reserve(static_cast<std::size_t>(P.total_segments()));
   for (int f = 0; f < P.N_fib; ++f) {
+    const FiberClass& fiber_class = P.fiber(f);
     bool placed = false;
     for (int attempt = 0; attempt < kAttemptsPerFiber && !placed; ++attempt) {
       const Vec3 centre(rng.uniform() * P.box_side, rng.uniform() * P.box_side,
                         rng.uniform() * P.box_side);
-      append_equilibrium_fiber(P, centre, rng.rotation(), s);
+      append_equilibrium_fiber(P, fiber_class, centre, rng.rotation(), s);
       placed = !overlaps(P, box, s, f);
       if (!placed) {
-        s.r.resize(s.r.size() - P.N_seg);
-        s.q.resize(s.q.size() - P.N_seg);
+        s.r.resize(s.r.size() - fiber_class.N_seg);
+        s.q.resize(s.q.size() - fiber_class.N_seg);
       }
-      if (!placed && f == 0 && attempt == 0) {
-        // The first fiber meets only itself: a failure is the shape, not the concentration.
+      if (!placed && f == fiber_class.first_fiber && attempt == 0) {
+        // A fiber alone meets only itself: a failure is the shape, not the concentration.
         State probe;
-        probe.segments_per_fiber = P.N_seg;
-        append_equilibrium_fiber(P, centre, Quat::Identity(), probe);
+        probe.segments_per_fiber = fiber_class.N_seg;
+        append_equilibrium_fiber(P, fiber_class, centre, Quat::Identity(), probe);
         if (overlaps(P, box, probe, 0))
           throw std::runtime_error(fmt::format(
               "the equilibrium shape overlaps itself (theta_eq = {}, phi_eq = {}, N_seg = {}): "
-              "reduce fiber.theta_eq or change fiber.phi_eq",
-              P.spec.theta_eq, P.spec.phi_eq, P.N_seg));
+              "reduce {} or change {}",
+              fiber_class.theta_eq, fiber_class.phi_eq, fiber_class.N_seg,
+              P.polydisperse() ? "classes.theta_eq" : "fiber.theta_eq",
+              P.polydisperse() ? "classes.phi_eq" : "fiber.phi_eq"));
       }
     }
     if (!placed)
@@ -111,18 +114,29 @@ std::string vec_text(const Vec3& v) { return fmt::format("({:.6g}, {:.6g}, {:.6g
 }  // namespace
 
 void check_configuration(const Params& P, const State& s) {
-  if (s.segments_per_fiber != P.N_seg)
-    throw ConfigurationError(fmt::format(
-        "{} segments per fiber, the scene has fiber.segments = {}; allowed: fibers of "
-        "fiber.segments segments",
-        s.segments_per_fiber, P.N_seg));
-  if (s.q.size() != s.r.size() || s.segments() % P.N_seg != 0)
-    throw ConfigurationError(fmt::format(
-        "{} segments, not a multiple of fiber.segments = {}; allowed: whole fibers",
-        s.segments(), P.N_seg));
+  if (!P.polydisperse()) {
+    if (s.segments_per_fiber != P.N_seg)
+      throw ConfigurationError(fmt::format(
+          "{} segments per fiber, the scene has fiber.segments = {}; allowed: fibers of "
+          "fiber.segments segments",
+          s.segments_per_fiber, P.N_seg));
+    if (s.q.size() != s.r.size() || s.segments() % P.N_seg != 0)
+      throw ConfigurationError(fmt::format(
+          "{} segments, not a multiple of fiber.segments = {}; allowed: whole fibers",
+          s.segments(), P.N_seg));
+  }
   if (s.fibers() != P.N_fib)
     throw ConfigurationError(fmt::format("{} fibers where the run has N_fib = {}", s.fibers(),
                                          P.N_fib));
+  if (s.q.size() != s.r.size() || s.fiber_lengths() != P.fiber_lengths()) {
+    std::string counts;
+    for (const FiberClass& c : P.classes)
+      counts += fmt::format("{}{} of {} segments", counts.empty() ? "" : ", ", c.count, c.N_seg);
+    throw ConfigurationError(fmt::format(
+        "the fibers' segment counts are not those of the scene's [classes]; allowed: fibers in "
+        "class order, {}",
+        counts));
+  }
   for (int i = 0; i < s.segments(); ++i) {
     if (!s.r[i].allFinite() || !s.q[i].coeffs().allFinite())
       throw ConfigurationError(fmt::format("fiber {}, segment {}: a position or orientation is "
@@ -135,7 +149,7 @@ void check_configuration(const Params& P, const State& s) {
   }
   for (int f = 0; f < s.fibers(); ++f) {
     const int first = s.first_segment(f);
-    for (int i = first; i + 1 < first + P.N_seg; ++i) {
+    for (int i = first; i + 1 < s.end_segment(f); ++i) {
       const Vec3 p_i = axis(s.q[i]), p_next = axis(s.q[i + 1]);
       const double gap = (s.r[i] + P.l * p_i - s.r[i + 1] + P.l * p_next).norm();
       if (!(gap <= kConfigurationJointTolerance * P.l))
@@ -167,7 +181,7 @@ void check_configuration(const Params& P, const State& s) {
   const LeesEdwardsBox box = LeesEdwardsBox::at_strain(P.box_side, s.strain, P.spec.shear_rate);
   std::vector<Vec3> centres(static_cast<std::size_t>(s.fibers()));
   for (int f = 0; f < s.fibers(); ++f) centres[static_cast<std::size_t>(f)] = fiber_center(s, f);
-  const double reach = P.L + 2.0;
+  const double reach = P.longest_fiber() + 2.0;
   const auto overlap = [&](int i, int j, const char* what) {
     const Vec3 rj = s.r[i] + box.minimum_image(s.r[j] - s.r[i]);
     const auto k = spherocylinder_contact(s.r[i], axis(s.q[i]), P.l, rj, axis(s.q[j]), P.l);
@@ -181,14 +195,14 @@ void check_configuration(const Params& P, const State& s) {
     }
   };
   for (int f = 0; f < s.fibers(); ++f) {
-    const int first = s.first_segment(f);
-    for (int i = first; i < first + P.N_seg; ++i)
-      for (int j = i + 2; j < first + P.N_seg; ++j) overlap(i, j, "a fiber overlaps itself");
+    const int first = s.first_segment(f), end = s.end_segment(f);
+    for (int i = first; i < end; ++i)
+      for (int j = i + 2; j < end; ++j) overlap(i, j, "a fiber overlaps itself");
     for (int g = f + 1; g < s.fibers(); ++g) {
       const auto fg = static_cast<std::size_t>(g), ff = static_cast<std::size_t>(f);
       if (box.minimum_image(centres[fg] - centres[ff]).norm() > reach) continue;
-      for (int i = first; i < first + P.N_seg; ++i)
-        for (int j = s.first_segment(g); j < s.first_segment(g) + P.N_seg; ++j)
+      for (int i = first; i < end; ++i)
+        for (int j = s.first_segment(g); j < s.end_segment(g); ++j)
           overlap(i, j, "fibers overlap");
     }
   }

@@ -25,9 +25,10 @@ void SegmentLoads::reset(int segments) {
 
 Simulation::Simulation(const Params& P, State initial, int threads)
     : P_(P), s_(std::move(initial)), threads_(std::max(1, threads)), step_dt_(P.spec.dt) {
-  if (s_.segments_per_fiber != P_.N_seg)
-    throw std::invalid_argument(fmt::format("state has {} segments per fiber, parameters {}",
-                                            s_.segments_per_fiber, P_.N_seg));
+  if (s_.fiber_lengths() != P_.fiber_lengths())
+    throw std::invalid_argument(fmt::format(
+        "the state's fibers ({} of them, {} segments) are not those of the parameters ({}, {})",
+        s_.fibers(), s_.segments(), P_.N_fib, P_.total_segments()));
   pool_ = std::make_unique<WorkerPool>(threads_);
   for (int t = 0; t < threads_; ++t) solvers_.push_back(std::make_unique<RowSystemSolver>());
   resolve_seconds_.assign(threads_, 0.0);
@@ -252,8 +253,9 @@ void Simulation::solve_constraints() {
 
   // Joint rows of every fiber, contiguous per fiber (written by each cluster's thread below,
   // with the mobilities of its segments), then the rows of the contacts.
-  const int rows_per_fiber = rows_per_joint(P_) * (P_.N_seg - 1);
-  rows_.resize(static_cast<std::size_t>(s_.fibers() * rows_per_fiber));
+  // Fiber f's rows start at rows_per_joint (joints before f) (Simulation::joint_rows_of).
+  const int rpj = rows_per_joint(P_);
+  rows_.resize(static_cast<std::size_t>(rpj) * (s_.segments() - s_.fibers()));
   joint_rows_ = static_cast<int>(rows_.size());
   const LeesEdwardsBox b = box();
   const int ncontacts = static_cast<int>(contacts_.size());
@@ -341,8 +343,9 @@ void Simulation::solve_constraints() {
       const int cluster = order[k];
       if (interrupt_requested()) return;
       for (int f : clusters[cluster]) {
-        write_joint_rows(P_, s_, f, dt, rows_.data() + static_cast<std::size_t>(f) * rows_per_fiber);
-        for (int i = s_.first_segment(f); i < s_.first_segment(f) + P_.N_seg; ++i) {
+        write_joint_rows(P_, s_, f, dt,
+                         rows_.data() + static_cast<std::size_t>(rpj) * s_.joints_before(f));
+        for (int i = s_.first_segment(f); i < s_.end_segment(f); ++i) {
           const Vec3 p = axis(s_.q[i]);
           M_[i] = segment_mobility(P_, p);
           V_inf_[i] = free_segment_velocity(P_, s_.r[i], p);
@@ -397,7 +400,6 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
                                ClusterFactorization* cache, int& iterations) {
   RowSystemSolver& solver = *solvers_[thread];
   const int rpj = rows_per_joint(P_);
-  const int rows_per_fiber = rpj * (P_.N_seg - 1);
   std::vector<int> cluster_contacts;  // contacts whose friction this cluster decides
   for (int f : fibers)
     for (int c : contacts_of_fiber_[f])
@@ -420,8 +422,10 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
   for (int direction_passes = 0;;) {
     if (interrupt_requested()) return true;  // solve_constraints throws once all have stopped
     row_ids.clear();
-    for (int f : fibers)
-      for (int k = 0; k < rows_per_fiber; ++k) row_ids.push_back(f * rows_per_fiber + k);
+    for (int f : fibers) {
+      const int first_row = rpj * s_.joints_before(f), rows = rpj * (s_.segments_of(f) - 1);
+      for (int k = 0; k < rows; ++k) row_ids.push_back(first_row + k);
+    }
     for (int c : cluster_contacts) {
       if (normal_row_[c] >= 0) row_ids.push_back(normal_row_[c]);
       if (contact_row_[c] >= 0) {  // released contacts keep theirs as dead rows
@@ -429,7 +433,8 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
         row_ids.push_back(contact_row_[c] + 1);
       }
     }
-    const bool chain = row_ids.size() == static_cast<std::size_t>(rows_per_fiber);
+    const bool chain = fibers.size() == 1 &&
+                       row_ids.size() == static_cast<std::size_t>(rpj) * (s_.segments_of(fibers[0]) - 1);
     if (!solver.solve(rows_, row_ids, M_, V_, lambda_, chain ? 2 * rpj - 1 : -1, cache))
       return false;
 
@@ -495,11 +500,12 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
 
     // Solve again from the free velocities with the new kinetic loads.
     for (int f : fibers)
-      for (int i = 0; i < P_.N_seg; ++i) loads_.friction_kinetic[s_.first_segment(f) + i].setZero();
+      for (int i = s_.first_segment(f); i < s_.end_segment(f); ++i)
+        loads_.friction_kinetic[i].setZero();
     for (int c : cluster_contacts)
       if (!contacts_[c].stuck) add_friction_load(contacts_[c], loads_.friction_kinetic);
     for (int f : fibers)
-      for (int i = 0; i < P_.N_seg; ++i) set_free_velocity(s_.first_segment(f) + i);
+      for (int i = s_.first_segment(f); i < s_.end_segment(f); ++i) set_free_velocity(i);
   }
 }
 
@@ -528,7 +534,7 @@ void Simulation::integrate_euler(double dt, double strain_after) {
 }
 
 void Simulation::close_joints(int fiber) {
-  const int first = s_.first_segment(fiber), n = s_.segments_per_fiber;
+  const int first = s_.first_segment(fiber), n = s_.segments_of(fiber);
   if (n == 1) return;
   Vec3 com = Vec3::Zero(), x = Vec3::Zero(), x_sum = Vec3::Zero();
   for (int i = 0; i < n; ++i) com += s_.r[first + i];

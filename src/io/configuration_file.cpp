@@ -49,7 +49,7 @@ ConfigurationFile read_h5md(const std::string& path, int frame) {
           "0, where the fibers near the z faces would meet other images; allowed: a frame at a "
           "whole strain (offset 0)",
           c.source, phase));
-    c.state.segments_per_fiber = reader.segments_per_fiber();
+    c.state.set_fiber_lengths(reader.fiber_lengths());
     c.state.r = f.r;
     c.state.q = f.q;
     c.box_side = reader.box_side();
@@ -167,13 +167,9 @@ ConfigurationFile read_text(const std::string& path) {
         "{}: no segments; allowed: a 'box SIDE' line and one line per segment (format in "
         "src/io/configuration_file.h)",
         path));
-  for (std::size_t f = 1; f < segments_of_fiber.size(); ++f)
-    if (segments_of_fiber[f] != segments_of_fiber[0])
-      throw ConfigurationError(fmt::format(
-          "{}: fiber {} has {} segments where fiber 0 has {}; allowed: every fiber with the "
-          "same number of segments (fiber.segments)",
-          path, f, segments_of_fiber[f], segments_of_fiber[0]));
-  c.state.segments_per_fiber = segments_of_fiber[0];
+  // Fibers of different lengths are a polydisperse configuration: resolve_initial_configuration()
+  // takes it only for a scene whose [classes] have those lengths.
+  c.state.set_fiber_lengths(segments_of_fiber);
   return c;
 }
 
@@ -261,6 +257,9 @@ State resolve_initial_configuration(Scene& scene) {
       return random_suspension(make_params(scene.model), scene.model.seed);
     case InitialKind::star: {
       const std::string source = "initial.configuration = \"star\"";
+      if (!scene.model.class_fraction.empty())
+        throw ConfigurationError(source + ": the star is five fibers of [fiber]; allowed: a "
+                                 "scene without [classes]");
       const double side = make_params(scene.model).box_side;
       apply_configuration_size(scene, kStarFibers, side, source);
       const Params P = make_params(scene.model);
@@ -284,15 +283,20 @@ State resolve_initial_configuration(Scene& scene) {
         throw ConfigurationError(fmt::format(
             "{}: its fibers have fiber.joint = \"{}\", the scene \"{}\"; allowed: the same joint",
             c.source, c.joint, to_string(m.joint)));
-      if (c.state.segments_per_fiber != m.segments)
+      if (m.class_fraction.empty() && !c.state.uniform()) {
+        int odd = 0;  // the first fiber whose length differs from the first's
+        while (c.state.segments_of(odd) == c.state.segments_of(0)) ++odd;
+        throw ConfigurationError(fmt::format(
+            "{}: fiber {} has {} segments where fiber 0 has {}, and the scene has no [classes]; "
+            "allowed: every fiber of fiber.segments = {} segments, or [classes] with the "
+            "file's lengths in class order",
+            c.source, odd, c.state.segments_of(odd), c.state.segments_of(0), m.segments));
+      }
+      if (m.class_fraction.empty() && c.state.segments_per_fiber != m.segments)
         throw ConfigurationError(fmt::format(
             "{}: fibers of {} segments, the scene has fiber.segments = {}; allowed: the same "
             "number of segments per fiber",
             c.source, c.state.segments_per_fiber, m.segments));
-      if (c.state.segments() % c.state.segments_per_fiber != 0)
-        throw ConfigurationError(fmt::format(
-            "{}: {} segments, not a multiple of {} segments per fiber; allowed: whole fibers",
-            c.source, c.state.segments(), c.state.segments_per_fiber));
       apply_configuration_size(scene, c.state.fibers(), c.box_side, c.source);
       const Params P = make_params(scene.model);
       try {

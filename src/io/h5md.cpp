@@ -1,6 +1,7 @@
 #include "io/h5md.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <hdf5.h>
 
 #include <algorithm>
@@ -723,15 +724,20 @@ std::map<std::string, hsize_t> checkpoint_series_lengths(hid_t checkpoint) {
 // What a checkpoint must agree with: the trajectory it belongs to and the run's parameters.
 struct RunShape {
   int segments = 0;
-  int segments_per_fiber = 0;
+  int segments_per_fiber = 0;    // 0: fibers of different lengths
+  std::vector<int> fiber_lengths;  // segments of each fiber
   double dt = 0.0;      // [strain]
   double strain = 0.0;  // the run's total strain
   hsize_t frames = 0;   // frames in the trajectory
 };
 
-RunShape run_shape(hid_t file, int segments, int segments_per_fiber, hsize_t frames) {
+RunShape run_shape(hid_t file, const std::vector<int>& fiber_lengths, hsize_t frames) {
   Handle parameters = open_group(file, "/parameters");
-  RunShape r{segments, segments_per_fiber, 0.0, 0.0, frames};
+  State layout;
+  layout.set_fiber_lengths(fiber_lengths);
+  int segments = 0;
+  for (int n : fiber_lengths) segments += n;
+  RunShape r{segments, layout.segments_per_fiber, fiber_lengths, 0.0, 0.0, frames};
   for (auto [name, value] : {std::pair{"dt", &r.dt}, std::pair{"strain", &r.strain}}) {
     const AttributeValue v = read_attribute(parameters.get(), name, "/parameters");
     const double* d = std::get_if<double>(&v);
@@ -756,7 +762,7 @@ std::optional<Checkpoint> read_checkpoint_group(hid_t file, const RunShape& run)
   if (spf != run.segments_per_fiber)
     bad_file(fmt::format("/checkpoint: segments_per_fiber = {}; the trajectory has {}", spf,
                          run.segments_per_fiber));
-  c.state.segments_per_fiber = run.segments_per_fiber;
+  c.state.set_fiber_lengths(run.fiber_lengths);
   if (c.frames < 0 || static_cast<hsize_t>(c.frames) > run.frames)
     bad_file(fmt::format("/checkpoint: frames = {}; the trajectory holds {}", c.frames,
                          run.frames));
@@ -817,9 +823,11 @@ void put_extras(hid_t checkpoint, const char* group_name,
 }
 
 // The time-independent shape of a trajectory, checked against itself: the segments are whole
-// fibers of `segments_per_fiber`, in the order fiber_index gives, and the box has a side.
+// fibers of `segments_per_fiber`, or with segments_per_fiber = 0 (a polydisperse run) runs of
+// one fiber_index each, fiber after fiber; and the box has a side.
 struct Layout {
   int segments_per_fiber = 0;
+  std::vector<int> fiber_lengths;  // segments of each fiber
   int segments = 0;
   int fibers = 0;
   double box_side = 0.0;         // [b]
@@ -834,9 +842,9 @@ Layout read_layout(hid_t f) {
   Handle parameters = open_group(f, "/parameters");
   const std::int64_t spf =
       read_integer_attribute(parameters.get(), "segments_per_fiber", "/parameters");
-  if (spf < 1 || spf > kMaxSegmentsPerFiber)
-    bad_file(fmt::format("/parameters: segments_per_fiber = {}; must be 1 to {}", spf,
-                         kMaxSegmentsPerFiber));
+  if (spf < 0 || spf > kMaxSegmentsPerFiber)
+    bad_file(fmt::format("/parameters: segments_per_fiber = {}; must be 0 (fibers of different "
+                         "lengths) or 1 to {}", spf, kMaxSegmentsPerFiber));
   l.segments_per_fiber = static_cast<int>(spf);
 
   const char* index_path = "/particles/segments/fiber_index";
@@ -848,16 +856,48 @@ Layout read_layout(hid_t f) {
                          dims_text(dims)));
   l.fiber_index = read_all<std::int32_t>(index_set.get(), H5T_NATIVE_INT32, index_path);
   l.segments = static_cast<int>(l.fiber_index.size());
-  if (l.segments % l.segments_per_fiber != 0)
-    bad_file(fmt::format("{}: {} segments are not whole fibers of segments_per_fiber = {}",
-                         index_path, l.segments, l.segments_per_fiber));
-  l.fibers = l.segments / l.segments_per_fiber;
-  for (int i = 0; i < l.segments; ++i) {
-    if (l.fiber_index[i] != i / l.segments_per_fiber)
-      bad_file(fmt::format("{}: segment {} is in fiber {}; with segments_per_fiber = {} it is in "
-                           "fiber {}",
-                           index_path, i, l.fiber_index[i], l.segments_per_fiber,
-                           i / l.segments_per_fiber));
+  if (l.segments_per_fiber == 0) {
+    // Runs of equal indices 0, 1, 2, ...: each fiber's segments together, fibers in order.
+    for (int i = 0; i < l.segments; ++i) {
+      if (i > 0 && l.fiber_index[i] == l.fiber_index[i - 1]) {
+        ++l.fiber_lengths.back();
+      } else if (l.fiber_index[i] == static_cast<int>(l.fiber_lengths.size())) {
+        l.fiber_lengths.push_back(1);
+      } else {
+        bad_file(fmt::format("{}: segment {} is in fiber {}; fibers must follow in order, each "
+                             "with its segments together",
+                             index_path, i, l.fiber_index[i]));
+      }
+    }
+    l.fibers = static_cast<int>(l.fiber_lengths.size());
+    if (std::adjacent_find(l.fiber_lengths.begin(), l.fiber_lengths.end(),
+                           std::not_equal_to<>()) == l.fiber_lengths.end())
+      bad_file(fmt::format("/parameters: segments_per_fiber = 0 (fibers of different lengths), "
+                           "but every fiber of {} has {} segments",
+                           index_path, l.fiber_lengths.front()));
+    if (exists(parameters.get(), "fiber_segments")) {
+      Handle d = own(H5Dopen2(parameters.get(), "fiber_segments", H5P_DEFAULT),
+                     "/parameters/fiber_segments");
+      expect_dims(d.get(), {static_cast<hsize_t>(l.fibers)}, "/parameters/fiber_segments",
+                  "one entry per fiber");
+      const auto stored = read_all<std::int32_t>(d.get(), H5T_NATIVE_INT32,
+                                                 "/parameters/fiber_segments");
+      if (!std::equal(stored.begin(), stored.end(), l.fiber_lengths.begin()))
+        bad_file(fmt::format("/parameters/fiber_segments disagrees with {}", index_path));
+    }
+  } else {
+    if (l.segments % l.segments_per_fiber != 0)
+      bad_file(fmt::format("{}: {} segments are not whole fibers of segments_per_fiber = {}",
+                           index_path, l.segments, l.segments_per_fiber));
+    l.fibers = l.segments / l.segments_per_fiber;
+    for (int i = 0; i < l.segments; ++i) {
+      if (l.fiber_index[i] != i / l.segments_per_fiber)
+        bad_file(fmt::format("{}: segment {} is in fiber {}; with segments_per_fiber = {} it is "
+                             "in fiber {}",
+                             index_path, i, l.fiber_index[i], l.segments_per_fiber,
+                             i / l.segments_per_fiber));
+    }
+    l.fiber_lengths.assign(static_cast<std::size_t>(l.fibers), l.segments_per_fiber);
   }
   if (check(H5Aexists(parameters.get(), "total_segments"), "/parameters") > 0) {
     const std::int64_t total =
@@ -890,6 +930,45 @@ std::array<double, 9> image_lattice(const LeesEdwardsBox& box) {
   return {box.side, 0.0, 0.0, 0.0, box.side, 0.0, box.offset, 0.0, box.side};
 }
 
+// A TOML list of the values, e.g. "[0.5, 0.5]".
+template <class T>
+std::string list_text(const std::vector<T>& values) {
+  return fmt::format("[{}]", fmt::join(values, ", "));
+}
+
+// The common segment count of fibers of these lengths, or 0 if they differ.
+int uniform_length(const std::vector<int>& fiber_lengths) {
+  State layout;
+  layout.set_fiber_lengths(fiber_lengths);
+  return layout.segments_per_fiber;
+}
+
+// /parameters of a polydisperse run: each fiber's class and the values it has from it.
+void write_fiber_parameters(hid_t parameters, const Params& p) {
+  const auto n = static_cast<hsize_t>(p.N_fib);
+  std::vector<std::int32_t> fiber_class(n), segments(n);
+  std::vector<double> stiffness(n), theta_eq(n), phi_eq(n);
+  for (int f = 0; f < p.N_fib; ++f) {
+    const FiberClass& c = p.fiber(f);
+    fiber_class[f] = p.fiber_class[f];
+    segments[f] = c.N_seg;
+    stiffness[f] = c.stiffness;
+    theta_eq[f] = c.theta_eq;
+    phi_eq[f] = c.phi_eq;
+  }
+  for (const auto& [name, values] : {std::pair{"fiber_class", &fiber_class},
+                                     std::pair{"fiber_segments", &segments}}) {
+    Handle d = create_dataset(parameters, name, H5T_STD_I32LE, {n});
+    write_all(d.get(), H5T_NATIVE_INT32, values->data(), name);
+  }
+  for (const auto& [name, values] : {std::pair{"fiber_stiffness", &stiffness},
+                                     std::pair{"fiber_theta_eq", &theta_eq},
+                                     std::pair{"fiber_phi_eq", &phi_eq}}) {
+    Handle d = create_dataset(parameters, name, H5T_IEEE_F64LE, {n});
+    write_all(d.get(), H5T_NATIVE_DOUBLE, values->data(), name);
+  }
+}
+
 }  // namespace
 
 // -----------------------------------------------------------------------------------------------
@@ -899,7 +978,8 @@ std::vector<NamedValue> parameter_attributes(const Params& p) {
   using I = std::int64_t;
   return {
       // The user's parameters (ModelSpec), under their scene key names.
-      {"segments_per_fiber", I{p.N_seg}, "N_seg (fiber.segments)"},
+      {"segments_per_fiber", I{p.polydisperse() ? uniform_length(p.fiber_lengths()) : p.N_seg},
+       "N_seg (fiber.segments); 0: fibers of different lengths (/parameters/fiber_segments)"},
       {"aspect_ratio", s.aspect_ratio, "r_p = L/d"},
       {"stiffness", s.stiffness, "S_eff = E_Y I/(eta0 gammadot L^4)"},
       {"stiffness_hard", s.stiffness_hard, "(S_eff)_hard; 0 = isotropic"},
@@ -930,11 +1010,19 @@ std::vector<NamedValue> parameter_attributes(const Params& p) {
       {"drift_beta", s.drift_beta, "constraint drift correction per step"},
       {"max_approach", s.max_approach, "largest gap closing per step / h_c (substeps beyond)"},
       {"seed", static_cast<I>(s.seed), "random seed of the initial configuration"},
+      // [classes] as TOML lists ([] = monodisperse); each fiber's values are the datasets
+      // /parameters/fiber_class, fiber_segments, fiber_stiffness, fiber_theta_eq, fiber_phi_eq.
+      {"class_fraction", list_text(s.class_fraction), "classes.fraction: share of N_fib"},
+      {"class_segments", list_text(s.class_segments), "classes.segments: N_seg of each class"},
+      {"class_stiffness", list_text(s.class_stiffness),
+       "classes.stiffness: S_eff of each class by its own length; [] = the E_Y I of [fiber]"},
+      {"class_theta_eq", list_text(s.class_theta_eq), "classes.theta_eq [rad]"},
+      {"class_phi_eq", list_text(s.class_phi_eq), "classes.phi_eq [rad]"},
       // Derived quantities (Params).
       {"fibers", I{p.N_fib}, "N_fib"},
-      {"total_segments", I{p.N_fib} * p.N_seg, "N_fib N_seg"},
+      {"total_segments", I{p.total_segments()}, "sum of N_seg over the fibers"},
       {"segment_half_length", p.l, "l [b]"},
-      {"fiber_length", p.L, "L = 2 l N_seg [b]"},
+      {"fiber_length", p.L, "L = 2 l N_seg [b]; polydisperse: the number-mean length"},
       {"bending_stiffness", p.EI, "EI = S_eff L^4 [eta0 gammadot b^4]"},
       {"kappa_b", p.kappa_b, "(kappa_b)_easy = EI/(2l) [eta0 gammadot b^3]"},
       {"kappa_hard", p.kappa_hard, "(kappa_b)_hard [eta0 gammadot b^3]"},
@@ -959,7 +1047,8 @@ struct TrajectoryWriter::Impl {
   std::string path;
   Handle file;
   int segments = 0;
-  int segments_per_fiber = 0;
+  int segments_per_fiber = 0;      // 0: fibers of different lengths
+  std::vector<int> fiber_lengths;  // segments of each fiber
   int fibers = 0;
   double box_side = 0.0;                     // [b]
   std::int64_t frames = 0;                   // length of the position series
@@ -1000,10 +1089,10 @@ struct TrajectoryWriter::Impl {
 
   void check_state(const State& s, const char* what) const {
     if (s.segments() != segments || s.segments_per_fiber != segments_per_fiber ||
-        s.q.size() != s.r.size()) {
+        s.q.size() != s.r.size() || (segments_per_fiber == 0 && s.fiber_lengths() != fiber_lengths)) {
       throw TrajectoryError(fmt::format(
           "{}: the state has {} positions, {} orientations, {} segments per fiber; the "
-          "trajectory {} segments of {} per fiber",
+          "trajectory {} segments of {} per fiber (0: the lengths of /parameters/fiber_segments)",
           what, s.r.size(), s.q.size(), s.segments_per_fiber, segments, segments_per_fiber));
     }
   }
@@ -1061,9 +1150,10 @@ TrajectoryWriter TrajectoryWriter::create(const std::string& path, const Params&
   return guarded(path, [&] {
     auto m = std::make_unique<Impl>();
     m->path = path;
-    m->segments_per_fiber = params.N_seg;
+    m->fiber_lengths = params.fiber_lengths();
+    m->segments_per_fiber = uniform_length(m->fiber_lengths);
     m->fibers = params.N_fib;
-    m->segments = params.N_fib * params.N_seg;
+    m->segments = params.total_segments();
     m->box_side = params.box_side;
 
     Handle fapl(journaled_file::access_plist());
@@ -1099,7 +1189,8 @@ TrajectoryWriter TrajectoryWriter::create(const std::string& path, const Params&
         m->add_series(kBoxEdges, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {3, 3}, nullptr);
 
         std::vector<std::int32_t> fiber_index(static_cast<std::size_t>(m->segments));
-        for (int i = 0; i < m->segments; ++i) fiber_index[i] = i / m->segments_per_fiber;
+        for (int fiber = 0, i = 0; fiber < m->fibers; ++fiber)
+          for (int k = 0; k < m->fiber_lengths[fiber]; ++k) fiber_index[i++] = fiber;
         Handle index_set =
             create_dataset(segments.get(), "fiber_index", H5T_STD_I32LE, {fiber_index.size()});
         write_all(index_set.get(), H5T_NATIVE_INT32, fiber_index.data(), "fiber_index");
@@ -1129,6 +1220,7 @@ TrajectoryWriter TrajectoryWriter::create(const std::string& path, const Params&
         for (const NamedValue& v : parameter_attributes(params)) {
           write_attribute(parameters.get(), v.name, v.value);
         }
+        if (params.polydisperse()) write_fiber_parameters(parameters.get(), params);
       }
       m->commit();
     });
@@ -1148,6 +1240,7 @@ TrajectoryWriter TrajectoryWriter::open_append(const std::string& path) {
     // Everything is checked before the first write: a file that does not fit is left as it was.
     const Layout layout = read_layout(f);
     m->segments_per_fiber = layout.segments_per_fiber;
+    m->fiber_lengths = layout.fiber_lengths;
     m->segments = layout.segments;
     m->fibers = layout.fibers;
     m->box_side = layout.box_side;
@@ -1177,8 +1270,7 @@ TrajectoryWriter TrajectoryWriter::open_append(const std::string& path) {
       throw TrajectoryFormatError("no checkpoint to resume from (the run ended before its first)");
     }
     const auto checkpoint_read =
-        read_checkpoint_group(f, run_shape(f, m->segments, m->segments_per_fiber,
-                                           m->at(kPosition).size()));
+        read_checkpoint_group(f, run_shape(f, m->fiber_lengths, m->at(kPosition).size()));
     Handle checkpoint = open_group(f, kCheckpoint);
     const auto frames = checkpoint_read->frames;
     const auto lengths = checkpoint_series_lengths(checkpoint.get());
@@ -1346,8 +1438,7 @@ std::optional<Checkpoint> TrajectoryWriter::checkpoint() const {
   return guarded(m.path, [&] {
     if (!m.file.valid()) throw TrajectoryError("trajectory already closed");
     return read_checkpoint_group(
-        m.file.get(), run_shape(m.file.get(), m.segments, m.segments_per_fiber,
-                                static_cast<hsize_t>(m.frames)));
+        m.file.get(), run_shape(m.file.get(), m.fiber_lengths, static_cast<hsize_t>(m.frames)));
   });
 }
 
@@ -1383,7 +1474,8 @@ struct TrajectoryReader::Impl {
   std::string path;
   Handle file;
   int segments = 0;
-  int segments_per_fiber = 0;
+  int segments_per_fiber = 0;      // 0: fibers of different lengths
+  std::vector<int> fiber_lengths;  // segments of each fiber
   int fibers = 0;
   double box_side = 0.0;
   double shear_rate = 1.0;  // of the Lees-Edwards box [gammadot]
@@ -1412,6 +1504,7 @@ TrajectoryReader TrajectoryReader::open(const std::string& path) {
     }
     const Layout layout = read_layout(f);
     m->segments_per_fiber = layout.segments_per_fiber;
+    m->fiber_lengths = layout.fiber_lengths;
     m->segments = layout.segments;
     m->fibers = layout.fibers;
     m->box_side = layout.box_side;
@@ -1495,6 +1588,9 @@ int TrajectoryReader::segments_per_fiber() const {
 int TrajectoryReader::fibers() const {
   return impl_->fibers;
 }
+const std::vector<int>& TrajectoryReader::fiber_lengths() const {
+  return impl_->fiber_lengths;
+}
 double TrajectoryReader::box_side() const {
   return impl_->box_side;
 }
@@ -1550,7 +1646,7 @@ Frame TrajectoryReader::read_frame(std::int64_t k) const {
 State TrajectoryReader::read_state(std::int64_t k) const {
   Frame frame = read_frame(k);
   State s;
-  s.segments_per_fiber = impl_->segments_per_fiber;
+  s.set_fiber_lengths(impl_->fiber_lengths);
   s.r = std::move(frame.r);
   s.q = std::move(frame.q);
   s.strain = frame.strain;
@@ -1599,7 +1695,7 @@ std::optional<Checkpoint> TrajectoryReader::read_checkpoint() const {
   const Impl& m = *impl_;
   return guarded_read(m.path, [&] {
     return read_checkpoint_group(
-        m.file.get(), run_shape(m.file.get(), m.segments, m.segments_per_fiber, m.steps.size()));
+        m.file.get(), run_shape(m.file.get(), m.fiber_lengths, m.steps.size()));
   });
 }
 

@@ -182,7 +182,8 @@ class TrajectoryReader {
 
   std::int64_t frames() const;
   int segments() const;
-  int segments_per_fiber() const;
+  int segments_per_fiber() const;  // 0: fibers of different lengths (fiber_lengths())
+  const std::vector<int>& fiber_lengths() const;  // segments of each fiber
   int fibers() const;
   double box_side() const;  // [b]
   const std::vector<std::int32_t>& fiber_index() const;

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <type_traits>
 #include <sstream>
 #include <utility>
 
@@ -257,6 +258,46 @@ KeyDef string_key(std::string section, std::string name, std::string doc, Field 
   return k;
 }
 
+// A list of numbers (integers accepted), e.g. [0.5, 0.5]; an empty list is allowed.
+template <class T, class Field>
+KeyDef list_key(std::string section, std::string name, std::string doc, Field field) {
+  const std::string allowed =
+      std::is_integral_v<T> ? "a list of integers, e.g. [3, 7]" : "a list of numbers, e.g. [0.5, 0.5]";
+  KeyDef k{std::move(section), std::move(name), std::move(doc), {}, {}};
+  k.read = [field, allowed](Scene& s, const toml::node& v, const KeyContext& at) {
+    const auto* array = v.as_array();
+    if (!array) wrong_type(at, v, allowed);
+    std::vector<T> values;
+    for (const toml::node& element : *array) {
+      if (const auto* i = element.as_integer()) {
+        const long long x = i->get();
+        if constexpr (std::is_integral_v<T>) {
+          if (x < INT_MIN || x > INT_MAX) out_of_range(at, node_text(v), allowed);
+        }
+        values.push_back(static_cast<T>(x));
+      } else if (const auto* f = element.as_floating_point(); f && !std::is_integral_v<T>) {
+        values.push_back(static_cast<T>(f->get()));
+      } else {
+        wrong_type(at, v, allowed);
+      }
+    }
+    field(s) = std::move(values);
+  };
+  k.show = [field](const Scene& s) -> std::optional<std::string> {
+    std::string out = "[";
+    const auto& values = field(s);
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      if constexpr (std::is_integral_v<T>) {
+        out += (i ? ", " : "") + std::to_string(values[i]);
+      } else {
+        out += (i ? ", " : "") + float_text(values[i]);
+      }
+    }
+    return out + "]";
+  };
+  return k;
+}
+
 template <class E>
 using Choices = std::vector<std::pair<std::string, E>>;
 
@@ -358,6 +399,28 @@ const std::vector<KeyDef>& schema() {
         "r_e of each segment's hydrodynamic spheroid; 0 = 0.7 r_p/N_seg "
         "(paper).",
         [](auto& s) -> auto& { return s.model.equivalent_aspect_ratio; }));
+
+    k.push_back(list_key<double>(
+        "classes", "fraction",
+        "A polydisperse suspension: classes of fibers, each this share of N_fib (at least two, "
+        "summing to 1; counts by largest remainders, fibers in class order). [] = every fiber "
+        "as [fiber]. L (of nL^3 and the box) is then the number-mean length.",
+        [](auto& s) -> auto& { return s.model.class_fraction; }));
+    k.push_back(list_key<int>(
+        "classes", "segments",
+        "N_seg of each class, at [fiber]'s segment length 2l = L/N_seg; [] = fiber.segments.",
+        [](auto& s) -> auto& { return s.model.class_segments; }));
+    k.push_back(list_key<double>(
+        "classes", "stiffness",
+        "S_eff of each class by its own length; [] = [fiber]'s E_Y I (the same material) for "
+        "every class.",
+        [](auto& s) -> auto& { return s.model.class_stiffness; }));
+    k.push_back(list_key<double>(
+        "classes", "theta_eq", "theta_eq of each class [rad]; [] = fiber.theta_eq.",
+        [](auto& s) -> auto& { return s.model.class_theta_eq; }));
+    k.push_back(list_key<double>(
+        "classes", "phi_eq", "phi_eq of each class [rad]; [] = fiber.phi_eq.",
+        [](auto& s) -> auto& { return s.model.class_phi_eq; }));
 
     k.push_back(number_key(
         "suspension", "concentration", "nL^3, with n = N_fib / V.",
@@ -824,6 +887,11 @@ void check_consistency(const Scene& s, const std::map<std::string, std::string>&
     throw SceneError(where("initial.star_gap"), "initial.star_gap", float_text(init.star_gap),
                      "out of range: the crossings would not start as contacts",
                      fmt::format("a gap in [0, contact.range = {}) [b]", float_text(s.model.range)));
+  }
+  if (init.configuration == InitialKind::star && !s.model.class_fraction.empty()) {
+    throw SceneError(where("classes.fraction"), "classes.fraction", "[...]",
+                     "the star (initial.configuration = \"star\") is five fibers of [fiber]",
+                     "classes.fraction = [] with the star");
   }
   const double half_box = 0.5 * s.model.box;  // [L]
   if (s.analysis.bin_width > half_box) {

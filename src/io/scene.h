@@ -4,6 +4,7 @@
 //   description = "..."
 //   [fiber]       segments, aspect_ratio, stiffness, stiffness_hard, twist_ratio,
 //                 theta_eq, phi_eq, joint, equivalent_aspect_ratio
+//   [classes]     fraction, segments, stiffness, theta_eq, phi_eq (polydisperse suspensions)
 //   [suspension]  concentration, box, fibers
 //   [contact]     mu_stat, mu_kin, repulsion, decay, range, attraction, attraction_decay
 //   [run]         dt, strain, flow, frame_every, checkpoint_every, threads, integrator, seed,

@@ -40,38 +40,39 @@ class DisjointSets {
   std::vector<int> parent_, size_;
 };
 
-void check_segments_per_fiber(int segments_per_fiber) {
+}  // namespace
+
+SegmentFibers::SegmentFibers(int segments_per_fiber) : segments_per_fiber_(segments_per_fiber) {
   if (segments_per_fiber <= 0) {
     throw std::invalid_argument(
         fmt::format("contact graph: segments_per_fiber = {}; must be > 0", segments_per_fiber));
   }
 }
 
-}  // namespace
+SegmentFibers::SegmentFibers(const State& s)
+    : segments_per_fiber_(s.segments_per_fiber), table_(s.segment_fiber) {}
 
-int inter_fiber_contacts(std::span<const SegmentPair> contacts, int segments_per_fiber) {
-  check_segments_per_fiber(segments_per_fiber);
+int inter_fiber_contacts(std::span<const SegmentPair> contacts, const SegmentFibers& fiber_of) {
   return static_cast<int>(std::count_if(contacts.begin(), contacts.end(), [&](SegmentPair c) {
-    return c.i / segments_per_fiber != c.j / segments_per_fiber;
+    return fiber_of(c.i) != fiber_of(c.j);
   }));
 }
 
-double contacts_per_fiber(std::span<const SegmentPair> contacts, int segments_per_fiber,
+double contacts_per_fiber(std::span<const SegmentPair> contacts, const SegmentFibers& fiber_of,
                           int fibers) {
   if (fibers <= 0) {
     throw std::invalid_argument(fmt::format("contact graph: fibers = {}; must be > 0", fibers));
   }
-  return 2.0 * inter_fiber_contacts(contacts, segments_per_fiber) / fibers;
+  return 2.0 * inter_fiber_contacts(contacts, fiber_of) / fibers;
 }
 
 std::vector<FiberPair> fibers_in_contact(std::span<const SegmentPair> contacts,
-                                         int segments_per_fiber) {
-  check_segments_per_fiber(segments_per_fiber);
+                                         const SegmentFibers& fiber_of) {
   std::vector<FiberPair> pairs;
   pairs.reserve(contacts.size());
   for (const SegmentPair c : contacts) {
-    const int a = c.i / segments_per_fiber;
-    const int b = c.j / segments_per_fiber;
+    const int a = fiber_of(c.i);
+    const int b = fiber_of(c.j);
     if (a != b) pairs.push_back({std::min(a, b), std::max(a, b)});
   }
   const auto key = [](FiberPair p) { return std::pair(p.a, p.b); };

@@ -18,7 +18,7 @@ double largest_center_distance(const State& s, const LeesEdwardsBox& box) {
 Cohesion cohesion(const State& s, const LeesEdwardsBox& box, std::span<const SegmentPair> contacts) {
   Cohesion c;
   c.fibers = s.fibers();
-  const Flocs flocs = find_flocs(c.fibers, fibers_in_contact(contacts, s.segments_per_fiber));
+  const Flocs flocs = find_flocs(c.fibers, fibers_in_contact(contacts, SegmentFibers(s)));
   c.largest_cluster = flocs.sizes.empty() ? std::min(c.fibers, 1) : flocs.sizes.front();
   c.largest_center_distance = largest_center_distance(s, box);
   return c;

@@ -74,20 +74,22 @@ ExtractedFloc extract_floc(const State& s, const LeesEdwardsBox& box,
   ExtractedFloc out;
   const auto& spans = percolation.spans[static_cast<std::size_t>(floc)];
   out.spanned = spans[0] || spans[1] || spans[2];
-  out.state.segments_per_fiber = s.segments_per_fiber;
+  std::vector<int> lengths;
   for (int f = 0; f < s.fibers(); ++f) {
     if (percolation.floc_of_fiber[static_cast<std::size_t>(f)] != floc) continue;
     out.fibers.push_back(f);
+    lengths.push_back(s.segments_of(f));
     // The walk's centre minus the stored one, rounded to its lattice vector so that every
     // segment moves by the same exact vector.
     std::array<int, 3> image{};
     const Vec3 shift = nearest_lattice_vector(
         box, percolation.unwrapped[static_cast<std::size_t>(f)] - fiber_center(s, f), image);
-    for (int i = s.first_segment(f); i < s.first_segment(f) + s.segments_per_fiber; ++i) {
+    for (int i = s.first_segment(f); i < s.end_segment(f); ++i) {
       out.state.r.push_back(s.r[static_cast<std::size_t>(i)] + shift);
       out.state.q.push_back(s.q[static_cast<std::size_t>(i)]);
     }
   }
+  out.state.set_fiber_lengths(lengths);
   Vec3 low = Vec3::Constant(std::numeric_limits<double>::infinity()), high = -low;
   for (int i = 0; i < out.state.segments(); ++i) {
     const Vec3 half = half_length * axis(out.state.q[static_cast<std::size_t>(i)]);

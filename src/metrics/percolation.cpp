@@ -10,14 +10,18 @@ namespace flocsim {
 
 FlocPercolation floc_percolation(const State& s, const LeesEdwardsBox& box,
                                  const std::vector<Contact>& contacts) {
-  const int nf = s.fibers(), nseg = s.segments_per_fiber;
+  const int nf = s.fibers();
   std::vector<FiberPair> pairs;
   for (const Contact& c : contacts)
-    if (c.seg_a / nseg != c.seg_b / nseg) pairs.push_back({c.seg_a / nseg, c.seg_b / nseg});
+    if (s.fiber_of(c.seg_a) != s.fiber_of(c.seg_b))
+      pairs.push_back({s.fiber_of(c.seg_a), s.fiber_of(c.seg_b)});
   const Flocs flocs = find_flocs(nf, pairs);
 
   std::vector<Vec3> com(nf, Vec3::Zero());
-  for (int i = 0; i < s.segments(); ++i) com[i / nseg] += s.r[i] / nseg;
+  for (int i = 0; i < s.segments(); ++i) {
+    const int f = s.fiber_of(i);
+    com[f] += s.r[i] / s.segments_of(f);
+  }
   // Edges: b's unwrapped centre = a's + (segment a -> its centre offset) + contact vector.
   struct Edge {
     int to;
@@ -25,7 +29,7 @@ FlocPercolation floc_percolation(const State& s, const LeesEdwardsBox& box,
   };
   std::vector<std::vector<Edge>> edges(nf);
   for (const Contact& c : contacts) {
-    const int fa = c.seg_a / nseg, fb = c.seg_b / nseg;
+    const int fa = s.fiber_of(c.seg_a), fb = s.fiber_of(c.seg_b);
     if (fa == fb) continue;
     // Touching segments are closer than 2l + 2b + h_c, far below half the box: the minimum
     // image is the one the contact uses.

@@ -96,7 +96,7 @@ ParticleStress particle_stress_terms(const Params& P, const State& s,
                                      std::span<const Contact> contacts) {
   const int n = s.segments();
   const std::size_t joint_rows =
-      static_cast<std::size_t>(rows_per_joint(P)) * (s.segments_per_fiber - 1) * s.fibers();
+      static_cast<std::size_t>(rows_per_joint(P)) * (s.segments() - s.fibers());
   if (velocities.size() != static_cast<std::size_t>(n) || multipliers.size() != rows.size() ||
       rows.size() < joint_rows)
     throw std::invalid_argument(fmt::format(

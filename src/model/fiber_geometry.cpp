@@ -10,12 +10,13 @@ Quat equilibrium_rotation(double theta_eq, double phi_eq) {
          Quat(Eigen::AngleAxisd(phi_eq, Vec3::UnitZ()));
 }
 
-void append_equilibrium_fiber(const Params& P, const Vec3& center, const Quat& q0, State& s) {
-  const Quat q_eq = equilibrium_rotation(P.spec.theta_eq, P.spec.phi_eq);
-  const int first = s.segments();
+void append_equilibrium_fiber(const Params& P, const FiberClass& c, const Vec3& center,
+                              const Quat& q0, State& s) {
+  const Quat q_eq = equilibrium_rotation(c.theta_eq, c.phi_eq);
+  const int first = s.segments(), n = c.N_seg;
   Quat q = q0.normalized();
   Vec3 r = Vec3::Zero();
-  for (int i = 0; i < P.N_seg; ++i) {
+  for (int i = 0; i < n; ++i) {
     if (i > 0) {
       const Vec3 joint = r + P.l * axis(q);
       q = (q * q_eq).normalized();
@@ -25,9 +26,13 @@ void append_equilibrium_fiber(const Params& P, const Vec3& center, const Quat& q
     s.q.push_back(q);
   }
   Vec3 com = Vec3::Zero();
-  for (int i = 0; i < P.N_seg; ++i) com += s.r[first + i];
-  com /= P.N_seg;
-  for (int i = 0; i < P.N_seg; ++i) s.r[first + i] += center - com;
+  for (int i = 0; i < n; ++i) com += s.r[first + i];
+  com /= n;
+  for (int i = 0; i < n; ++i) s.r[first + i] += center - com;
+}
+
+void append_equilibrium_fiber(const Params& P, const Vec3& center, const Quat& q0, State& s) {
+  append_equilibrium_fiber(P, P.classes.front(), center, q0, s);
 }
 
 Vec3 rotation_vector(const Quat& q_in) {
@@ -45,8 +50,7 @@ Vec3 joint_deviation(const Quat& q_i, const Quat& q_next, const Quat& q_eq) {
 double max_joint_gap(const Params& P, const State& s) {
   double gap = 0.0;
   for (int f = 0; f < s.fibers(); ++f) {
-    const int first = s.first_segment(f);
-    for (int i = first; i + 1 < first + s.segments_per_fiber; ++i) {
+    for (int i = s.first_segment(f); i + 1 < s.end_segment(f); ++i) {
       const Vec3 g = s.r[i] + P.l * axis(s.q[i]) - s.r[i + 1] + P.l * axis(s.q[i + 1]);
       gap = std::max(gap, g.norm());
     }

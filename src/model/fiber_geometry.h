@@ -15,6 +15,9 @@ Quat equilibrium_rotation(double theta_eq, double phi_eq);
 
 // Appends one fiber at its equilibrium shape: the first segment's frame is `q0`, and the
 // fiber is translated so that its centre of mass is `center`.
+void append_equilibrium_fiber(const Params& P, const FiberClass& c, const Vec3& center,
+                              const Quat& q0, State& s);
+// The same for a fiber of the first class ([fiber] of a monodisperse suspension).
 void append_equilibrium_fiber(const Params& P, const Vec3& center, const Quat& q0, State& s);
 
 // Rotation vector psi = log(R_eq^T R_i^T R_{i+1}) of the deviation at one joint, in the body

@@ -1,5 +1,6 @@
 #include "model/params.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -42,7 +43,132 @@ void require(bool ok, const char* key, double value, const char* allowed) {
   if (!ok) throw ParamError(key, str(value), allowed);
 }
 
+std::string list_text(const std::vector<double>& v) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + str(v[i]);
+  return out + "]";
+}
+
+std::vector<double> as_doubles(const std::vector<int>& v) { return {v.begin(), v.end()}; }
+
+// [classes]: one list of fractions, the others empty or of one value per class.
+void check_classes(const ModelSpec& s) {
+  const std::size_t n = s.class_fraction.size();
+  const struct {
+    const char* key;
+    std::vector<double> values;
+  } lists[] = {{"classes.segments", as_doubles(s.class_segments)},
+               {"classes.stiffness", s.class_stiffness},
+               {"classes.theta_eq", s.class_theta_eq},
+               {"classes.phi_eq", s.class_phi_eq}};
+  for (const auto& list : lists) {
+    if (n == 0 && !list.values.empty())
+      throw ParamError(list.key, list_text(list.values),
+                       "a list only beside classes.fraction, which gives the classes");
+    if (!list.values.empty() && list.values.size() != n)
+      throw ParamError(list.key, list_text(list.values),
+                       fmt::format("one value per class: {} values for the {} classes of "
+                                   "classes.fraction (or an empty list: [fiber]'s value)",
+                                   list.values.size(), n));
+  }
+  if (n == 0) return;
+  if (n == 1)
+    throw ParamError("classes.fraction", list_text(s.class_fraction),
+                     "at least two classes (one class is [fiber] itself), or [] for none");
+  double sum = 0.0;
+  for (double f : s.class_fraction) {
+    if (!(std::isfinite(f) && f > 0.0 && f <= 1.0))
+      throw ParamError("classes.fraction", list_text(s.class_fraction),
+                       "fractions in (0, 1] of N_fib that sum to 1");
+    sum += f;
+  }
+  if (std::abs(sum - 1.0) > 1e-9)
+    throw ParamError("classes.fraction", list_text(s.class_fraction),
+                     fmt::format("fractions of N_fib that sum to 1 (these sum to {})", sum));
+  for (int segments : s.class_segments)
+    if (segments < 1 || segments > 1000)
+      throw ParamError("classes.segments", list_text(as_doubles(s.class_segments)),
+                       "segment counts (fiber lengths) in [1, 1000]");
+  for (double x : s.class_stiffness)
+    if (!(std::isfinite(x) && x >= 0.0))
+      throw ParamError("classes.stiffness", list_text(s.class_stiffness), "numbers >= 0");
+  for (double x : s.class_theta_eq)
+    if (!(std::isfinite(x) && std::abs(x) < M_PI))
+      throw ParamError("classes.theta_eq", list_text(s.class_theta_eq),
+                       "angles in (-pi, pi) rad");
+  for (double x : s.class_phi_eq)
+    if (!(std::isfinite(x) && std::abs(x) <= M_PI))
+      throw ParamError("classes.phi_eq", list_text(s.class_phi_eq), "angles in [-pi, pi] rad");
+}
+
+// The classes with their stiffnesses and shapes; p.L becomes the number-mean length
+// sum_k fraction_k L_k, the length of nL^3 and of the box side zeta L.
+void make_classes(const ModelSpec& s, Params& p) {
+  const std::size_t n = std::max<std::size_t>(1, s.class_fraction.size());
+  p.classes.clear();
+  double mean_length = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    FiberClass c{};
+    c.fraction = s.class_fraction.empty() ? 1.0 : s.class_fraction[k];
+    c.N_seg = s.class_segments.empty() ? p.N_seg : s.class_segments[k];
+    c.L = 2.0 * p.l * c.N_seg;
+    c.EI = s.class_stiffness.empty() ? p.EI : s.class_stiffness[k] * std::pow(c.L, 4);
+    c.stiffness = c.EI / std::pow(c.L, 4);
+    c.kappa_b = c.EI / (2.0 * p.l);
+    c.kappa_hard = p.kappa_b > 0.0 ? p.kappa_hard * (c.kappa_b / p.kappa_b) : p.kappa_hard;
+    c.kappa_t = s.twist_ratio * c.kappa_b;
+    c.theta_eq = s.class_theta_eq.empty() ? s.theta_eq : s.class_theta_eq[k];
+    c.phi_eq = s.class_phi_eq.empty() ? s.phi_eq : s.class_phi_eq[k];
+    mean_length += c.fraction * c.L;
+    p.classes.push_back(c);
+  }
+  if (n > 1) p.L = mean_length;
+}
+
+// Fibers per class: round(fraction N_fib) by largest remainders (ties to the earlier class), so
+// that the counts sum to N_fib and each is within one fiber of its share; classes in order.
+void count_classes(Params& p) {
+  std::vector<double> remainder(p.classes.size());
+  int assigned = 0;
+  for (std::size_t k = 0; k < p.classes.size(); ++k) {
+    const double share = p.classes[k].fraction * p.N_fib;
+    p.classes[k].count = static_cast<int>(std::floor(share));
+    remainder[k] = share - p.classes[k].count;
+    assigned += p.classes[k].count;
+  }
+  for (; assigned < p.N_fib; ++assigned) {
+    const auto most = std::max_element(remainder.begin(), remainder.end());
+    ++p.classes[static_cast<std::size_t>(most - remainder.begin())].count;
+    *most = -1.0;
+  }
+  p.fiber_class.clear();
+  int first = 0;
+  for (std::size_t k = 0; k < p.classes.size(); ++k) {
+    p.classes[k].first_fiber = first;
+    first += p.classes[k].count;
+    p.fiber_class.insert(p.fiber_class.end(), p.classes[k].count, static_cast<int>(k));
+  }
+}
+
 }  // namespace
+
+std::vector<int> Params::fiber_lengths() const {
+  std::vector<int> n(static_cast<std::size_t>(N_fib));
+  for (int f = 0; f < N_fib; ++f) n[f] = fiber(f).N_seg;
+  return n;
+}
+
+double Params::longest_fiber() const {
+  double longest = 0.0;
+  for (const FiberClass& c : classes) longest = std::max(longest, c.L);
+  return longest;
+}
+
+int Params::total_segments() const {
+  int total = 0;
+  for (const FiberClass& c : classes) total += c.count * c.N_seg;
+  return total;
+}
 
 Params make_params(const ModelSpec& s) {
   require(s.segments >= 1 && s.segments <= 1000, "fiber.segments", s.segments,
@@ -95,6 +221,8 @@ Params make_params(const ModelSpec& s) {
   require(s.shear_rate == 0.0 || s.shear_rate == 1.0, "run.flow", s.shear_rate,
           "\"shear\" (1) or \"quiescent\" (0)");
 
+  check_classes(s);
+
   Params p{};
   p.spec = s;
   p.N_seg = s.segments;
@@ -109,6 +237,7 @@ Params make_params(const ModelSpec& s) {
                                           : 0.7 * s.aspect_ratio / s.segments;
   require(p.r_e > 1.0, "fiber.aspect_ratio", s.aspect_ratio,
           "large enough that r_e = 0.7 r_p / N_seg > 1");
+  make_classes(s, p);  // sets p.L to the number-mean length of a polydisperse suspension
   p.box_side = s.box * p.L;
   const double zeta3 = s.box * s.box * s.box;
   // Counted in double before the cast: a huge concentration must not wrap around an int.
@@ -119,7 +248,9 @@ Params make_params(const ModelSpec& s) {
     // Fibers (cylinders of volume pi b^2 L) fill at most the whole box, nL^3 <= L^2/(pi b^2);
     // random placement gives up long before (DESIGN §4.9). And at most kMaxSegments segments.
     const double by_volume = std::floor(std::pow(p.box_side, 3) / (M_PI * p.L));
-    const double by_segments = std::floor(kMaxSegments / p.N_seg);
+    int longest = 0;
+    for (const FiberClass& c : p.classes) longest = std::max(longest, c.N_seg);
+    const double by_segments = std::floor(kMaxSegments / longest);
     const double most = std::min(by_volume, by_segments);
     if (fibers > most) {
       const std::string why =
@@ -135,6 +266,7 @@ Params make_params(const ModelSpec& s) {
     }
   }
   p.N_fib = static_cast<int>(fibers);
+  count_classes(p);
   p.number_density = p.N_fib / std::pow(p.box_side, 3);
   p.F_rep = 6.0 * M_PI * p.l * s.repulsion;
   p.h_c = s.range;

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace flocsim {
 
@@ -34,6 +35,17 @@ struct ModelSpec {
   double phi_eq = 0.7;           // equilibrium twist angle at every joint (rad)
   JointType joint = JointType::ball;
   double equivalent_aspect_ratio = 0.0;  // r_e override; 0 = 0.7 r_p / N_seg (paper)
+
+  // [classes]: a polydisperse suspension as classes of fibers, each a fraction of N_fib. Empty
+  // fraction: every fiber as [fiber]. The other lists are empty (the [fiber] value for every
+  // class) or give one value per class. Segments keep [fiber]'s half-length l = r_p / N_seg, so
+  // a class's length is 2 l N_seg; a class without a stiffness has [fiber]'s E_Y I (the same
+  // material), its S_eff = E_Y I / (eta0 gammadot L_class^4).
+  std::vector<double> class_fraction;
+  std::vector<int> class_segments;      // N_seg of each class
+  std::vector<double> class_stiffness;  // S_eff of each class, by its own length
+  std::vector<double> class_theta_eq;   // [rad]
+  std::vector<double> class_phi_eq;     // [rad]
 
   // [suspension]
   double concentration = 20.0;   // nL^3
@@ -100,14 +112,31 @@ struct ResistanceFunctions {
 };
 ResistanceFunctions spheroid_resistance(double r_e);
 
+// One class of fibers of a suspension: a monodisperse one has a single class, [fiber] itself.
+// Fibers first_fiber .. first_fiber + count - 1 belong to it (classes in order of [classes]).
+struct FiberClass {
+  double fraction;     // requested share of N_fib
+  int count;           // fibers of the class: round(fraction N_fib), largest remainders
+  int first_fiber;
+  int N_seg;           // segments per fiber
+  double L;            // fiber length 2 l N_seg [b]
+  double stiffness;    // S_eff = EI / (eta0 gammadot L^4)
+  double EI;           // bending stiffness (easy axis) [eta0 gammadot b^4]
+  double kappa_b;      // (kappa_b)_easy = EI/(2l) [eta0 gammadot b^3]
+  double kappa_hard;   // (kappa_b)_hard; == kappa_b when isotropic
+  double kappa_t;      // twist_ratio * kappa_b
+  double theta_eq;     // [rad]
+  double phi_eq;       // [rad]
+};
+
 // Validated, read-only parameters with all derived quantities. Build with make_params().
 struct Params {
   ModelSpec spec;
 
-  int N_seg;           // segments per fiber
+  int N_seg;           // segments per fiber ([fiber].segments; per class: classes[k].N_seg)
   int N_fib;           // fibers in the box
   double l;            // segment half-length [b]
-  double L;            // fiber length 2 l N_seg [b]
+  double L;            // fiber length 2 l N_seg [b]; polydisperse: the number-mean length
   double EI;           // bending stiffness (easy axis) [eta0 gammadot b^4]
   double kappa_b;      // (kappa_b)_easy = EI/(2l) [eta0 gammadot b^3]
   double kappa_hard;   // (kappa_b)_hard; == kappa_b when isotropic; unused for pin joints
@@ -118,6 +147,15 @@ struct Params {
   double F_rep;        // repulsion magnitude F = 6 pi l * repulsion [eta0 gammadot b^2]
   double h_c;          // contact range [b]
   ResistanceFunctions res;
+  std::vector<FiberClass> classes;  // one per class of [classes]; [fiber] alone if none
+  std::vector<int> fiber_class;     // class of each fiber (N_fib)
+
+  bool polydisperse() const { return classes.size() > 1; }
+  const FiberClass& fiber(int f) const { return classes[fiber_class[f]]; }
+  // Segment counts of the fibers, in order: the layout a state of this suspension has.
+  std::vector<int> fiber_lengths() const;
+  int total_segments() const;
+  double longest_fiber() const;  // the largest class length [b]
 
   bool anisotropic() const { return spec.joint == JointType::pin || kappa_hard != kappa_b; }
 };

@@ -213,6 +213,9 @@ TEST(ConfigurationFile, BadFilesAreRefusedSayingWhatIsWrong) {
     for (const auto& line : all) out << line << "\n";
     out.close();
     expect_refused(file_scene(path), path, "fiber 1 has 4 segments where fiber 0 has 5");
+    // With [classes] of 5 segments only, the same file does not fit their layout.
+    expect_refused(file_scene(path, "[classes]\nfraction = [0.5, 0.5]\n"), path,
+                   "segment counts are not those of the scene's [classes]");
   }
   // Segments not chained: segment 2 of fiber 3 moved by 1.5 b.
   {

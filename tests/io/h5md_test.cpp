@@ -508,12 +508,13 @@ constexpr std::size_t field_count() {
 TEST(H5md, ParameterAttributesListEveryFieldOfParams) {
   // A field added to ModelSpec or Params must be added to parameter_attributes() as well; the
   // counts below change with it.
-  EXPECT_EQ(field_count<ModelSpec>(), 28u) << "update parameter_attributes() and this test";
-  EXPECT_EQ(field_count<Params>(), 15u) << "update parameter_attributes() and this test";
+  EXPECT_EQ(field_count<ModelSpec>(), 33u) << "update parameter_attributes() and this test";
+  EXPECT_EQ(field_count<Params>(), 17u) << "update parameter_attributes() and this test";
   EXPECT_EQ(field_count<ResistanceFunctions>(), 5u);
-  // ModelSpec's fields, Params' 12 scalar derived fields (N_seg is segments_per_fiber),
-  // the 5 resistance functions, and the total number of segments.
-  const std::size_t expected = 28 + 12 + 5 + 1;
+  // ModelSpec's fields (the 5 class lists as TOML text), Params' 12 scalar derived fields
+  // (N_seg is segments_per_fiber; classes and fiber_class are the /parameters/fiber_* datasets
+  // of a polydisperse run), the 5 resistance functions, and the total number of segments.
+  const std::size_t expected = 33 + 12 + 5 + 1;
   const auto list = parameter_attributes(small_params());
   EXPECT_EQ(list.size(), expected);
   std::set<std::string> names;

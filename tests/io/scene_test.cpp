@@ -211,7 +211,7 @@ TEST(SceneError, KeyInTheWrongSectionSuggestsTheRightOne) {
 TEST(SceneError, UnknownSectionNamesItsLineAndTheSections) {
   const SceneError e = error_of(
       [] { parse_scene("name = \"x\"\n\n[fibre]\nsegments = 5\n", "cases/section.toml"); });
-  expect_message(e, "cases/section.toml:3", "[fibre]", "", "[fiber], [suspension], [contact]");
+  expect_message(e, "cases/section.toml:3", "[fibre]", "", "[fiber], [classes], [suspension], [contact]");
   EXPECT_NE(std::string(e.what()).find("unknown section"), std::string::npos) << e.what();
 }
 
