@@ -142,6 +142,95 @@ WindowFrames read_window(const TrajectoryReader& reader, const AnalysisOptions& 
   return w;
 }
 
+// The per-class measures of a polydisperse run, frame by frame (inactive for one class).
+class ClassFrames {
+ public:
+  ClassFrames(const Params& P, double box_side, double L, double bin_width)
+      : P_(P), L_(L), frames_(P.polydisperse() ? P.classes.size() : 0) {
+    for (std::size_t k = 0; k < frames_.size(); ++k)
+      if (P.classes[k].count >= 2) frames_[k].g.emplace(box_side, L, bin_width);
+  }
+  bool active() const { return !frames_.empty(); }
+
+  void add_frame(const State& s, const LeesEdwardsBox& box, const std::vector<Vec3>& centres,
+                 const std::vector<SegmentPair>& pairs, const std::vector<int>& floc_of_fiber) {
+    const int nf = s.fibers();
+    std::vector<int> contacts(nf, 0), touched(nf, 0);
+    for (const SegmentPair& c : pairs) {
+      const int a = s.fiber_of(c.i), b = s.fiber_of(c.j);
+      if (a == b) continue;
+      ++contacts[a];
+      ++contacts[b];
+    }
+    for (const FiberPair& fp : fibers_in_contact(pairs, SegmentFibers(s))) {
+      ++touched[fp.a];
+      ++touched[fp.b];
+    }
+    int largest = 0;  // floc 0 is the largest (ids by decreasing size)
+    for (int f = 0; f < nf; ++f) largest += floc_of_fiber[f] == 0 ? 1 : 0;
+    for (std::size_t k = 0; k < frames_.size(); ++k) {
+      const FiberClass& c = P_.classes[k];
+      PerClass& out = frames_[k];
+      std::vector<Vec3> own;
+      double n_c = 0.0, n_fibers = 0.0, in_flocs = 0.0, in_largest = 0.0;
+      for (int f = c.first_fiber; f < c.first_fiber + c.count; ++f) {
+        own.push_back(centres[f]);
+        n_c += contacts[f];
+        n_fibers += touched[f];
+        in_flocs += floc_of_fiber[f] >= 0 ? 1.0 : 0.0;
+        in_largest += floc_of_fiber[f] == 0 ? 1.0 : 0.0;
+      }
+      const double count = c.count;
+      out.n_c.push_back(n_c / count);
+      out.n_c_fibers.push_back(n_fibers / count);
+      out.in_flocs.push_back(in_flocs / count);
+      out.in_largest.push_back(in_largest / count);
+      if (largest > 0) out.share_of_largest.push_back(in_largest / largest);
+      if (out.g) {
+        out.g->add_frame(own, box);
+        const BandPairs band =
+            centre_pairs_in_band(own, box, kBandFromOverL * L_, kBandToOverL * L_);
+        out.g_band.push_back(static_cast<double>(band.pairs) / band.ideal);
+      }
+    }
+  }
+
+  std::vector<ClassAnalysis> result() const {
+    std::vector<ClassAnalysis> out;
+    for (std::size_t k = 0; k < frames_.size(); ++k) {
+      const FiberClass& c = P_.classes[k];
+      const PerClass& f = frames_[k];
+      ClassAnalysis a;
+      a.segments = c.N_seg;
+      a.fibers = c.count;
+      a.stiffness = c.stiffness;
+      if (f.g) {
+        const PairDistribution g = f.g->result();
+        a.g_001L = g_first_bin(g);
+        a.g_001L_pairs = first_bin_pairs(g);
+        a.g_001L_ideal_pairs = first_bin_ideal_pairs(g);
+        a.g_band = batch_mean(f.g_band);
+      }
+      a.n_c = batch_mean(f.n_c);
+      a.n_c_fibers = batch_mean(f.n_c_fibers);
+      a.in_flocs = batch_mean(f.in_flocs);
+      a.in_largest = batch_mean(f.in_largest);
+      a.share_of_largest = batch_mean(f.share_of_largest);
+      out.push_back(a);
+    }
+    return out;
+  }
+
+ private:
+  struct PerClass {
+    std::optional<PairDistributionAccumulator> g;  // none for a class of one fiber
+    std::vector<double> g_band, n_c, n_c_fibers, in_flocs, in_largest, share_of_largest;
+  };
+  const Params& P_;
+  double L_;
+  std::vector<PerClass> frames_;
+};
+
 // (2)-(4): over the window frames g(r) of the centres, <pp>, percolation of the largest floc,
 // the close pairs of the window's first frame kept in its last, and the measures beside the
 // criterion; over every frame the flocs against strain.
@@ -171,6 +260,7 @@ void analyse_structure(const TrajectoryReader& reader, const WindowFrames& w,
   std::vector<double> g_band, n_c_segments, n_c_fibers, elastic;
   std::array<std::vector<double>, 3> S_lowest;
   std::map<int, std::int64_t> flocs_of_size;  // summed over the window frames
+  ClassFrames by_class(P, reader.box_side(), L, options.bin_width);
   const FrameWindow& window = w.window;
   for (std::size_t k = 0; k < w.frames.size(); ++k) {
     const Frame& frame = w.frames[k];
@@ -212,7 +302,9 @@ void analyse_structure(const TrajectoryReader& reader, const WindowFrames& w,
     elastic.push_back(energy);
     n_c_fibers.push_back(fiber_contacts);
     for (const int size : spans.sizes) ++flocs_of_size[size];
+    if (by_class.active()) by_class.add_frame(s, frame.box, centres, pairs, spans.floc_of_fiber);
   }
+  a.classes = by_class.result();
   const auto window_frames = static_cast<double>(window.size());
   a.largest_floc_spans_share = static_cast<double>(spanning_frames) / window_frames;
   a.pp = pp_sum / window_frames;
@@ -403,6 +495,21 @@ AnalysisRecord to_record(const TrajectoryAnalysis& a) {
                             f.elastic_energy});
     r.datasets["floc_series"] = series;
   }
+  if (!a.classes.empty()) {
+    // One row per class, columns: N_seg, fibers, S_eff, g(0.01L) and its first-bin pairs,
+    // g over the band with its error, then mean and error of n_c (segment pairs), n_c (other
+    // fibers), the share in flocs, the share in the largest floc, the share of the largest floc
+    Array classes{{a.classes.size(), 17}, {}};
+    for (const ClassAnalysis& c : a.classes)
+      classes.values.insert(
+          classes.values.end(),
+          {static_cast<double>(c.segments), static_cast<double>(c.fibers), c.stiffness, c.g_001L,
+           static_cast<double>(c.g_001L_pairs), c.g_band.mean, c.g_band.error, c.n_c.mean,
+           c.n_c.error, c.n_c_fibers.mean, c.n_c_fibers.error, c.in_flocs.mean, c.in_flocs.error,
+           c.in_largest.mean, c.in_largest.error, c.share_of_largest.mean,
+           c.share_of_largest.error});
+    r.datasets["classes"] = classes;
+  }
   r.attributes["flocs"] = static_cast<std::int64_t>(a.floc_sizes.size());
   if (!a.floc_sizes.empty()) {
     Array flocs{{a.floc_sizes.size()}, {}};
@@ -411,6 +518,26 @@ AnalysisRecord to_record(const TrajectoryAnalysis& a) {
   }
   return r;
 }
+
+namespace {
+
+std::string json_classes(const std::vector<ClassAnalysis>& classes) {
+  std::string out = "[";
+  for (std::size_t k = 0; k < classes.size(); ++k) {
+    const ClassAnalysis& c = classes[k];
+    out += fmt::format(
+        "{}{{\"segments\": {}, \"fibers\": {}, \"stiffness\": {}, \"g_001L\": {}, "
+        "\"g_001L_pairs\": {}, \"g_001L_ideal_pairs\": {}, \"g_band\": {}, \"n_c\": {}, "
+        "\"n_c_fibers\": {}, \"in_flocs\": {}, \"in_largest\": {}, \"share_of_largest\": {}}}",
+        k ? ", " : "", c.segments, c.fibers, json_number(c.stiffness), json_number(c.g_001L),
+        c.g_001L_pairs, json_number(c.g_001L_ideal_pairs), json_mean(c.g_band), json_mean(c.n_c),
+        json_mean(c.n_c_fibers), json_mean(c.in_flocs), json_mean(c.in_largest),
+        json_mean(c.share_of_largest));
+  }
+  return out + "]";
+}
+
+}  // namespace
 
 std::string to_json(const TrajectoryAnalysis& a) {
   const auto num = json_number;
@@ -446,12 +573,13 @@ std::string to_json(const TrajectoryAnalysis& a) {
       "\"floc_size_distribution\": {}], \"floc_series_columns\": [\"strain\", \"flocs\", "
       "\"large_flocs\", \"largest\", \"largest_spans\", \"n_c_fibers\", \"n_c_segment_pairs\", "
       "\"elastic_energy\"], \"elastic_energy\": {}, "
-      "\"floc_series\": {}], \"largest_floc_halved_at\": {}, \"fibers\": {}, \"box\": {}, ",
+      "\"floc_series\": {}], \"largest_floc_halved_at\": {}, \"fibers\": {}, \"box\": {}, "
+      "\"classes\": {}, ",
       kBandFromOverL, kBandToOverL, num(a.g_band.mean), num(a.g_band.error),
       json_structure_factor(a.S_lowest, &a.S_k_side), json_mean(a.n_c_segment_pairs),
       json_mean(a.n_c_fibers), distribution, json_mean(a.elastic_energy), series,
       a.largest_floc_halved_at ? num(*a.largest_floc_halved_at) : std::string("null"), a.fibers,
-      json_number(a.box));
+      json_number(a.box), json_classes(a.classes));
   return fmt::format(
       "{{\"g_001L\": {}, \"flocculated\": {}, \"g_threshold\": {}, \"g_001L_pairs\": {}, "
       "\"g_001L_ideal_pairs\": {}, \"n_c\": {}, \"steady\": {}, "
@@ -487,6 +615,8 @@ std::string mean_and_error(const WindowMean& m, std::string_view mean_spec,
 std::string mean_and_error(const WindowMean& m, std::string_view spec) {
   return mean_and_error(m, spec, spec);
 }
+
+WindowMean percent(const WindowMean& m) { return {100.0 * m.mean, 100.0 * m.error}; }
 
 }  // namespace
 
@@ -548,6 +678,21 @@ std::string summary_text(const TrajectoryAnalysis& a) {
     s += fmt::format("  box spanning  largest floc joined to its own image in {:.0f}% of window "
                      "frames (last frame: {})\n",
                      100.0 * a.largest_floc_spans_share, axes_text(a.largest_floc_spans));
+  for (std::size_t k = 0; k < a.classes.size(); ++k) {
+    const ClassAnalysis& c = a.classes[k];
+    s += fmt::format("  class {}       N_seg {}, {} fibers, S_eff {:.3g}: <n_c> {}, other fibers "
+                     "{}; in flocs {}%, in the largest {}%, {}% of the largest; g(0.01L) within "
+                     "the class {}\n",
+                     k, c.segments, c.fibers, c.stiffness, mean_and_error(c.n_c, ".3f", ".2f"),
+                     mean_and_error(c.n_c_fibers, ".3f", ".2f"),
+                     mean_and_error(percent(c.in_flocs), ".0f"),
+                     mean_and_error(percent(c.in_largest), ".0f"),
+                     mean_and_error(percent(c.share_of_largest), ".0f"),
+                     std::isfinite(c.g_001L)
+                         ? fmt::format("{:.2f} ({} pairs, ideal {:.1f})", c.g_001L,
+                                       c.g_001L_pairs, c.g_001L_ideal_pairs)
+                         : std::string("undefined (one fiber)"));
+  }
   if (!a.floc_series.empty() && a.floc_series.front().largest >= 2) {
     const FlocFrame &first = a.floc_series.front(), &last = a.floc_series.back();
     s += fmt::format("  floc kept     the first frame's largest floc holds {} fibers, the "

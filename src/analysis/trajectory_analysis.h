@@ -57,6 +57,25 @@ struct FlocFrame {
 // g(r) averaged over this band of r/L (every shell in it, weighted by its ideal-gas count).
 inline constexpr double kBandFromOverL = 0.02, kBandToOverL = 0.2;
 
+// One class of a polydisperse run ([classes], model/params.h FiberClass) over the window.
+// Contacts count for each fiber they touch, so the fiber-weighted mean of the classes' n_c is
+// the run's <n_c>; g counts the pairs of the class's own centres against an ideal gas of its
+// own number density (distances in the run's L, the number-mean length).
+struct ClassAnalysis {
+  int segments = 0;              // N_seg of the class
+  int fibers = 0;                // fibers of the class
+  double stiffness = 0.0;        // S_eff by the class's own length
+  double g_001L = std::numeric_limits<double>::quiet_NaN();  // first bin, pairs in the class
+  std::int64_t g_001L_pairs = 0;
+  double g_001L_ideal_pairs = 0.0;
+  WindowMean g_band;             // over kBandFromOverL..kBandToOverL, pairs in the class
+  WindowMean n_c;                // segment-pair contacts per fiber of the class
+  WindowMean n_c_fibers;         // distinct other fibers touched per fiber of the class
+  WindowMean in_flocs;           // share of the class's fibers in a floc of >= 2 fibers
+  WindowMean in_largest;         // share of the class's fibers in the largest floc
+  WindowMean share_of_largest;   // share of the largest floc's fibers from the class
+};
+
 struct TrajectoryAnalysis {
   int fibers = 0;                 // N_fib
   double box = 0.0;               // zeta = box side / L
@@ -102,6 +121,7 @@ struct TrajectoryAnalysis {
   // b^3]: what an elastically interlocked floc holds while the shear deforms it.
   WindowMean elastic_energy;
   std::vector<FlocFrame> floc_series;  // every frame of the run
+  std::vector<ClassAnalysis> classes;  // a polydisperse run's classes; empty otherwise
   // A run that starts as one floc (`flocsim extract`): the strain of the first frame whose
   // largest floc holds at most half the fibers of the first frame's; unset if none does, or if
   // the first frame has no floc.

@@ -195,6 +195,31 @@ TEST_F(Cli, KilledRunStillOpensAndResumesToTheSameBits) {
             TrajectoryReader::open(path("whole.h5")).frames());
 }
 
+TEST_F(Cli, PolydisperseRunRepeatsOnTwoThreadsAndAfterAKilledResume) {
+  // The small scene as fibers of 3 and 7 segments (half each): the same bits on 1 and 2
+  // threads, and after kill -9 at 50 % and --resume.
+  const std::vector<std::string> bimodal = {"--set", "classes.fraction=[0.5, 0.5]", "--set",
+                                            "classes.segments=[3, 7]"};
+  auto with = [](std::vector<std::string> a, const std::vector<std::string>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+  };
+  ASSERT_EQ(run(with({"run", "small.toml", "-o", "one.h5", "-q"}, bimodal)).status, 0);
+  ASSERT_EQ(run(with({"run", "small.toml", "-o", "two.h5", "-q", "--threads", "2"}, bimodal)).status,
+            0);
+  EXPECT_EQ(last_frame_bits(path("one.h5")), last_frame_bits(path("two.h5")));
+  EXPECT_EQ(TrajectoryReader::open(path("one.h5")).fiber_lengths(),
+            (std::vector<int>{3, 3, 3, 3, 7, 7, 7, 7}));
+  const Result killed = run(with({"run", "small.toml", "-o", "cut.h5"}, bimodal), "(50%)", SIGKILL);
+  ASSERT_EQ(killed.status, 128 + SIGKILL) << killed.err;
+  const Result resumed = run(with({"run", "small.toml", "-o", "cut.h5", "-q", "--resume"}, bimodal));
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_EQ(last_frame_bits(path("cut.h5")), last_frame_bits(path("one.h5")));
+  const Result analysis = run({"analyze", "one.h5"});
+  ASSERT_EQ(analysis.status, 0) << analysis.err;
+  EXPECT_NE(analysis.out.find("class 1       N_seg 7, 4 fibers"), std::string::npos) << analysis.out;
+}
+
 TEST_F(Cli, StepsTakenInSubstepsRepeatAcrossThreadCountsAndAResume) {
   // 24 fibers at gammadot dt = 0.01 with a limit of 0.02 h_c: many steps are split
   // (run.max_approach). Whether a step is split depends only on the state and the solves, so
