@@ -184,9 +184,9 @@ int main(int argc, char** argv) {
   const std::int64_t steps = std::max<std::int64_t>(1, std::llround(span / P.spec.dt));
 
   Simulation sim(P, std::move(start), threads);
-  fmt::print("run_case {}: {} fibers x {} segments, box {:.4g} b, dt {}, strain {:.4g} -> {:.4g} "
-             "({} steps), {} thread{}\n",
-             scene.name, P.N_fib, P.N_seg, P.box_side, P.spec.dt, sim.state().strain,
+  fmt::print("run_case {}: {}, box {:.4g} b, dt {}, strain {:.4g} -> {:.4g} ({} steps), {} "
+             "thread{}\n",
+             scene.name, describe_fibers(P), P.box_side, P.spec.dt, sim.state().strain,
              sim.state().strain + span, steps, threads, threads > 1 ? "s" : "");
   if (state_path.empty()) fmt::print("  placement     {:.2f} s\n", place_seconds);
   std::fflush(stdout);

@@ -198,8 +198,8 @@ int run_command(const RunOptions& o) {
   sim.set_interrupt_flag(&g_signal, 5.0);
   const bool tty = isatty(STDERR_FILENO) && !o.quiet;
   if (!o.quiet)
-    fmt::print(stderr, "flocsim run {}: {} fibers x {} segments, box {:.4g} b, dt {}, to strain {}{}\n",
-               scene.name, P.N_fib, P.N_seg, P.box_side, dt, P.spec.strain,
+    fmt::print(stderr, "flocsim run {}: {}, box {:.4g} b, dt {}, to strain {}{}\n",
+               scene.name, describe_fibers(P), P.box_side, dt, P.spec.strain,
                o.resume ? fmt::format(" (resuming at strain {:.4g})", sim.state().strain) : "");
 
   using clock = std::chrono::steady_clock;

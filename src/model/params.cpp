@@ -274,6 +274,15 @@ Params make_params(const ModelSpec& s) {
   return p;
 }
 
+std::string describe_fibers(const Params& P) {
+  if (!P.polydisperse()) return fmt::format("{} fibers x {} segments", P.N_fib, P.N_seg);
+  std::string classes;
+  for (std::size_t k = 0; k < P.classes.size(); ++k)
+    classes += fmt::format("{}{} x {}", k == 0 ? "" : k + 1 == P.classes.size() ? " and " : ", ",
+                           P.classes[k].count, P.classes[k].N_seg);
+  return fmt::format("{} fibers ({} segments)", P.N_fib, classes);
+}
+
 double u_fiber_radius(double l, double theta_eq) {
   const double h = 0.5 * std::abs(theta_eq);
   if (h == 0.0) return std::numeric_limits<double>::infinity();

@@ -163,6 +163,9 @@ struct Params {
 // Validates `spec` (throws ParamError) and computes every derived quantity.
 Params make_params(const ModelSpec& spec);
 
+// "160 fibers x 5 segments", or for classes "160 fibers (80 x 3 and 80 x 7 segments)".
+std::string describe_fibers(const Params& P);
+
 // Radius of curvature of a U fiber, Eq. 9: R_U = (l/sin(theta/2) + l/tan(theta/2))/2 [b].
 double u_fiber_radius(double l, double theta_eq);
 

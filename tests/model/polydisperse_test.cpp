@@ -62,6 +62,8 @@ TEST(Classes, LengthsStiffnessAndShapesOfEachClass) {
   EXPECT_DOUBLE_EQ(P.L, 0.5 * 90.0 + 0.5 * 210.0);  // number-mean length: that of N_seg 5
   EXPECT_DOUBLE_EQ(P.box_side, 2.0 * P.L);
   EXPECT_EQ(P.N_fib, 160);
+  EXPECT_EQ(describe_fibers(P), "160 fibers (80 x 3 and 80 x 7 segments)");
+  EXPECT_EQ(describe_fibers(make_params(ModelSpec{})), "68 fibers x 5 segments");
   EXPECT_DOUBLE_EQ(shorter.EI, 0.05 * std::pow(150.0, 4));
   EXPECT_DOUBLE_EQ(longer.EI, shorter.EI);
   EXPECT_NEAR(shorter.stiffness, 0.05 * std::pow(150.0 / 90.0, 4), 1e-15);
