@@ -35,6 +35,10 @@ int validate_frame(const Frame& frame) {
           f));
     if (!continues) ++fibers;
   }
+  if (!frame.fiber_class.empty() &&
+      frame.fiber_class.size() != static_cast<std::size_t>(fibers))
+    throw std::invalid_argument(fmt::format("frame: fiber_class has {} entries for {} fibers",
+                                            frame.fiber_class.size(), fibers));
   if (!frame.floc_id.empty() && frame.floc_id.size() != static_cast<std::size_t>(fibers))
     throw std::invalid_argument(
         fmt::format("frame: floc_id has {} entries for {} fibers", frame.floc_id.size(), fibers));

@@ -21,6 +21,7 @@ struct Frame {
   double segment_half_length = 1.0;                     // l [b]
   double radius = 1.0;                                  // b
   std::vector<int> floc_id;  // per fiber, -1 = isolated; may be empty (N_fib)
+  std::vector<int> fiber_class;  // per fiber, a polydisperse run's class; may be empty (N_fib)
 };
 
 // Number of fibers (largest fiber_index + 1). Throws std::invalid_argument naming the field when

@@ -59,6 +59,28 @@ Eigen::Vector3f palette_color(int index) {
   }
 }
 
+namespace {
+
+struct NamedColor {
+  const char* name;
+  Eigen::Vector3f rgb;  // linear RGB
+};
+const NamedColor kClassColors[] = {{"orange", {0.90f, 0.38f, 0.05f}},
+                                   {"blue", {0.08f, 0.25f, 0.80f}},
+                                   {"green", {0.10f, 0.55f, 0.12f}},
+                                   {"purple", {0.50f, 0.12f, 0.60f}},
+                                   {"yellow", {0.85f, 0.72f, 0.05f}}};
+
+const NamedColor& named_class_color(int k) {
+  constexpr int n = static_cast<int>(std::size(kClassColors));
+  return kClassColors[((k % n) + n) % n];
+}
+
+}  // namespace
+
+Eigen::Vector3f class_color(int k) { return named_class_color(k).rgb; }
+const char* class_color_name(int k) { return named_class_color(k).name; }
+
 std::vector<Capsule> fiber_capsules(const Frame& frame, ColorMode mode,
                                     const Eigen::Vector3f& single_color, bool periodic_images) {
   validate_frame(frame);
@@ -74,6 +96,8 @@ std::vector<Capsule> fiber_capsules(const Frame& frame, ColorMode mode,
     const int fiber = frame.fiber_index[i];
     Eigen::Vector3f color = single_color;
     if (mode == ColorMode::per_fiber) color = palette_color(fiber);
+    if (mode == ColorMode::per_class)
+      color = class_color(frame.fiber_class.empty() ? 0 : frame.fiber_class[std::size_t(fiber)]);
     if (mode == ColorMode::per_floc) {
       const int floc = frame.floc_id[std::size_t(fiber)];
       color = floc < 0 ? isolated_color : palette_color(floc);

@@ -14,6 +14,7 @@ enum class ColorMode {
   per_fiber,  // golden-ratio hue by fiber index: neighbouring indices stay distinguishable
   per_floc,   // golden-ratio hue by Frame::floc_id; isolated fibers (-1) grey
   single,     // one colour for every fiber, like the paper's Fig. 3
+  per_class,  // class_color(Frame::fiber_class) of a polydisperse run; one class without it
 };
 
 struct Capsule {
@@ -28,6 +29,11 @@ struct Capsule {
 // that come round again still differ.
 Eigen::Vector3f palette_color(int index);
 inline const Eigen::Vector3f isolated_color{0.62f, 0.62f, 0.62f};
+
+// Colour of fiber class k (a polydisperse run's [classes]) and its name for a caption: a few
+// strongly different colours, repeating after the last.
+Eigen::Vector3f class_color(int k);
+const char* class_color_name(int k);
 
 // Every segment as a whole capsule. With periodic_images, also the segments of every image of a
 // fiber, shifted by a Lees–Edwards lattice vector (i Lx + k le_offset, j Ly, k Lz), that reach

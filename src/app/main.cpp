@@ -110,8 +110,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"iso", "flow-gradient", "flow-vorticity", "panel"}))
       ->capture_default_str();
   render_cmd->add_option("--color", render.color,
-                         "fiber | floc (a floc keeps its colour while it lives) | single")
-      ->check(CLI::IsMember({"fiber", "floc", "single"}))->capture_default_str();
+                         "fiber | floc (a floc keeps its colour while it lives) | single | class "
+                         "(a polydisperse run's classes, named in the caption)")
+      ->check(CLI::IsMember({"fiber", "floc", "single", "class"}))->capture_default_str();
   render_cmd->add_flag("--images", render.periodic_images,
                        "Also draw periodic images, clipped at the box faces");
   render_cmd->add_flag("--whole-flocs", render.whole_flocs,
@@ -141,8 +142,8 @@ int main(int argc, char** argv) {
                         "iso | flow-gradient | flow-vorticity | panel (the three side by side)")
       ->check(CLI::IsMember({"iso", "flow-gradient", "flow-vorticity", "panel"}))
       ->capture_default_str();
-  sheet_cmd->add_option("--color", sheet.color, "fiber | floc | single")
-      ->check(CLI::IsMember({"fiber", "floc", "single"}))->capture_default_str();
+  sheet_cmd->add_option("--color", sheet.color, "fiber | floc | single | class")
+      ->check(CLI::IsMember({"fiber", "floc", "single", "class"}))->capture_default_str();
   sheet_cmd->add_option("--frames", sheet.frames,
                         "Frames of one trajectory instead of the last of each: comma-separated "
                         "indices or A:B:S ranges, e.g. 0,10,20 or 0:80:10 (labels default to the strain)");

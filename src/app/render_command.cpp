@@ -87,7 +87,25 @@ render::View view_of(const std::string& v) {
 render::ColorMode color_of(const std::string& c) {
   if (c == "floc") return render::ColorMode::per_floc;
   if (c == "single") return render::ColorMode::single;
+  if (c == "class") return render::ColorMode::per_class;
   return render::ColorMode::per_fiber;
+}
+
+// "N_seg 3 / 7, S_eff 0.39 / 0.013, theta_eq 0.8" for a polydisperse run's caption: each
+// quantity once if the classes share it.
+std::string class_caption(const Params& P) {
+  const auto list = [&](const char* name, auto value) {
+    std::string out = name;
+    bool same = true;
+    for (const FiberClass& c : P.classes) same = same && value(c) == value(P.classes[0]);
+    for (std::size_t k = 0; k < (same ? 1 : P.classes.size()); ++k)
+      out += fmt::format("{}{:.2g}", k ? " / " : " ", value(P.classes[k]));
+    return out;
+  };
+  return list("N_seg", [](const FiberClass& c) { return double(c.N_seg); }) + ", " +
+         list("S_eff", [](const FiberClass& c) { return c.stiffness; }) + ", " +
+         list("theta_eq", [](const FiberClass& c) { return c.theta_eq; }) + ", " +
+         list("phi_eq", [](const FiberClass& c) { return c.phi_eq; });
 }
 
 // How frames are drawn beyond RenderOptions: the three views at once, whole flocs.
@@ -172,6 +190,7 @@ struct DrawableTrajectory {
     rf.le_offset = f.box.offset;
     rf.segment_half_length = P.l;
     rf.floc_id.assign(f.floc_id.begin(), f.floc_id.end());
+    if (P.polydisperse()) rf.fiber_class = P.fiber_class;
     std::vector<int> tracked;
     if (flocs) tracked = flocs->ids_at_frame(k);
     if (!tracked.empty()) rf.floc_id = tracked;
@@ -180,12 +199,21 @@ struct DrawableTrajectory {
     ro.fit_contents = style.whole_flocs;
     ro.caption = {
         fmt::format("{}   strain {:.1f}", scene.name, f.strain),
-        fmt::format("S_eff {:g}   mu_stat {:g}   theta_eq {:g}   phi_eq {:g}", P.spec.stiffness,
-                    P.spec.mu_stat, P.spec.theta_eq, P.spec.phi_eq)};
+        P.polydisperse()
+            ? fmt::format("{}   mu_stat {:g}", class_caption(P), P.spec.mu_stat)
+            : fmt::format("S_eff {:g}   mu_stat {:g}   theta_eq {:g}   phi_eq {:g}",
+                          P.spec.stiffness, P.spec.mu_stat, P.spec.theta_eq, P.spec.phi_eq)};
     if (!frame_strain.empty())
       ro.caption.push_back(trailing_g_caption(k));
     else if (g_001L && k == reader.frames() - 1)
       ro.caption.push_back(fmt::format("g(0.01L) = {:.2f}", *g_001L));
+    if (ro.color == render::ColorMode::per_class && P.polydisperse()) {
+      std::string legend;
+      for (std::size_t c = 0; c < P.classes.size(); ++c)
+        legend += fmt::format("{}N_seg {} {}", c ? ", " : "colour by class: ",
+                              P.classes[c].N_seg, render::class_color_name(int(c)));
+      ro.caption.push_back(legend);
+    }
     ro.caption.insert(ro.caption.end(), floc_lines.begin(), floc_lines.end());
     return {std::move(rf), std::move(ro)};
   }

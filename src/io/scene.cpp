@@ -71,6 +71,8 @@ std::string_view to_string(ColorBy c) {
       return "floc";
     case ColorBy::single:
       return "single";
+    case ColorBy::by_class:
+      return "class";
   }
   return "?";
 }
@@ -607,10 +609,14 @@ const std::vector<KeyDef>& schema() {
                       {"flow-gradient", View::flow_gradient},
                       {"flow-vorticity", View::flow_vorticity}}));
     k.push_back(choice_key(
-        "render", "color", "Colour per \"fiber\", per \"floc\" (contact cluster) or \"single\".",
+        "render", "color",
+        "Colour per \"fiber\", per \"floc\" (contact cluster), \"single\", or per \"class\" of "
+        "a polydisperse run.",
         [](auto& s) -> auto& { return s.render.color; },
-        Choices<ColorBy>{
-            {"fiber", ColorBy::fiber}, {"floc", ColorBy::floc}, {"single", ColorBy::single}}));
+        Choices<ColorBy>{{"fiber", ColorBy::fiber},
+                         {"floc", ColorBy::floc},
+                         {"single", ColorBy::single},
+                         {"class", ColorBy::by_class}}));
     // The sizes `flocsim render --size` draws (render_command.cpp), so that a run never fails
     // at its end for a size the renderer refuses: an 8192^2 snapshot already takes 3.3 GB and
     // half a minute on llvmpipe (measured), its 4x multisampled targets 2 GiB of them.

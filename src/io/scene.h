@@ -65,7 +65,7 @@ struct InitialConfig {
 
 enum class SnapshotPolicy { none, last, all };
 enum class View { iso, flow_gradient, flow_vorticity };
-enum class ColorBy { fiber, floc, single };
+enum class ColorBy { fiber, floc, single, by_class };
 
 // [render]: PNG snapshots drawn after a run.
 struct RenderConfig {

@@ -73,6 +73,27 @@ TEST(CapsuleScene, FlocColoursShareWithinAFlocAndIsolatedIsGrey) {
   EXPECT_EQ(capsules[2].color, isolated_color);
 }
 
+TEST(CapsuleScene, ClassColoursFollowEachFibersClassOverAllItsSegments) {
+  // Fibers of 1, 3 and 2 segments in classes 0, 1, 0 (a polydisperse frame).
+  Frame frame = small_box();
+  add_straight_fiber(frame, {10, 4, 10}, {1, 0, 0}, 1);
+  add_straight_fiber(frame, {10, 8, 10}, {1, 0, 0}, 3);
+  add_straight_fiber(frame, {10, 12, 10}, {1, 0, 0}, 2);
+  frame.fiber_class = {0, 1, 0};
+  const std::vector<Capsule> capsules = fiber_capsules(frame, ColorMode::per_class, {}, false);
+  ASSERT_EQ(capsules.size(), 6u);
+  const std::vector<int> class_of_segment = {0, 1, 1, 1, 0, 0};
+  for (std::size_t i = 0; i < capsules.size(); ++i)
+    EXPECT_EQ(capsules[i].color, class_color(class_of_segment[i])) << i;
+  EXPECT_GT((class_color(0) - class_color(1)).norm(), 0.5f);
+  EXPECT_STREQ(class_color_name(1), "blue");
+  Frame wrong = frame;
+  wrong.fiber_class = {0, 1};  // three fibers, two classes given
+  EXPECT_THROW(validate_frame(wrong), std::invalid_argument);
+  frame.fiber_class.clear();  // a monodisperse frame: every fiber in class 0
+  EXPECT_EQ(fiber_capsules(frame, ColorMode::per_class, {}, false)[2].color, class_color(0));
+}
+
 TEST(CapsuleScene, FiberAcrossTheTopFaceHasALeesEdwardsShiftedImage) {
   Frame frame = small_box();
   frame.le_offset = 5.0;
