@@ -242,6 +242,10 @@ Vec3 Simulation::contact_slip_velocity(const Contact& c) const {
   return du - du.dot(c.n) * c.n;  // tangential part
 }
 
+// Passes that linearise a contact's repulsion again about its predicted end gap before the floor
+// takes over (Simulation::solve_cluster); Newton's method on the exponential converges in a few.
+constexpr int kMaxRelinearizations = 20;
+
 // A contact joins its fibers' solves when a row of its own (implicit normal force, stuck
 // friction) or its kinetic friction ties their velocities together.
 bool Simulation::couples(int c) const {
@@ -263,6 +267,8 @@ void Simulation::solve_constraints() {
   normal_row_.assign(ncontacts, -1);
   explicit_F_N_.resize(ncontacts);
   normal_released_.assign(ncontacts, 0);
+  relinearized_.assign(ncontacts, 0);
+  linearized_at_.assign(ncontacts, 0.0);
   holding_force_.assign(ncontacts, Vec3::Zero());
   kinetic_direction_.assign(ncontacts, Vec3::Zero());
   release_F_N_.assign(ncontacts, 0.0);
@@ -394,6 +400,7 @@ void Simulation::solve_constraints() {
     diag_.max_approach_per_step = std::max(diag_.max_approach_per_step, -dt * c.n.dot(u_b - u_a));
   }
   for (char held : normal_released_) diag_.normal_floor_binds += held;
+  for (char passes : relinearized_) diag_.normal_relinearized += passes > 0 ? 1 : 0;
 }
 
 bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
@@ -455,7 +462,41 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
         k.F_N = normal_floor_;
       } else {
         k.F_N = explicit_F_N_[c] + (normal >= 0 ? lambda_[normal] : 0.0);
-        if (normal >= 0 && k.F_N < normal_floor_) {
+        const bool newton = relinearized_[c] > 0;
+        // (<=: a pair overlapping deeply cancels F e^(a |h|) to exactly 0 in the first solve.)
+        if (normal >= 0 && (newton || k.F_N <= normal_floor_) && P_.spec.attraction == 0.0 &&
+            relinearized_[c] < kMaxRelinearizations) {
+          // The repulsion F(h) = F e^(-a h) linearised about the start gap h ends the step
+          // tensile once the solve separates the pair by more than F/k = 1/a, where the law's own
+          // force at the end gap stays repulsive; for a pair that overlaps (h < 0) and so carries
+          // e^(a |h|) F, dropping it to the floor would let the pair move on into each other
+          // unopposed, step after step (a 7-segment fiber of fig3a_bimodal went 1.5 b into
+          // another in 15 steps and its cluster then blew up). Newton's method on the
+          // backward-Euler force instead: the row is the law linearised about a gap h*,
+          // F_end = F(h*) - k(h*) (h + dt n.du - h*), and each pass moves h* to where the law
+          // gives the solved end force (h* = F^-1(F_end): Newton in log F, which converges in a
+          // few passes where the tangent's own zero would advance by only 1/a a pass), or, while
+          // the solved force is tensile, to the end gap the solve predicts. It stops when h*
+          // moves by less than 1e-9 b.
+          ConstraintRow& row = rows_[normal];
+          const double k_row = 1.0 / (row.compliance * step_dt_);
+          const double h_end = k.h - lambda_[normal] / k_row;  // dh = dt n.du = -lambda / k
+          const double F_repulsion = 6.0 * M_PI * P_.l * P_.spec.repulsion;
+          const double h_next =
+              k.F_N > 0.0 ? -std::log(k.F_N / F_repulsion) / P_.spec.decay : h_end;
+          if (!newton || std::abs(h_next - linearized_at_[c]) > 1e-9) {
+            const double k_next = normal_stiffness(P_, h_next);
+            const double F_start = normal_force(P_, h_next) + k_next * (h_next - k.h);
+            add_normal_load(k, F_start - explicit_F_N_[c], loads_.contact);
+            explicit_F_N_[c] = F_start;
+            row.compliance = 1.0 / (k_next * step_dt_);
+            lambda_[normal] = 0.0;
+            k.F_N = F_start;
+            linearized_at_[c] = h_next;
+            ++relinearized_[c];
+            released = true;
+          }
+        } else if (normal >= 0 && k.F_N < normal_floor_) {  // attraction, or Newton gave up
           normal_released_[c] = 1;
           rows_[normal] = dead_row(rows_[normal].seg_a, rows_[normal].seg_b);
           lambda_[normal] = 0.0;

@@ -37,6 +37,9 @@ struct StepDiagnostics {
   int stuck = 0;                // contacts held by static friction at the end of the step
   int sliding = 0;              // contacts over the static limit
   int normal_floor_binds = 0;   // contacts whose implicit normal force the floor held (below)
+  // Contacts whose repulsion was linearised again about the gap the solve predicted at the end
+  // of the step, because its linearisation about the start gap ended the step tensile.
+  int normal_relinearized = 0;
   // Sliding contacts whose kinetic force mu_kin |F_N| exceeds the force that held them stuck:
   // no self-consistent sliding exists there and the slip reverses within the step (friction.h).
   int kinetic_over_holding = 0;
@@ -193,6 +196,8 @@ class Simulation {
   std::vector<int> normal_row_;      // implicit normal-force row of each contact, or -1
   std::vector<double> explicit_F_N_; // F_N(h) at the start of the step
   std::vector<char> normal_released_; // the floor replaced the contact's implicit normal row
+  std::vector<char> relinearized_;     // passes that linearised its normal law about the end gap
+  std::vector<double> linearized_at_;  // ... the gap h* of the last of them [b]
   // Least end-of-step normal force [eta0 gammadot b^2]: min(0, least F_N(h) over 0 <= h <= h_c).
   // The linearised F_N(h) - k dt dh/dt goes below it when a load pulls a pair apart faster than
   // 1/(a dt); the law itself never does. 0 without attraction: a purely repulsive contact can

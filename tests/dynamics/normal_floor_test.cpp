@@ -1,6 +1,8 @@
-// The floor on the implicit normal force (contacts.h, Simulation::solve_cluster): the
-// linearised end-of-step force F_N(h) - k dt dh/dt of a pair pulled apart by more than
-// 1/(a dt) per unit time would be tensile; the floor holds it at min(0, least F_N on [0, h_c]).
+// The implicit normal force where its linearisation turns tensile (contacts.h,
+// Simulation::solve_cluster): the end-of-step force F_N(h) - k dt dh/dt of a pair pulled apart
+// by more than 1/(a dt) per unit time would be tensile. A purely repulsive law is linearised
+// again about the predicted end gap (Newton's method) and ends with its own force there; with
+// attraction the floor holds the force at min(0, least F_N on [0, h_c]).
 #include <cmath>
 #include <limits>
 
@@ -40,10 +42,23 @@ State separating_rods(const Params& P, double h0) {
   return s;
 }
 
-TEST(NormalFloor, PairPulledApartEndsTheStepForceFreeInsteadOfTensile) {
-  // k = a F_N = 20 F_N, so at gammadot dt = 0.1 the linearised force is
-  // F_N (1 - 20 dt n.du_free) / (1 + ...) with 20 dt n.du_free = 2.05: tensile without the floor.
-  // mu_stat = inf (never slides) as well: inf |F_N| at F_N = 0 holds nothing either.
+// Gap change over the step of the one contact of `sim`, dt n.(u_b - u_a) [b], from the solved
+// velocities at the contact points (the pair lies far from the box faces).
+double gap_change(const Simulation& sim) {
+  const Contact& c = sim.contacts()[0];
+  const auto& V = sim.velocities();
+  const Vec3 u_a = V[c.seg_a].head<3>() + V[c.seg_a].tail<3>().cross(c.G_a);
+  const Vec3 u_b = V[c.seg_b].head<3>() + V[c.seg_b].tail<3>().cross(c.G_b);
+  return sim.params().spec.dt * c.n.dot(u_b - u_a);
+}
+
+TEST(NormalFloor, PairPulledApartEndsTheStepWithTheLawsOwnForceAtItsEndGap) {
+  // k = a F_N = 20 F_N, so at gammadot dt = 0.1 the force linearised about the start gap is
+  // F_N (1 - 20 dt n.du_free) / (1 + ...) with 20 dt n.du_free = 2.05: tensile. Linearised
+  // again about the end gap the solve predicts (Newton's method on the backward-Euler force),
+  // the pair ends the step with the exponential law's own force at its end gap, repulsive and
+  // below the start force. Independent check: F(h0 + dh) from normal_force() at the gap change
+  // dh of the solved velocities; Newton's quadratic convergence leaves 1e-9 after a few passes.
   for (const double mu_stat : {20.0, std::numeric_limits<double>::infinity()}) {
     const double h0 = 0.05;
     ModelSpec spec = rod_pair_spec(0.1);
@@ -53,21 +68,42 @@ TEST(NormalFloor, PairPulledApartEndsTheStepForceFreeInsteadOfTensile) {
     sim.evaluate();
     ASSERT_EQ(sim.contacts().size(), 1u);
     const Contact& c = sim.contacts()[0];
-    EXPECT_EQ(sim.diagnostics().normal_floor_binds, 1);
-    EXPECT_EQ(c.F_N, 0.0);  // the floor of a purely repulsive law
-    // A contact pressed by no force holds no static friction (mu_stat |F_N| = 0).
-    EXPECT_FALSE(c.stuck) << "mu_stat " << mu_stat;
-    EXPECT_EQ(c.friction.norm(), 0.0);
-    // With no net contact force the rods move as free rods in shear: each velocity equals the
-    // free segment velocity. The floor's load cancels the explicit force exactly and the dead
-    // rows carry lambda = 0, so they agree exactly here; 1e-14 relative leaves room for
-    // round-off only.
-    for (int i = 0; i < 2; ++i) {
-      const Vec6 free = free_segment_velocity(P, sim.state().r[i], axis(sim.state().q[i]));
-      EXPECT_LE((sim.velocities()[i] - free).norm(), 1e-14 * free.norm())
-          << "segment " << i << ", mu_stat " << mu_stat;
+    EXPECT_EQ(sim.diagnostics().normal_floor_binds, 0);
+    EXPECT_EQ(sim.diagnostics().normal_relinearized, 1);
+    const double dh = gap_change(sim);
+    EXPECT_GT(dh, 0.0);
+    EXPECT_GT(c.F_N, 0.0);
+    EXPECT_LT(c.F_N, normal_force(P, h0));
+    EXPECT_REL_NEAR(c.F_N, normal_force(P, h0 + dh), 1e-9);
+    // The repulsion adds to the shear's separation: the rods end further apart than free rods
+    // (dt n.du_free = 0.1025 b), here by 0.31 b, where the start-gap linearisation's tangent
+    // reaches zero force at 1/a = 0.05 b beyond the start.
+    EXPECT_GT(dh, 0.1 * (2.0 + h0) / 2.0);
+    // Friction holds within its Coulomb bound on the repulsive force.
+    if (c.stuck) {
+      EXPECT_LE(c.friction.norm(), mu_stat * c.F_N * (1.0 + 1e-12));
     }
   }
+}
+
+TEST(NormalFloor, OverlappingPairKeepsItsRepulsionWhereItsLinearisationTurnsTensile) {
+  // Rods overlapping by 1 b (h0 = -1: F e^20 at the start), pulled apart by the shear at
+  // gammadot dt = 0.1: the start-gap linearisation ends tensile. A floor of 0 would let them
+  // move as free rods, separating by only dt n.du_free = 0.05 b and staying overlapped without
+  // any force; the law's own force pushes them apart, out of the overlap within the step, and
+  // at its end the force is that of the end gap (to Newton's 1e-9).
+  const double h0 = -1.0;
+  const Params P = make_params(rod_pair_spec(0.1));
+  Simulation sim(P, separating_rods(P, h0));
+  sim.evaluate();
+  ASSERT_EQ(sim.contacts().size(), 1u);
+  const Contact& c = sim.contacts()[0];
+  EXPECT_EQ(sim.diagnostics().normal_floor_binds, 0);
+  const double dh = gap_change(sim);
+  EXPECT_GT(dh, 10.0 * 0.1 * (2.0 + h0) / 2.0);
+  EXPECT_GT(h0 + dh, 0.0);  // the overlap resolved within the (long) step
+  EXPECT_GT(c.F_N, 0.0);
+  EXPECT_REL_NEAR(c.F_N, normal_force(P, h0 + dh), 1e-9);
 }
 
 TEST(NormalFloor, DoesNotBindAtTheProductionStep) {
