@@ -41,6 +41,7 @@ double peak_rss_mib() {
 
 struct Totals {
   double contacts = 0, stuck = 0, coulomb = 0, factorizations = 0, cg = 0, floor_binds = 0;
+  double relinearized = 0;  // contacts whose repulsion was linearised again (Newton)
   double kinetic_over_holding = 0;  // sliding contacts with mu_kin |F_N| > holding force
   double max_approach = 0;  // [b]
   double substepped = 0;    // steps taken in substeps (run.max_approach)
@@ -54,6 +55,7 @@ struct Totals {
     factorizations += d.factorizations;
     cg += d.cg_iterations;
     floor_binds += d.normal_floor_binds;
+    relinearized += d.normal_relinearized;
     kinetic_over_holding += d.kinetic_over_holding;
     if (d.substeps > 1) substepped += 1;
     if (d.retries > 0) retried += 1;
@@ -225,10 +227,11 @@ int main(int argc, char** argv) {
              share(t.sparse.iteration), share(t.coulomb_resolves));
   fmt::print("  per step      {:.1f} contacts ({:.1f} stuck), {:.2f} Coulomb re-solves, "
              "{:.2f} factorisations, {:.1f} CG iterations, {:.3f} normal-floor binds, "
-             "{:.3f} kinetic forces over the holding force; largest cluster {} fibers\n",
+             "{:.4f} repulsions linearised again, {:.3f} kinetic forces over the holding force; "
+             "largest cluster {} fibers\n",
              totals.contacts / n, totals.stuck / n, totals.coulomb / n, totals.factorizations / n,
-             totals.cg / n, totals.floor_binds / n, totals.kinetic_over_holding / n,
-             totals.largest_cluster);
+             totals.cg / n, totals.floor_binds / n, totals.relinearized / n,
+             totals.kinetic_over_holding / n, totals.largest_cluster);
   fmt::print("  contacts      worst approach in one (sub)step {:.3g} b = {:.3g} h_c; {:g} of {:g} steps "
              "taken in substeps\n",
              totals.max_approach, totals.max_approach / P.h_c, totals.substepped, n);
