@@ -5,7 +5,8 @@
 #   1. runs the four trajectories into runs/bimodal/ (a stopped run resumes from its checkpoint;
 #      a finished one is kept), two at a time,
 #   2. analyses each over strain 100-200 (`flocsim analyze --json --from 100`),
-#   3. writes gallery/realistic/bimodal/{bimodal.png,summary.json} with the claims.
+#   3. writes gallery/realistic/bimodal/{bimodal.png,summary.json} with the claims, and the last
+#      frame of the mix's first seed coloured by class (bimodal_last.png).
 # About 40 min per run on one core of the 2-core machine; the whole study about 1.5 h.
 #   bash gallery/realistic/make_bimodal.sh
 set -euo pipefail
@@ -43,3 +44,6 @@ for seed in $SEEDS; do
 done
 /usr/bin/python3 gallery/realistic/plot_bimodal.py --bimodal "${bimodal[@]}" \
   --reference "${reference[@]}" --from "$FROM" --out "$OUT"
+first=${bimodal[0]}
+"$FLOCSIM" render "$first" --frames last --color class --size 900x900 --out "$DIR/last_frame"
+cp "$(ls "$DIR"/last_frame/frame_*.png | tail -1)" "$OUT/bimodal_last.png"

@@ -186,20 +186,31 @@ def main():
     long_share = long_["share_of_largest"]
     z_share = ((long_share["mean"] - 0.5) / long_share["error"]
                if long_share["error"] else float("inf"))
-    dn = long_["n_c"]["mean"] - short["n_c"]["mean"]
-    dn_error = math.hypot(long_["n_c"]["error"] or 0.0, short["n_c"]["error"] or 0.0)
-    carries = z_share > 2.0 and (dn_error == 0.0 or dn / dn_error > 2.0)
-    fewer_short = (short["in_flocs"]["mean"] < long_["in_flocs"]["mean"])
+
+    def z(key):
+        """Difference long - short over the seeds, in units of its combined error."""
+        d = long_[key]["mean"] - short[key]["mean"]
+        e = math.hypot(long_[key]["error"] or 0.0, short[key]["error"] or 0.0)
+        return d / e if e > 0 else (float("inf") if d > 0 else float("-inf"))
+
+    # Share of the contact ends on long fibers (equal counts per class): n_c,long / sum n_c.
+    contact_share = mean_error([e["classes"][1]["n_c"] / (e["classes"][0]["n_c"] + e["classes"][1]["n_c"])
+                                for e, _ in mixed])
+    carries = z("n_c") > 2.0 and z("in_flocs") > 2.0
+    fewer_short = z("in_flocs") > 2.0
     claims = [
         {"claim": "Flocculation depends on fiber length (the introduction, after Soszynski and "
                   "Kerekes 1988 and Kerekes and Schell 1995): longer fibers flocculate more.",
          "paper": "cited from experiments, not simulated: the paper's fibers all have one length",
-         "flocsim": f"in a half-and-half mix of 3- and 7-segment fibers (the same material) the "
-                    f"long fibers are {percent(long_share)}% "
-                    f"of the largest floc (50% of all fibers) and touch "
-                    f"{text(long_['n_c']['mean'], long_['n_c']['error'])} segments each against "
-                    f"{text(short['n_c']['mean'], short['n_c']['error'])} for the short ones "
-                    f"(strain {a.from_strain:g}–{mixed[0][0]['window'][1]:g}, {len(mixed)} seeds)",
+         "flocsim": f"in a half-and-half mix of 3- and 7-segment fibers (the same material), over "
+                    f"strain {a.from_strain:g}–{mixed[0][0]['window'][1]:g} and {len(mixed)} seeds: "
+                    f"{percent(long_['in_flocs'])}% of the long fibers are in a floc against "
+                    f"{percent(short['in_flocs'])}% of the short ones, and each touches "
+                    f"{text(long_['n_c']['mean'], long_['n_c']['error'], '.1f')} segments against "
+                    f"{text(short['n_c']['mean'], short['n_c']['error'], '.1f')}: the long fibers "
+                    f"hold {percent({'mean': contact_share[0], 'error': contact_share[1]})}% of the "
+                    f"contacts; the largest floc is {percent(long_share)}% long fibers, near their "
+                    f"50% share of all fibers",
          "agrees": bool(carries)},
         {"claim": "Three-segment fibers flocculate less readily than five-segment ones at the same "
                   "curvature (Fig. 7(b): their onset is shifted to larger curvatures).",
@@ -223,6 +234,8 @@ def main():
         "reference_runs": [e for e, _ in mono],
         "pooled": pooled,
         "long_share_of_largest_z": z_share,
+        "long_share_of_contacts": {"mean": contact_share[0], "error": contact_share[1]},
+        "z_long_minus_short": {"n_c": z("n_c"), "in_flocs": z("in_flocs")},
         "claims": claims,
     }
     write_summary(a.out, summary, [c["flocsim"] for c in claims])
