@@ -171,6 +171,7 @@ class ClassFrames {
     for (std::size_t k = 0; k < frames_.size(); ++k) {
       const FiberClass& c = P_.classes[k];
       PerClass& out = frames_[k];
+      if (c.count == 0) continue;  // a share below one fiber of a small suspension
       std::vector<Vec3> own;
       double n_c = 0.0, n_fibers = 0.0, in_flocs = 0.0, in_largest = 0.0;
       for (int f = c.first_fiber; f < c.first_fiber + c.count; ++f) {
@@ -680,6 +681,11 @@ std::string summary_text(const TrajectoryAnalysis& a) {
                      100.0 * a.largest_floc_spans_share, axes_text(a.largest_floc_spans));
   for (std::size_t k = 0; k < a.classes.size(); ++k) {
     const ClassAnalysis& c = a.classes[k];
+    if (c.fibers == 0) {
+      s += fmt::format("  class {}       N_seg {}, no fibers (its share is below one)\n", k,
+                       c.segments);
+      continue;
+    }
     s += fmt::format("  class {}       N_seg {}, {} fibers, S_eff {:.3g}: <n_c> {}, other fibers "
                      "{}; in flocs {}%, in the largest {}%, {}% of the largest; g(0.01L) within "
                      "the class {}\n",

@@ -182,5 +182,35 @@ TEST(PolydisperseAnalysis, PlantedContactsGivePerClassContactsAndFlocMembership)
   EXPECT_EQ(to_record(a_).datasets.at("classes").shape, (std::vector<std::size_t>{2, 17}));
 }
 
+TEST(PolydisperseAnalysis, AClassWithoutFibersIsReportedAsSuch) {
+  // One fiber in two classes of half each: largest remainders give it to the first class, and
+  // the second has none, which the report says instead of averaging over no fibers.
+  const std::string text =
+      "name = \"lone\"\n[classes]\nfraction = [0.5, 0.5]\nsegments = [2, 4]\n"
+      "[suspension]\nfibers = 1\nbox = 3\n";
+  const Scene scene = parse_scene(text, "cases/lone.toml");
+  const Params P = make_params(scene.model);
+  ASSERT_EQ(P.classes[0].count, 1);
+  ASSERT_EQ(P.classes[1].count, 0);
+  State s = random_suspension(P, 1);
+  const std::string path = path_of("polydisperse_lone");
+  {
+    TrajectoryWriter w = TrajectoryWriter::create(path, P, scene.text);
+    for (int frame = 0; frame < 2; ++frame) {
+      s.step = frame * 5000;  // strain 1 in the default steps of 2e-4
+      s.strain = frame;
+      w.append_frame(s, LeesEdwardsBox::at_strain(P.box_side, s.strain), FrameObservables{});
+    }
+    w.write_checkpoint(s);
+  }
+  const TrajectoryAnalysis a =
+      analyze_trajectory(TrajectoryReader::open(path), AnalysisOptions{0.0, 0.02, 3.0});
+  ASSERT_EQ(a.classes.size(), 2u);
+  EXPECT_EQ(a.classes[1].fibers, 0);
+  EXPECT_DOUBLE_EQ(a.classes[0].n_c.mean, 0.0);
+  const std::string summary = summary_text(a);
+  EXPECT_NE(summary.find("class 1       N_seg 4, no fibers"), std::string::npos) << summary;
+}
+
 }  // namespace
 }  // namespace flocsim
