@@ -152,8 +152,10 @@ class ClassFrames {
   }
   bool active() const { return !frames_.empty(); }
 
+  // `touching`: fibers_in_contact() of the frame's `pairs`.
   void add_frame(const State& s, const LeesEdwardsBox& box, const std::vector<Vec3>& centres,
-                 const std::vector<SegmentPair>& pairs, const std::vector<int>& floc_of_fiber) {
+                 const std::vector<SegmentPair>& pairs, const std::vector<FiberPair>& touching,
+                 const std::vector<int>& floc_of_fiber) {
     const int nf = s.fibers();
     std::vector<int> contacts(nf, 0), touched(nf, 0);
     for (const SegmentPair& c : pairs) {
@@ -162,7 +164,7 @@ class ClassFrames {
       ++contacts[a];
       ++contacts[b];
     }
-    for (const FiberPair& fp : fibers_in_contact(pairs, SegmentFibers(s))) {
+    for (const FiberPair& fp : touching) {
       ++touched[fp.a];
       ++touched[fp.b];
     }
@@ -271,9 +273,9 @@ void analyse_structure(const TrajectoryReader& reader, const WindowFrames& w,
     const FlocPercolation spans = floc_percolation(s, frame.box, contacts);
     pairs.clear();
     for (const Contact& c : contacts) pairs.push_back({c.seg_a, c.seg_b});
+    const std::vector<FiberPair> touching = fibers_in_contact(pairs, SegmentFibers(s));
     const double fiber_contacts =
-        2.0 * static_cast<double>(fibers_in_contact(pairs, SegmentFibers(s)).size()) /
-        static_cast<double>(fibers);
+        2.0 * static_cast<double>(touching.size()) / static_cast<double>(fibers);
     const double segment_contacts = contacts_per_fiber(pairs, SegmentFibers(s), fibers);
     const auto large = std::count_if(spans.sizes.begin(), spans.sizes.end(), [&](int size) {
       return size >= kLargeFlocShare * fibers;
@@ -303,7 +305,8 @@ void analyse_structure(const TrajectoryReader& reader, const WindowFrames& w,
     elastic.push_back(energy);
     n_c_fibers.push_back(fiber_contacts);
     for (const int size : spans.sizes) ++flocs_of_size[size];
-    if (by_class.active()) by_class.add_frame(s, frame.box, centres, pairs, spans.floc_of_fiber);
+    if (by_class.active())
+      by_class.add_frame(s, frame.box, centres, pairs, touching, spans.floc_of_fiber);
   }
   a.classes = by_class.result();
   const auto window_frames = static_cast<double>(window.size());

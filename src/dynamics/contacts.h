@@ -38,5 +38,8 @@ struct Contact {
 double normal_force(const Params& P, double h);
 // Its stiffness -dF_N/dh = 6 pi l [a F exp(-a h) - 2 a_A h A_N exp(-a_A h^2)].
 double normal_stiffness(const Params& P, double h);
+// The gap at which a purely repulsive law (A_N = 0) gives the force F_N > 0:
+// h = ln(6 pi l F / F_N) / a [b].
+double repulsion_gap(const Params& P, double F_N);
 
 }  // namespace flocsim

@@ -481,11 +481,10 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
           ConstraintRow& row = rows_[normal];
           const double k_row = 1.0 / (row.compliance * step_dt_);
           const double h_end = k.h - lambda_[normal] / k_row;  // dh = dt n.du = -lambda / k
-          const double F_repulsion = 6.0 * M_PI * P_.l * P_.spec.repulsion;
           // Beyond the contact range the force is irrelevant to the step (the pair is dropped at
           // the next search); capping h* there keeps k(h*) far from underflow.
-          const double h_next = std::min(
-              k.F_N > 0.0 ? -std::log(k.F_N / F_repulsion) / P_.spec.decay : h_end, P_.h_c + 1.0);
+          const double h_next =
+              std::min(k.F_N > 0.0 ? repulsion_gap(P_, k.F_N) : h_end, P_.h_c + 1.0);
           if (!newton || std::abs(h_next - linearized_at_[c]) > 1e-9) {
             const double k_next = normal_stiffness(P_, h_next);
             const double F_start = normal_force(P_, h_next) + k_next * (h_next - k.h);

@@ -733,11 +733,8 @@ struct RunShape {
 
 RunShape run_shape(hid_t file, const std::vector<int>& fiber_lengths, hsize_t frames) {
   Handle parameters = open_group(file, "/parameters");
-  State layout;
-  layout.set_fiber_lengths(fiber_lengths);
-  int segments = 0;
-  for (int n : fiber_lengths) segments += n;
-  RunShape r{segments, layout.segments_per_fiber, fiber_lengths, 0.0, 0.0, frames};
+  const int segments = std::accumulate(fiber_lengths.begin(), fiber_lengths.end(), 0);
+  RunShape r{segments, common_fiber_length(fiber_lengths), fiber_lengths, 0.0, 0.0, frames};
   for (auto [name, value] : {std::pair{"dt", &r.dt}, std::pair{"strain", &r.strain}}) {
     const AttributeValue v = read_attribute(parameters.get(), name, "/parameters");
     const double* d = std::get_if<double>(&v);
@@ -936,13 +933,6 @@ std::string list_text(const std::vector<T>& values) {
   return fmt::format("[{}]", fmt::join(values, ", "));
 }
 
-// The common segment count of fibers of these lengths, or 0 if they differ.
-int uniform_length(const std::vector<int>& fiber_lengths) {
-  State layout;
-  layout.set_fiber_lengths(fiber_lengths);
-  return layout.segments_per_fiber;
-}
-
 // /parameters of a polydisperse run: each fiber's class and the values it has from it.
 void write_fiber_parameters(hid_t parameters, const Params& p) {
   const auto n = static_cast<hsize_t>(p.N_fib);
@@ -978,7 +968,7 @@ std::vector<NamedValue> parameter_attributes(const Params& p) {
   using I = std::int64_t;
   return {
       // The user's parameters (ModelSpec), under their scene key names.
-      {"segments_per_fiber", I{p.polydisperse() ? uniform_length(p.fiber_lengths()) : p.N_seg},
+      {"segments_per_fiber", I{common_fiber_length(p.fiber_lengths())},
        "N_seg (fiber.segments); 0: fibers of different lengths (/parameters/fiber_segments)"},
       {"aspect_ratio", s.aspect_ratio, "r_p = L/d"},
       {"stiffness", s.stiffness, "S_eff = E_Y I/(eta0 gammadot L^4)"},
@@ -1151,7 +1141,7 @@ TrajectoryWriter TrajectoryWriter::create(const std::string& path, const Params&
     auto m = std::make_unique<Impl>();
     m->path = path;
     m->fiber_lengths = params.fiber_lengths();
-    m->segments_per_fiber = uniform_length(m->fiber_lengths);
+    m->segments_per_fiber = common_fiber_length(m->fiber_lengths);
     m->fibers = params.N_fib;
     m->segments = params.total_segments();
     m->box_side = params.box_side;

@@ -4,6 +4,15 @@
 
 namespace flocsim {
 
+int common_fiber_length(std::span<const int> segments_of_fiber) {
+  if (segments_of_fiber.empty()) return 0;
+  const int first = segments_of_fiber.front();
+  return std::all_of(segments_of_fiber.begin(), segments_of_fiber.end(),
+                     [&](int n) { return n == first; })
+             ? first
+             : 0;
+}
+
 void State::set_fiber_lengths(std::span<const int> segments_of_fiber) {
   fiber_start.clear();
   segment_fiber.clear();
@@ -11,13 +20,8 @@ void State::set_fiber_lengths(std::span<const int> segments_of_fiber) {
     segments_per_fiber = 1;
     return;
   }
-  const int first = segments_of_fiber.front();
-  if (std::all_of(segments_of_fiber.begin(), segments_of_fiber.end(),
-                  [&](int n) { return n == first; })) {
-    segments_per_fiber = first;
-    return;
-  }
-  segments_per_fiber = 0;
+  segments_per_fiber = common_fiber_length(segments_of_fiber);
+  if (segments_per_fiber > 0) return;
   fiber_start.reserve(segments_of_fiber.size() + 1);
   fiber_start.push_back(0);
   for (std::size_t f = 0; f < segments_of_fiber.size(); ++f) {

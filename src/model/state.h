@@ -60,6 +60,9 @@ struct State {
   bool same_layout(const State& other) const;
 };
 
+// The common segment count of fibers of these lengths, or 0 if they differ (or there are none).
+int common_fiber_length(std::span<const int> segments_of_fiber);
+
 inline Vec3 axis(const Quat& q) { return q * Vec3::UnitZ(); }
 
 // Centre of mass of one fiber (mean of its segment centres: equal segments).

@@ -6,11 +6,13 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
 #include "analysis/trajectory_analysis.h"
 #include "dynamics/initial_configuration.h"
+#include "frozen_trajectory.h"
 #include "io/h5md.h"
 #include "io/scene.h"
 
@@ -120,15 +122,20 @@ TEST(PolydisperseTrajectory, FramesCheckpointAndPerFiberParametersReadBack) {
   EXPECT_EQ(std::get<std::int64_t>(attributes.at("total_segments")), 14);
 }
 
+// `fibers` fibers, half of 2 and half of 4 segments, in a box of 3 L.
+Scene half_and_half(const std::string& name, int fibers) {
+  return parse_scene(fmt::format("name = \"{}\"\n[classes]\nfraction = [0.5, 0.5]\n"
+                                 "segments = [2, 4]\n[suspension]\nfibers = {}\nbox = 3\n",
+                                 name, fibers),
+                     "cases/" + name + ".toml");
+}
+
 TEST(PolydisperseAnalysis, PlantedContactsGivePerClassContactsAndFlocMembership) {
   // Classes [2, 4] segments, half each of 4 fibers: short 0, 1 and long 2, 3, straight. Long 2
   // (along x) is crossed at the middle of its segment 1 by long 3 (along y, above it) and at
   // the middle of its segment 2 by short 0 (along y, below it); short 1 is alone. Two segment
   // pairs: contacts per fiber 1, 0 (short) and 2, 1 (long); the floc {0, 2, 3}.
-  const std::string text =
-      "name = \"planted\"\n[classes]\nfraction = [0.5, 0.5]\nsegments = [2, 4]\n"
-      "[suspension]\nfibers = 4\nbox = 3\n";
-  const Scene scene = parse_scene(text, "cases/planted.toml");
+  const Scene scene = half_and_half("planted", 4);
   const Params P = make_params(scene.model);
   const double l = P.l, side = P.box_side, rise = 2.0 + 0.5 * P.h_c;
   const Quat along_x = Quat::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitX());
@@ -146,18 +153,7 @@ TEST(PolydisperseAnalysis, PlantedContactsGivePerClassContactsAndFlocMembership)
   fiber(2, Vec3(0.8, 0.2, 0.8) * side, along_x);
   fiber(4, a, along_x);
   fiber(4, a + Vec3(-l, l, rise), along_y);  // its segment 1 over 2's segment 1
-  const std::string path = path_of("polydisperse_planted");
-  {
-    TrajectoryWriter w = TrajectoryWriter::create(path, P, scene.text);
-    for (int frame = 0; frame < 3; ++frame) {
-      s.step = frame;
-      s.strain = frame;
-      w.append_frame(s, LeesEdwardsBox::at_strain(P.box_side, s.strain), FrameObservables{});
-    }
-    w.write_checkpoint(s);
-  }
-  const TrajectoryAnalysis a_ =
-      analyze_trajectory(TrajectoryReader::open(path), AnalysisOptions{0.0, 0.02, 3.0});
+  const TrajectoryAnalysis a_ = test::analyse_frozen("polydisperse_planted", P, scene.text, s, 3);
   EXPECT_NEAR(a_.n_c_segment_pairs.mean, 2.0 * 2 / 4, 1e-12);
   ASSERT_EQ(a_.classes.size(), 2u);
   const ClassAnalysis &shorter = a_.classes[0], &longer = a_.classes[1];
@@ -185,26 +181,12 @@ TEST(PolydisperseAnalysis, PlantedContactsGivePerClassContactsAndFlocMembership)
 TEST(PolydisperseAnalysis, AClassWithoutFibersIsReportedAsSuch) {
   // One fiber in two classes of half each: largest remainders give it to the first class, and
   // the second has none, which the report says instead of averaging over no fibers.
-  const std::string text =
-      "name = \"lone\"\n[classes]\nfraction = [0.5, 0.5]\nsegments = [2, 4]\n"
-      "[suspension]\nfibers = 1\nbox = 3\n";
-  const Scene scene = parse_scene(text, "cases/lone.toml");
+  const Scene scene = half_and_half("lone", 1);
   const Params P = make_params(scene.model);
   ASSERT_EQ(P.classes[0].count, 1);
   ASSERT_EQ(P.classes[1].count, 0);
   State s = random_suspension(P, 1);
-  const std::string path = path_of("polydisperse_lone");
-  {
-    TrajectoryWriter w = TrajectoryWriter::create(path, P, scene.text);
-    for (int frame = 0; frame < 2; ++frame) {
-      s.step = frame * 5000;  // strain 1 in the default steps of 2e-4
-      s.strain = frame;
-      w.append_frame(s, LeesEdwardsBox::at_strain(P.box_side, s.strain), FrameObservables{});
-    }
-    w.write_checkpoint(s);
-  }
-  const TrajectoryAnalysis a =
-      analyze_trajectory(TrajectoryReader::open(path), AnalysisOptions{0.0, 0.02, 3.0});
+  const TrajectoryAnalysis a = test::analyse_frozen("polydisperse_lone", P, scene.text, s, 2);
   ASSERT_EQ(a.classes.size(), 2u);
   EXPECT_EQ(a.classes[1].fibers, 0);
   EXPECT_DOUBLE_EQ(a.classes[0].n_c.mean, 0.0);

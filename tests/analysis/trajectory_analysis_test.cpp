@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <toml++/toml.h>
 
+#include "frozen_trajectory.h"
 #include "model/fiber_geometry.h"
 
 namespace flocsim {
@@ -103,22 +104,7 @@ TEST(TrajectoryAnalysis, PlantedFlocIsFlocculatedAndAlignedFibersGiveXX) {
   EXPECT_EQ(a.frames, 2);
 }
 
-// `s` written as `frames` identical frames at strains 0, 1, ... (a frozen state) to
-// FLOCSIM_BINARY_DIR/<name>.h5 under `scene_text`, analysed from strain 0.
-TrajectoryAnalysis analyse_frozen(const std::string& name, const Params& P,
-                                  const std::string& scene_text, State s, int frames) {
-  const std::string path = std::string(FLOCSIM_BINARY_DIR) + "/" + name + ".h5";
-  {
-    TrajectoryWriter w = TrajectoryWriter::create(path, P, scene_text);
-    for (int frame = 0; frame < frames; ++frame) {
-      s.step = frame;
-      s.strain = frame;
-      w.append_frame(s, LeesEdwardsBox::at_strain(P.box_side, s.strain), FrameObservables{});
-    }
-    w.write_checkpoint(s);
-  }
-  return analyze_trajectory(TrajectoryReader::open(path), AnalysisOptions{0.0, 0.02, 3.0});
-}
+using test::analyse_frozen;
 
 TEST(TrajectoryAnalysis, CrossedFibersGiveContactsBothWaysFlocSizesAndTheFlocSeries) {
   // Six straight 3-segment fibers, frozen over 4 frames. 0 (along x) is crossed at the middle of

@@ -86,6 +86,12 @@ TEST(NormalFloor, PairPulledApartEndsTheStepWithTheLawsOwnForceAtItsEndGap) {
   }
 }
 
+TEST(NormalFloor, RepulsionGapInvertsTheLaw) {
+  const Params P = make_params(rod_pair_spec(1e-3));
+  for (const double h : {-1.5, -0.2, 0.0, 0.1, 0.33, 1.2})
+    EXPECT_NEAR(repulsion_gap(P, normal_force(P, h)), h, 1e-12) << h;
+}
+
 TEST(NormalFloor, OverlappingPairKeepsItsRepulsionWhereItsLinearisationTurnsTensile) {
   // Rods overlapping by 1 b (h0 = -1: F e^20 at the start), pulled apart by the shear at
   // gammadot dt = 0.1: the start-gap linearisation ends tensile. A floor of 0 would let them
