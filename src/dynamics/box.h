@@ -3,10 +3,22 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 
 #include "model/state.h"
 
 namespace flocsim {
+
+// std::round (halves away from zero), inline: the baseline x86-64 build calls libm for
+// std::round, which was 2.4 % of a floc step in the minimum images. The same value, signed zeros
+// included, for every x: below 2^52 the truncation is exact and so is x - t; above, x is an
+// integer already (or not finite) and std::round is called.
+inline double round_half_away(double x) {
+  if (!(std::abs(x) < 0x1p52)) return std::round(x);
+  const double t = std::copysign(static_cast<double>(static_cast<std::int64_t>(x)), x);
+  const double fraction = x - t;
+  return fraction >= 0.5 ? t + 1.0 : fraction <= -0.5 ? t - 1.0 : t;
+}
 
 struct LeesEdwardsBox {
   double side = 1.0;    // [b]
@@ -22,11 +34,11 @@ struct LeesEdwardsBox {
   // Minimum-image separation: d - nz (delta, 0, side) - (mx side, my side, 0) for integers
   // nz, mx, my. `nz` receives the number of z images crossed.
   Vec3 minimum_image(Vec3 d, int* nz = nullptr) const {
-    const double kz = std::round(d.z() / side);
+    const double kz = round_half_away(d.z() / side);
     d.x() -= kz * offset;
     d.z() -= kz * side;
-    d.x() -= side * std::round(d.x() / side);
-    d.y() -= side * std::round(d.y() / side);
+    d.x() -= side * round_half_away(d.x() / side);
+    d.y() -= side * round_half_away(d.y() / side);
     if (nz) *nz = static_cast<int>(kz);
     return d;
   }

@@ -33,9 +33,34 @@ double sparse_dot(const double* value, const int* index, int begin, int end, con
 }
 }  // namespace
 
+// Eigen's conversion of L to row storage counted and allocated anew on every factorisation (2-3 %
+// of a floc step). L's structure follows from the pattern's, so the rows (each in increasing
+// column order, as that conversion left them) and the place of every entry in them are found
+// once, and a later factor of the same pattern only moves its values there.
 void ClusterFactorization::Pattern::keep_rows_of_factor() {
-  L_by_row = ldlt.matrixL().nestedExpression();  // compressed rows: the transpose's columns
-  L_by_row.makeCompressed();
+  const auto& L = ldlt.matrixL().nestedExpression();
+  const int n = static_cast<int>(L.cols());
+  const int nnz = static_cast<int>(L.nonZeros());
+  const int* column_start = L.outerIndexPtr();
+  const int* row_of = L.innerIndexPtr();
+  if (static_cast<int>(by_row_of_entry.size()) != nnz || L_by_row.rows() != n) {
+    std::vector<int> row_start(n + 1, 0);
+    for (int p = 0; p < nnz; ++p) ++row_start[row_of[p] + 1];
+    for (int i = 0; i < n; ++i) row_start[i + 1] += row_start[i];
+    L_by_row.resize(n, n);
+    L_by_row.resizeNonZeros(nnz);
+    std::copy(row_start.begin(), row_start.end(), L_by_row.outerIndexPtr());
+    by_row_of_entry.resize(nnz);
+    for (int j = 0; j < n; ++j)
+      for (int p = column_start[j]; p < column_start[j + 1]; ++p) {
+        const int q = row_start[row_of[p]]++;
+        L_by_row.innerIndexPtr()[q] = j;
+        by_row_of_entry[p] = q;
+      }
+  }
+  const double* value = L.valuePtr();
+  double* by_row = L_by_row.valuePtr();
+  for (int p = 0; p < nnz; ++p) by_row[by_row_of_entry[p]] = value[p];
 }
 
 // x <- (L D L^T)^-1 x (natural order: no permutation). The sweeps are Eigen's solve done as
@@ -327,10 +352,16 @@ bool RowSystemSolver::solve_sparse(const std::vector<ConstraintRow>& rows,
     return entry % 2 == 0 ? row.J_a : row.J_b;
   };
   std::size_t t = 0;
+  // A segment's entries are in row order (build_incidence), so the partners f of e in the lower
+  // triangle (row of f <= row of e) come first and the sweep stops at the first beyond.
   for (const auto& list : incidence_)
-    for (int e : list)
-      for (int f : list)
-        if (e / 2 >= f / 2) value[sym.value_of_term[t++]] += J_of(e).dot(MJ_[f]);
+    for (int e : list) {
+      const Vec6& J_e = J_of(e);
+      for (int f : list) {
+        if (f / 2 > e / 2) break;
+        value[sym.value_of_term[t++]] += J_e.dot(MJ_[f]);
+      }
+    }
   for (int k = 0; k < n; ++k) {
     const ConstraintRow& row = rows[row_ids[k]];
     double& d = value[sym.value_of_diagonal[k]];
@@ -478,10 +509,14 @@ bool RowSystemSolver::solve(const std::vector<ConstraintRow>& rows,
       return entry % 2 == 0 ? row.J_a : row.J_b;
     };
     band_.reset(n, band_width);
-    for (const auto& list : incidence_)
-      for (int e : list)
-        for (int f : list)
-          if (e / 2 >= f / 2) band_.at(e / 2, f / 2) += J_of(e).dot(MJ_[f]);
+    for (const auto& list : incidence_)  // as in solve_sparse
+      for (int e : list) {
+        const Vec6& J_e = J_of(e);
+        for (int f : list) {
+          if (f / 2 > e / 2) break;
+          band_.at(e / 2, f / 2) += J_e.dot(MJ_[f]);
+        }
+      }
     for (int k = 0; k < n; ++k) {
       const ConstraintRow& row = rows[row_ids[k]];
       band_.at(k, k) = band_.at(k, k) * (1.0 + row.relative_compliance) + row.compliance;

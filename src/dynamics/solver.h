@@ -78,6 +78,7 @@ struct ClusterFactorization {
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>>
         ldlt;
     Eigen::SparseMatrix<double, Eigen::RowMajor> L_by_row;  // ldlt's L by rows, for solve_in_place
+    std::vector<int> by_row_of_entry;  // position in L_by_row of each stored entry of ldlt's L
     int iteration_budget = -1;      // conjugate-gradient iterations a solve may take (-1: unknown)
     bool factored = false;          // ldlt holds the factor of an A of this epoch
     Eigen::VectorXd last_solution;  // permuted multipliers of the last solve of this epoch
@@ -90,7 +91,8 @@ struct ClusterFactorization {
     Eigen::MatrixXd released_columns;      // A^-1 e_r of each released row r (A: the factored)
     int release_budget = -1;  // released rows worth their solves against a factorisation
 
-    // After ldlt.factorize(): copies L by rows. solve_in_place needs it.
+    // After ldlt.factorize(): copies L by rows. solve_in_place needs it. The structure of L is
+    // the pattern's, so it is transposed on the first factorisation only; later ones move values.
     void keep_rows_of_factor();
     // x <- A^-1 x with the kept factor.
     void solve_in_place(Eigen::VectorXd& x) const;

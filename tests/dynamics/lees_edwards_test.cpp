@@ -1,5 +1,6 @@
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -39,6 +40,33 @@ TEST(LeesEdwards, MinimumImageMatchesBruteForceOverShiftedImages) {
     }
   }
   EXPECT_GT(checked, 10000);
+}
+
+TEST(LeesEdwards, InlineRoundingIsStdRoundBitForBit) {
+  // The minimum image rounds with round_half_away instead of std::round; the trajectories stay
+  // bit for bit only if the two agree on every double, sign of zero included. Halves, their
+  // neighbours one ulp away, signed zeros, the 2^52 edge, huge, infinite and NaN values, and
+  // random ones over many scales.
+  std::vector<double> values = {0.0,  -0.0, 0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 0.49999999999999994,
+                                -0.49999999999999994, 0x1p52, -0x1p52, 0x1p52 - 0.5, 0x1p53 + 2.0,
+                                1e300, -1e300, std::numeric_limits<double>::infinity(),
+                                -std::numeric_limits<double>::infinity(),
+                                std::numeric_limits<double>::denorm_min()};
+  for (double h = 0.5; h < 1e5; h += 1.0)
+    for (double x : {h, -h}) {
+      values.push_back(x);
+      values.push_back(std::nextafter(x, 0.0));
+      values.push_back(std::nextafter(x, 2.0 * x));
+    }
+  SplitMix64 rng(11);
+  for (int k = 0; k < 200000; ++k)
+    values.push_back((rng.uniform() - 0.5) * std::pow(10.0, 8.0 * rng.uniform() - 3.0));
+  for (double x : values) {
+    const double expected = std::round(x), got = round_half_away(x);
+    ASSERT_EQ(expected, got) << "x = " << x;
+    ASSERT_EQ(std::signbit(expected), std::signbit(got)) << "x = " << x;
+  }
+  EXPECT_TRUE(std::isnan(round_half_away(std::numeric_limits<double>::quiet_NaN())));
 }
 
 TEST(LeesEdwards, WrapShiftIsALatticeVectorIntoTheBox) {
