@@ -426,6 +426,9 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
   };
   std::vector<int> row_ids;
   Clock::time_point first_pass_end;  // re-solves are timed from here (StageTimes)
+  // Whether the rows differ from the last solve's only by rows made dead since (the solver then
+  // patches the matrix it assembled; a Newton pass changes a live row, so it assembles anew).
+  bool rows_only_released = false;
   for (int direction_passes = 0;;) {
     if (interrupt_requested()) return true;  // solve_constraints throws once all have stopped
     row_ids.clear();
@@ -442,8 +445,10 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
     }
     const bool chain = fibers.size() == 1 &&
                        row_ids.size() == static_cast<std::size_t>(rpj) * (s_.segments_of(fibers[0]) - 1);
-    if (!solver.solve(rows_, row_ids, M_, V_, lambda_, chain ? 2 * rpj - 1 : -1, cache))
+    if (!solver.solve(rows_, row_ids, M_, V_, lambda_, chain ? 2 * rpj - 1 : -1, cache,
+                      rows_only_released))
       return false;
+    rows_only_released = true;
 
     // Normal floor: a contact whose implicit normal force ends the step below normal_floor_
     // (tensile, without attraction) drops its row for the step and carries the floor as a known
@@ -496,6 +501,7 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
             linearized_at_[c] = h_next;
             ++relinearized_[c];
             released = true;
+            rows_only_released = false;
           }
         } else if (normal >= 0 && k.F_N < normal_floor_) {  // attraction, or Newton gave up
           normal_released_[c] = 1;

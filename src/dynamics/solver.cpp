@@ -339,33 +339,71 @@ RowSystemSolver::Pattern& RowSystemSolver::pattern_for(ClusterFactorization& cac
 // (J M J^T)_rs = sum over segments shared by rows r and s of J_r . M J_s^T, assembled straight
 // into the cached permuted pattern; diagonal scaled by (1 + relative compliance) plus the
 // absolute compliance.
+// A dead row has J = 0, so an assembly gives its entries sums of products with a zero factor:
+// zero (up to the sign of zero, which no later sum or product of the solve can show), and its
+// diagonal 0 (1 + 0) + 1 = 1 exactly.
+void RowSystemSolver::zero_released_rows(Pattern& sym, const std::vector<ConstraintRow>& rows,
+                                         const std::vector<int>& row_ids) {
+  const int n = static_cast<int>(row_ids.size());
+  const int* column_start = sym.A.outerIndexPtr();
+  const int* row_of = sym.A.innerIndexPtr();
+  if (sym.upper_row_start.empty()) {  // the upper triangle's slots by row, once per pattern
+    sym.upper_row_start.assign(n + 1, 0);
+    for (int q = 0; q < column_start[n]; ++q) ++sym.upper_row_start[row_of[q] + 1];
+    for (int i = 0; i < n; ++i) sym.upper_row_start[i + 1] += sym.upper_row_start[i];
+    sym.upper_row_slot.resize(column_start[n]);
+    std::vector<int> next(sym.upper_row_start.begin(), sym.upper_row_start.end() - 1);
+    for (int j = 0; j < n; ++j)
+      for (int q = column_start[j]; q < column_start[j + 1]; ++q)
+        sym.upper_row_slot[next[row_of[q]]++] = q;
+  }
+  double* value = sym.A.valuePtr();
+  for (int k = 0; k < n; ++k) {
+    const int p = sym.new_of_row[k];
+    if (!sym.assembled_live[p] || !is_dead(rows[row_ids[k]])) continue;
+    for (int q = column_start[p]; q < column_start[p + 1]; ++q) value[q] = 0.0;
+    for (int q = sym.upper_row_start[p]; q < sym.upper_row_start[p + 1]; ++q)
+      value[sym.upper_row_slot[q]] = 0.0;
+    value[column_start[p + 1] - 1] = 1.0;  // the diagonal ends its column
+    sym.assembled_live[p] = 0;
+  }
+}
+
 bool RowSystemSolver::solve_sparse(const std::vector<ConstraintRow>& rows,
-                                   const std::vector<int>& row_ids, ClusterFactorization& cache) {
+                                   const std::vector<int>& row_ids, ClusterFactorization& cache,
+                                   bool rows_only_released) {
   const int n = static_cast<int>(row_ids.size());
   auto clock = Clock::now();
   Pattern& sym = pattern_for(cache, rows, row_ids);
   lap(clock, times_.pattern);
-  double* value = sym.A.valuePtr();
-  std::fill(value, value + sym.A.nonZeros(), 0.0);
-  auto J_of = [&](int entry) -> const Vec6& {
-    const ConstraintRow& row = rows[row_ids[entry / 2]];
-    return entry % 2 == 0 ? row.J_a : row.J_b;
-  };
-  std::size_t t = 0;
-  // A segment's entries are in row order (build_incidence), so the partners f of e in the lower
-  // triangle (row of f <= row of e) come first and the sweep stops at the first beyond.
-  for (const auto& list : incidence_)
-    for (int e : list) {
-      const Vec6& J_e = J_of(e);
-      for (int f : list) {
-        if (f / 2 > e / 2) break;
-        value[sym.value_of_term[t++]] += J_e.dot(MJ_[f]);
+  if (rows_only_released && sym.assembled_evaluation == cache.last_evaluation) {
+    zero_released_rows(sym, rows, row_ids);
+  } else {
+    double* value = sym.A.valuePtr();
+    std::fill(value, value + sym.A.nonZeros(), 0.0);
+    auto J_of = [&](int entry) -> const Vec6& {
+      const ConstraintRow& row = rows[row_ids[entry / 2]];
+      return entry % 2 == 0 ? row.J_a : row.J_b;
+    };
+    std::size_t t = 0;
+    // A segment's entries are in row order (build_incidence), so the partners f of e in the
+    // lower triangle (row of f <= row of e) come first and the sweep stops at the first beyond.
+    for (const auto& list : incidence_)
+      for (int e : list) {
+        const Vec6& J_e = J_of(e);
+        for (int f : list) {
+          if (f / 2 > e / 2) break;
+          value[sym.value_of_term[t++]] += J_e.dot(MJ_[f]);
+        }
       }
+    sym.assembled_live.resize(n);
+    for (int k = 0; k < n; ++k) {
+      const ConstraintRow& row = rows[row_ids[k]];
+      double& d = value[sym.value_of_diagonal[k]];
+      d = d * (1.0 + row.relative_compliance) + row.compliance;
+      sym.assembled_live[sym.new_of_row[k]] = !is_dead(row);
     }
-  for (int k = 0; k < n; ++k) {
-    const ConstraintRow& row = rows[row_ids[k]];
-    double& d = value[sym.value_of_diagonal[k]];
-    d = d * (1.0 + row.relative_compliance) + row.compliance;
+    sym.assembled_evaluation = cache.last_evaluation;
   }
   permuted_rhs_.resize(n);
   for (int k = 0; k < n; ++k) permuted_rhs_[sym.new_of_row[k]] = rhs_[k];
@@ -497,7 +535,7 @@ bool RowSystemSolver::solve(const std::vector<ConstraintRow>& rows,
                             const std::vector<int>& row_ids,
                             const std::vector<SegmentMobility>& M, std::vector<Vec6>& V,
                             std::vector<double>& lambda, int band_width,
-                            ClusterFactorization* cache) {
+                            ClusterFactorization* cache, bool rows_only_released) {
   const int n = static_cast<int>(row_ids.size());
   if (n == 0) return true;
   prepare(rows, row_ids, M, V);
@@ -525,10 +563,10 @@ bool RowSystemSolver::solve(const std::vector<ConstraintRow>& rows,
     if (ok) band_.solve(rhs_.data());
   } else {
     if (cache) {
-      ok = solve_sparse(rows, row_ids, *cache);
+      ok = solve_sparse(rows, row_ids, *cache, rows_only_released);
     } else {
       ClusterFactorization transient;
-      ok = solve_sparse(rows, row_ids, transient);
+      ok = solve_sparse(rows, row_ids, transient, false);
     }
   }
 

@@ -90,6 +90,12 @@ struct ClusterFactorization {
     std::vector<int> released;             // permuted rows live then and dead now
     Eigen::MatrixXd released_columns;      // A^-1 e_r of each released row r (A: the factored)
     int release_budget = -1;  // released rows worth their solves against a factorisation
+    // The assembled A, while assembled_evaluation is the owner's current evaluation: which of its
+    // permuted rows were live then (a re-solve that only released rows patches A instead of
+    // assembling it again), and the upper triangle's slots by row (built on the first patch).
+    long assembled_evaluation = -1;
+    std::vector<char> assembled_live;
+    std::vector<int> upper_row_start, upper_row_slot;
 
     // After ldlt.factorize(): copies L by rows. solve_in_place needs it. The structure of L is
     // the pattern's, so it is transposed on the first factorisation only; later ones move values.
@@ -121,10 +127,15 @@ class RowSystemSolver {
   // On entry V holds V_free = V_inf + M f of every segment touched; lambda is indexed like rows.
   // `band_width` >= 0: the rows are one fiber's joints in chain order with that half-bandwidth
   // (band Cholesky); -1: general sparse LDL^T, reusing and updating `cache` (none: a fresh one).
+  // `rows_only_released`: these are the rows of this cluster's previous solve in the same
+  // evaluation (cache->last_evaluation), unchanged but for rows turned into dead rows since (a
+  // Coulomb or normal-floor re-solve); the sparse solve then zeroes those rows of the matrix it
+  // assembled instead of assembling it again. The numbers are those of an assembly.
   // Returns false if the system is singular.
   bool solve(const std::vector<ConstraintRow>& rows, const std::vector<int>& row_ids,
              const std::vector<SegmentMobility>& M, std::vector<Vec6>& V,
-             std::vector<double>& lambda, int band_width, ClusterFactorization* cache = nullptr);
+             std::vector<double>& lambda, int band_width, ClusterFactorization* cache = nullptr,
+             bool rows_only_released = false);
 
   // Off: every sparse solve refactorises (for measuring the iterative path against it).
   void set_iterative(bool on) { iterate_ = on; }
@@ -175,7 +186,11 @@ class RowSystemSolver {
   Pattern& pattern_for(ClusterFactorization& cache, const std::vector<ConstraintRow>& rows,
                        const std::vector<int>& row_ids);
   bool solve_sparse(const std::vector<ConstraintRow>& rows, const std::vector<int>& row_ids,
-                    ClusterFactorization& cache);
+                    ClusterFactorization& cache, bool rows_only_released);
+  // Dead rows of `rows` that were live when sym.A was assembled: their entries zeroed, their
+  // diagonal 1, as an assembly gives them.
+  void zero_released_rows(Pattern& sym, const std::vector<ConstraintRow>& rows,
+                          const std::vector<int>& row_ids);
   // The same evaluation's factor after some of its rows were released (dead rows now): exact
   // through the inverse's columns of the released rows; false where not applicable.
   bool solve_released(Pattern& pattern, const std::vector<ConstraintRow>& rows,

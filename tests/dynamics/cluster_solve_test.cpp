@@ -169,6 +169,46 @@ TEST(ClusterSolve, ReleasedRowsAreSolvedWithTheSameEvaluationsFactor) {
   EXPECT_EQ(kept.factorizations, 2);
 }
 
+// A re-solve that only released rows zeroes them in the matrix it assembled (rows_only_released)
+// instead of assembling it again: the matrix must be the one a fresh assembly gives, entry by
+// entry (== makes no difference of the sign of zero, which no later sum or product shows), the
+// multipliers those of the fresh solve; in a new evaluation it assembles again.
+TEST(ClusterSolve, AReSolveThatOnlyReleasedRowsPatchesTheAssembledMatrix) {
+  SyntheticCluster c = make_cluster(150, kContacts, 4);
+  RowSystemSolver solver;
+  ClusterFactorization kept;
+  kept.last_evaluation = 3;
+  (void)solve(solver, c, kept);
+  const int first_contact = 3 * 149;
+  auto solve_released_only = [&](ClusterFactorization& cache) {
+    std::vector<double> lambda(c.rows.size(), 0.0);
+    std::vector<Vec6> V = c.V_free;
+    EXPECT_TRUE(solver.solve(c.rows, c.ids, c.M, V, lambda, -1, &cache, true));
+    return lambda;
+  };
+  for (const std::vector<int>& released : {std::vector<int>{2, 40, 41, 299}, std::vector<int>{0, 150}}) {
+    for (int k : released) c.rows[first_contact + k] = dead_row(c.rows[first_contact + k].seg_a,
+                                                                c.rows[first_contact + k].seg_b);
+    const std::vector<double> patched = solve_released_only(kept);
+    ClusterFactorization fresh;
+    const std::vector<double> direct = solve(solver, c, fresh);
+    ASSERT_EQ(kept.patterns.size(), 1u);
+    const Eigen::SparseMatrix<double>& A = kept.patterns[0]->A;
+    const Eigen::SparseMatrix<double>& B = fresh.patterns[0]->A;
+    ASSERT_EQ(A.nonZeros(), B.nonZeros());
+    int differing = 0;
+    for (Eigen::Index q = 0; q < A.nonZeros(); ++q) differing += A.valuePtr()[q] != B.valuePtr()[q];
+    EXPECT_EQ(differing, 0) << "entries of the patched matrix that an assembly gives otherwise";
+    EXPECT_LT(max_relative_difference(patched, direct), 1e-9);
+  }
+  // A new evaluation with new Jacobians: patching would keep the old numbers, so it assembles.
+  kept.last_evaluation = 4;
+  perturb(c, 0.5, 5);
+  const std::vector<double> next = solve_released_only(kept);
+  ClusterFactorization fresh;
+  EXPECT_LT(max_relative_difference(next, solve(solver, c, fresh)), 1e-9);
+}
+
 TEST(ClusterSolve, AFactorTooStaleToConvergeIsReplaced) {
   SyntheticCluster c = make_cluster(150, kContacts, 1);
   RowSystemSolver solver;
