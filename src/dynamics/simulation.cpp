@@ -336,6 +336,7 @@ void Simulation::solve_constraints() {
   // cache lines of the per-segment arrays go back and forth between the cores (fig3c on 2
   // threads: 1165 -> 1265 steps/s; bench/README.md, "Threads").
   constexpr int kLoneFibersPerItem = 4;
+  static_assert(kLoneFibersPerItem <= BandCholesky::kMaxTogether);
   std::vector<std::pair<int, int>> items;  // [begin, end) of `order`
   for (int k = 0; k < nc;) {
     int end = k + 1;
@@ -345,6 +346,10 @@ void Simulation::solve_constraints() {
     k = end;
   }
   pool_->for_each(static_cast<int>(items.size()), 1, [&](int item, int thread) {
+    // The item's lone fibers without contacts (bare chains of one length) are solved together
+    // (RowSystemSolver::solve_chains: the same numbers as one by one).
+    int chain_first_row[kLoneFibersPerItem], chain_cluster[kLoneFibersPerItem];
+    int chain_count = 0, chain_segments = 0;
     for (int k = items[item].first; k < items[item].second; ++k) {
       const int cluster = order[k];
       if (interrupt_requested()) return;
@@ -358,9 +363,23 @@ void Simulation::solve_constraints() {
           set_free_velocity(i);
         }
       }
+      const int f = clusters[cluster][0];
+      if (!cache[cluster] && s_.segments_of(f) > 1 &&
+          (chain_count == 0 || s_.segments_of(f) == chain_segments)) {
+        chain_first_row[chain_count] = rpj * s_.joints_before(f);
+        chain_cluster[chain_count++] = cluster;
+        chain_segments = s_.segments_of(f);
+        continue;
+      }
       if (!solve_cluster(clusters[cluster], thread, cache[cluster], iterations[cluster]))
         failures[cluster] = 1;
     }
+    if (chain_count == 0) return;
+    bool ok[kLoneFibersPerItem];
+    solvers_[thread]->solve_chains(rows_, chain_first_row, chain_count,
+                                   rpj * (chain_segments - 1), M_, V_, lambda_, 2 * rpj - 1, ok);
+    for (int c = 0; c < chain_count; ++c)
+      if (!ok[c]) failures[chain_cluster[c]] = 1;
   });
 
   if (interrupt_requested())

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 
 namespace flocsim {
 
@@ -531,6 +533,72 @@ bool RowSystemSolver::refine(Pattern& sym, ClusterFactorization& cache) {
   }
 }
 
+void RowSystemSolver::assemble_band(const std::vector<ConstraintRow>& rows,
+                                    const std::vector<int>& row_ids, int band_width,
+                                    BandCholesky& band) {
+  const int n = static_cast<int>(row_ids.size());
+  auto J_of = [&](int entry) -> const Vec6& {
+    const ConstraintRow& row = rows[row_ids[entry / 2]];
+    return entry % 2 == 0 ? row.J_a : row.J_b;
+  };
+  band.reset(n, band_width);
+  for (const auto& list : incidence_)  // as in solve_sparse
+    for (int e : list) {
+      const Vec6& J_e = J_of(e);
+      for (int f : list) {
+        if (f / 2 > e / 2) break;
+        band.at(e / 2, f / 2) += J_e.dot(MJ_[f]);
+      }
+    }
+  for (int k = 0; k < n; ++k) {
+    const ConstraintRow& row = rows[row_ids[k]];
+    band.at(k, k) = band.at(k, k) * (1.0 + row.relative_compliance) + row.compliance;
+  }
+}
+
+void RowSystemSolver::solve_chains(const std::vector<ConstraintRow>& rows, const int* first_row,
+                                   int count, int rows_per_chain,
+                                   const std::vector<SegmentMobility>& M, std::vector<Vec6>& V,
+                                   std::vector<double>& lambda, int band_width, bool* ok) {
+  if (count > BandCholesky::kMaxTogether || rows_per_chain < 1)
+    throw std::invalid_argument("RowSystemSolver::solve_chains: at most " +
+                                std::to_string(BandCholesky::kMaxTogether) +
+                                " chains of at least one row");
+  if (static_cast<int>(chain_band_.size()) < count) {
+    chain_row_ids_.resize(count);
+    chain_band_.resize(count);
+    chain_MJ_.resize(count);
+    chain_rhs_.resize(count);
+  }
+  BandCholesky* bands[BandCholesky::kMaxTogether];
+  double* x[BandCholesky::kMaxTogether];
+  for (int c = 0; c < count; ++c) {
+    std::vector<int>& row_ids = chain_row_ids_[c];
+    row_ids.resize(rows_per_chain);
+    for (int r = 0; r < rows_per_chain; ++r) row_ids[r] = first_row[c] + r;
+    prepare(rows, row_ids, M, V);
+    assemble_band(rows, row_ids, band_width, chain_band_[c]);
+    release();
+    chain_MJ_[c].swap(MJ_);
+    chain_rhs_[c].swap(rhs_);
+    bands[c] = &chain_band_[c];
+    x[c] = chain_rhs_[c].data();
+  }
+  BandCholesky::factorize_and_solve_together(bands, count, x, ok);
+  for (int c = 0; c < count; ++c) {
+    if (!ok[c]) continue;
+    const std::vector<int>& row_ids = chain_row_ids_[c];
+    const std::vector<Vec6>& MJ = chain_MJ_[c];
+    const std::vector<double>& solution = chain_rhs_[c];
+    for (std::size_t k = 0; k < row_ids.size(); ++k) {
+      const ConstraintRow& row = rows[row_ids[k]];
+      lambda[row_ids[k]] = solution[k];
+      V[row.seg_a] += solution[k] * MJ[2 * k];
+      V[row.seg_b] += solution[k] * MJ[2 * k + 1];
+    }
+  }
+}
+
 bool RowSystemSolver::solve(const std::vector<ConstraintRow>& rows,
                             const std::vector<int>& row_ids,
                             const std::vector<SegmentMobility>& M, std::vector<Vec6>& V,
@@ -542,23 +610,7 @@ bool RowSystemSolver::solve(const std::vector<ConstraintRow>& rows,
 
   bool ok = true;
   if (band_width >= 0) {
-    auto J_of = [&](int entry) -> const Vec6& {
-      const ConstraintRow& row = rows[row_ids[entry / 2]];
-      return entry % 2 == 0 ? row.J_a : row.J_b;
-    };
-    band_.reset(n, band_width);
-    for (const auto& list : incidence_)  // as in solve_sparse
-      for (int e : list) {
-        const Vec6& J_e = J_of(e);
-        for (int f : list) {
-          if (f / 2 > e / 2) break;
-          band_.at(e / 2, f / 2) += J_e.dot(MJ_[f]);
-        }
-      }
-    for (int k = 0; k < n; ++k) {
-      const ConstraintRow& row = rows[row_ids[k]];
-      band_.at(k, k) = band_.at(k, k) * (1.0 + row.relative_compliance) + row.compliance;
-    }
+    assemble_band(rows, row_ids, band_width, band_);
     ok = band_.factorize();
     if (ok) band_.solve(rhs_.data());
   } else {

@@ -137,6 +137,14 @@ class RowSystemSolver {
              std::vector<double>& lambda, int band_width, ClusterFactorization* cache = nullptr,
              bool rows_only_released = false);
 
+  // Lone fibers' joint rows: chain c is rows [first_row[c], first_row[c] + rows_per_chain), one
+  // fiber's in chain order, solved as solve() with band_width solves them, to the same bits,
+  // with the chains' band factorisations side by side (BandCholesky::factorize_and_solve_together). At
+  // most BandCholesky::kMaxTogether chains; ok[c] receives what solve() would return for chain c.
+  void solve_chains(const std::vector<ConstraintRow>& rows, const int* first_row, int count,
+                    int rows_per_chain, const std::vector<SegmentMobility>& M,
+                    std::vector<Vec6>& V, std::vector<double>& lambda, int band_width, bool* ok);
+
   // Off: every sparse solve refactorises (for measuring the iterative path against it).
   void set_iterative(bool on) { iterate_ = on; }
 
@@ -180,6 +188,14 @@ class RowSystemSolver {
   std::vector<Vec6> MJ_;                     // M_a J_a^T, M_b J_b^T per local row (2 per row)
   std::vector<double> rhs_;
   BandCholesky band_;
+  // solve_chains: each chain's rows, band, M J^T and right-hand side (then solution).
+  std::vector<std::vector<int>> chain_row_ids_;
+  std::vector<BandCholesky> chain_band_;
+  std::vector<std::vector<Vec6>> chain_MJ_;
+  std::vector<std::vector<double>> chain_rhs_;
+  // The band of the rows prepared last (prepare): J M J^T with its compliances.
+  void assemble_band(const std::vector<ConstraintRow>& rows, const std::vector<int>& row_ids,
+                     int band_width, BandCholesky& band);
   std::vector<Eigen::Triplet<double>> triplets_;
 
   using Pattern = ClusterFactorization::Pattern;
