@@ -11,10 +11,11 @@
 //     (J M J^T) lambda = target - J (V_inf + M f),        target = -beta g / dt for joints.
 //
 // J M J^T is symmetric positive definite. A fiber without stuck contacts is block tridiagonal in
-// joint order and is solved by a band Cholesky in O(N_seg); fibers coupled by stuck contacts
-// form a cluster solved together by a sparse LDL^T. Solving per cluster keeps the cost linear in
-// the number of fibers when clusters are small and makes each cluster's result independent of
-// the others (and therefore of the thread count).
+// joint order and is solved by a band Cholesky in O(N_seg) (lone fibers of one length side by
+// side in vector lanes, solve_chains, with the arithmetic of one at a time); fibers coupled by
+// stuck contacts form a cluster solved together by a sparse LDL^T. Solving per cluster keeps the
+// cost linear in the number of fibers when clusters are small and makes each cluster's result
+// independent of the others (and therefore of the thread count).
 //
 // A cluster's sparse solve takes the cheapest of three exact-to-tolerance routes
 // (RowSystemSolver::solve_sparse): after a factorisation in the same evaluation, where the
@@ -139,8 +140,9 @@ class RowSystemSolver {
 
   // Lone fibers' joint rows: chain c is rows [first_row[c], first_row[c] + rows_per_chain), one
   // fiber's in chain order, solved as solve() with band_width solves them, to the same bits,
-  // with the chains' band factorisations side by side (BandCholesky::factorize_and_solve_together). At
-  // most BandCholesky::kMaxTogether chains; ok[c] receives what solve() would return for chain c.
+  // with the chains' band factorisations side by side
+  // (BandCholesky::factorize_and_solve_together). At most BandCholesky::kMaxTogether chains;
+  // ok[c] receives what solve() would return for chain c.
   void solve_chains(const std::vector<ConstraintRow>& rows, const int* first_row, int count,
                     int rows_per_chain, const std::vector<SegmentMobility>& M,
                     std::vector<Vec6>& V, std::vector<double>& lambda, int band_width, bool* ok);

@@ -186,7 +186,8 @@ TEST(ClusterSolve, AReSolveThatOnlyReleasedRowsPatchesTheAssembledMatrix) {
     EXPECT_TRUE(solver.solve(c.rows, c.ids, c.M, V, lambda, -1, &cache, true));
     return lambda;
   };
-  for (const std::vector<int>& released : {std::vector<int>{2, 40, 41, 299}, std::vector<int>{0, 150}}) {
+  for (const std::vector<int>& released :
+       {std::vector<int>{2, 40, 41, 299}, std::vector<int>{0, 150}}) {
     for (int k : released) c.rows[first_contact + k] = dead_row(c.rows[first_contact + k].seg_a,
                                                                 c.rows[first_contact + k].seg_b);
     const std::vector<double> patched = solve_released_only(kept);
