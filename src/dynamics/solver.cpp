@@ -39,6 +39,80 @@ double sparse_dot(const double* value, const int* index, int begin, int end, con
 // of a floc step). L's structure follows from the pattern's, so the rows (each in increasing
 // column order, as that conversion left them) and the place of every entry in them are found
 // once, and a later factor of the same pattern only moves its values there.
+void KeptPatternLDLT::analyzePattern(const Eigen::SparseMatrix<double>& a) {
+  Base::analyzePattern(a);
+  row_start_.clear();
+  row_pattern_.clear();
+}
+
+// Eigen 3.4's SimplicialCholeskyBase::factorize_preordered<true> with natural order (no
+// permutation: Eigen uses the given upper triangle as it is), the row patterns taken from the
+// first factorisation's climb.
+void KeptPatternLDLT::factorize(const Eigen::SparseMatrix<double>& ap) {
+  const int size = static_cast<int>(ap.rows());
+  const int* column_start = ap.outerIndexPtr();
+  const int* row_of = ap.innerIndexPtr();
+  const double* value = ap.valuePtr();
+  if (row_start_.empty()) {
+    // Row k of L: every node reached in the elimination tree from an entry A(i, k), i < k, in
+    // Eigen's order (paths in the order of the column's entries, each path's nodes stacked in
+    // reverse at the top of one array).
+    row_start_.assign(size + 1, 0);
+    scratch_.resize(size);
+    tags_.resize(size);
+    for (int k = 0; k < size; ++k) {
+      int top = size;
+      tags_[k] = k;
+      for (int q = column_start[k]; q < column_start[k + 1]; ++q) {
+        int i = row_of[q];
+        if (i > k) continue;
+        int len = 0;
+        for (; tags_[i] != k; i = m_parent[i]) {
+          scratch_[len++] = i;
+          tags_[i] = k;
+        }
+        while (len > 0) scratch_[--top] = scratch_[--len];
+      }
+      row_pattern_.insert(row_pattern_.end(), scratch_.begin() + top, scratch_.end());
+      row_start_[k + 1] = static_cast<int>(row_pattern_.size());
+    }
+  }
+  const int* Lp = m_matrix.outerIndexPtr();
+  int* Li = m_matrix.innerIndexPtr();
+  double* Lx = m_matrix.valuePtr();
+  y_.assign(size, 0.0);
+  m_diag.resize(size);
+  bool ok = true;
+  for (int k = 0; k < size; ++k) {
+    y_[k] = 0.0;
+    m_nonZerosPerCol[k] = 0;
+    for (int q = column_start[k]; q < column_start[k + 1]; ++q)
+      if (row_of[q] <= k) y_[row_of[q]] += value[q];  // scatter A(i, k) (sum duplicates)
+    double d = y_[k] * m_shiftScale + m_shiftOffset;
+    y_[k] = 0.0;
+    for (int t = row_start_[k]; t < row_start_[k + 1]; ++t) {
+      const int i = row_pattern_[t];
+      const double yi = y_[i];
+      y_[i] = 0.0;
+      const double l_ki = yi / m_diag[i];
+      const int p2 = Lp[i] + m_nonZerosPerCol[i];
+      int p = Lp[i];
+      for (; p < p2; ++p) y_[Li[p]] -= Lx[p] * yi;
+      d -= l_ki * yi;
+      Li[p] = k;
+      Lx[p] = l_ki;
+      ++m_nonZerosPerCol[i];
+    }
+    m_diag[k] = d;
+    if (d == 0.0) {
+      ok = false;
+      break;
+    }
+  }
+  m_info = ok ? Eigen::Success : Eigen::NumericalIssue;
+  m_factorizationIsOk = true;
+}
+
 void ClusterFactorization::Pattern::keep_rows_of_factor() {
   const auto& L = ldlt.matrixL().nestedExpression();
   const int n = static_cast<int>(L.cols());

@@ -46,6 +46,28 @@ inline Vec6 apply_mobility(const SegmentMobility& M, const Vec6& f) {
   return V;
 }
 
+// Eigen's simplicial LDL^T (natural order, upper triangle given) whose numeric factorisation
+// keeps the nonzero pattern of each row of L. Eigen's up-looking algorithm finds row k's pattern
+// on every factorisation by climbing the elimination tree from each entry of A's column k; the
+// pattern depends on A's structure only, so it is found on the first factorisation after
+// analyzePattern() and kept. Otherwise factorize() is Eigen's factorize_preordered<true>,
+// operation for operation, so the factor is Eigen's to the bit (ClusterSolve tests it); where the
+// clusters are small (a homogeneous suspension's pairs) the climb was a large part of the cost.
+class KeptPatternLDLT
+    : public Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper,
+                                   Eigen::NaturalOrdering<int>> {
+ public:
+  void analyzePattern(const Eigen::SparseMatrix<double>& a);
+  void factorize(const Eigen::SparseMatrix<double>& a);
+
+ private:
+  using Base = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper,
+                                     Eigen::NaturalOrdering<int>>;
+  std::vector<int> row_start_, row_pattern_;  // row k of L: row_pattern_[row_start_[k] ...]
+  std::vector<double> y_;                     // the sparse triangular solve's scatter, kept zero
+  std::vector<int> scratch_, tags_;
+};
+
 // The sparse LDL^T of one cluster, kept from step to step by the caller (Simulation keeps one
 // per cluster, so what a cluster's solve reuses does not depend on which thread solves it).
 //
@@ -76,8 +98,7 @@ struct ClusterFactorization {
     std::vector<int> value_of_term;        // value slot of each product of the incidence sweep
     std::vector<int> value_of_diagonal;    // value slot of each row's diagonal
     Eigen::SparseMatrix<double> A;         // J M J^T + compliances, permuted, upper triangle
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>>
-        ldlt;
+    KeptPatternLDLT ldlt;
     Eigen::SparseMatrix<double, Eigen::RowMajor> L_by_row;  // ldlt's L by rows, for solve_in_place
     std::vector<int> by_row_of_entry;  // position in L_by_row of each stored entry of ldlt's L
     int iteration_budget = -1;      // conjugate-gradient iterations a solve may take (-1: unknown)

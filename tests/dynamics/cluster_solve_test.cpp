@@ -1,6 +1,7 @@
 // The sparse cluster solve between factorisations (ClusterFactorization): conjugate gradients
 // on a kept factor against the direct LDL^T, the budget that decides when to iterate, the
 // fall-back to refactorising and the epoch reset. tests/io/floc_solve_test.cpp runs a real floc.
+#include <cstring>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -208,6 +209,51 @@ TEST(ClusterSolve, AReSolveThatOnlyReleasedRowsPatchesTheAssembledMatrix) {
   const std::vector<double> next = solve_released_only(kept);
   ClusterFactorization fresh;
   EXPECT_LT(max_relative_difference(next, solve(solver, c, fresh)), 1e-9);
+}
+
+// KeptPatternLDLT keeps the rows' patterns of L from its first factorisation and must otherwise
+// be Eigen's SimplicialLDLT to the bit: the engine's trajectories are compared across builds bit
+// for bit. Three factorisations of one pattern with new values each time, and a singular one.
+TEST(ClusterSolve, KeptPatternFactorIsEigensBitForBit) {
+  SyntheticCluster c = make_cluster(150, kContacts, 6);
+  RowSystemSolver solver;
+  Eigen::SparseMatrix<double> lower;
+  Eigen::VectorXd b;
+  KeptPatternLDLT kept;
+  for (int round = 0; round < 3; ++round) {
+    solver.assemble(c.rows, c.ids, c.M, c.V_free, lower, b);
+    const Eigen::SparseMatrix<double> A = lower.transpose();  // the upper triangle, compressed
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>>
+        eigen;
+    eigen.analyzePattern(A);
+    eigen.factorize(A);
+    if (round == 0) kept.analyzePattern(A);
+    kept.factorize(A);
+    ASSERT_EQ(eigen.info(), Eigen::Success);
+    ASSERT_EQ(kept.info(), Eigen::Success);
+    const auto& L = eigen.matrixL().nestedExpression();
+    const auto& K = kept.matrixL().nestedExpression();
+    ASSERT_EQ(L.nonZeros(), K.nonZeros());
+    int differing = 0;
+    for (Eigen::Index q = 0; q < L.nonZeros(); ++q)
+      differing += L.innerIndexPtr()[q] != K.innerIndexPtr()[q] ||
+                   std::memcmp(&L.valuePtr()[q], &K.valuePtr()[q], sizeof(double)) != 0;
+    EXPECT_EQ(differing, 0) << "round " << round;
+    EXPECT_EQ(std::memcmp(eigen.vectorD().data(), kept.vectorD().data(),
+                          sizeof(double) * static_cast<std::size_t>(A.rows())),
+              0)
+        << "round " << round;
+    perturb(c, 0.2, 10 + round);
+  }
+  // A zero pivot: both report it.
+  Eigen::SparseMatrix<double> Z(2, 2);
+  Z.insert(0, 0) = 0.0;
+  Z.insert(1, 1) = 1.0;
+  Z.makeCompressed();
+  KeptPatternLDLT singular;
+  singular.analyzePattern(Z);
+  singular.factorize(Z);
+  EXPECT_EQ(singular.info(), Eigen::NumericalIssue);
 }
 
 TEST(ClusterSolve, AFactorTooStaleToConvergeIsReplaced) {
