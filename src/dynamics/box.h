@@ -34,13 +34,22 @@ struct LeesEdwardsBox {
   // Minimum-image separation: d - nz (delta, 0, side) - (mx side, my side, 0) for integers
   // nz, mx, my. `nz` receives the number of z images crossed.
   Vec3 minimum_image(Vec3 d, int* nz = nullptr) const {
-    const double kz = round_half_away(d.z() / side);
+    const double kz = images(d.z());
     d.x() -= kz * offset;
     d.z() -= kz * side;
-    d.x() -= side * round_half_away(d.x() / side);
-    d.y() -= side * round_half_away(d.y() / side);
+    d.x() -= side * images(d.x());
+    d.y() -= side * images(d.y());
     if (nz) *nz = static_cast<int>(kz);
     return d;
+  }
+
+  // round(x / side): the number of boxes to take off x. Most separations that the contact search
+  // and the metrics ask about are well inside a box, where the quotient rounds to a zero of x's
+  // sign; that is returned without the division (the same double, so every result is the same
+  // bit for bit).
+  double images(double x) const {
+    if (std::abs(x) < 0.25 * side) return std::copysign(0.0, x);
+    return round_half_away(x / side);
   }
 
   // Velocity that the minimum-image convention adds to a relative velocity when the

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -67,6 +68,37 @@ TEST(LeesEdwards, InlineRoundingIsStdRoundBitForBit) {
     ASSERT_EQ(std::signbit(expected), std::signbit(got)) << "x = " << x;
   }
   EXPECT_TRUE(std::isnan(round_half_away(std::numeric_limits<double>::quiet_NaN())));
+}
+
+TEST(LeesEdwards, MinimumImageWithoutDivisionsIsTheFormulaBitForBit) {
+  // minimum_image skips the division where a component is well inside a box; the result must be
+  // DESIGN §4.8's formula with std::round, to the bit and sign of zero, and nz the same.
+  SplitMix64 rng(13);
+  const double side = 300.0;
+  for (double frac : {0.0, 0.37, 0.999}) {
+    const LeesEdwardsBox box{side, frac * side};
+    std::vector<Vec3> separations;
+    for (double c : {0.0, -0.0, 0.25 * side, -0.25 * side, std::nextafter(0.25 * side, 0.0),
+                     0.5 * side, -0.5 * side, side, 1.5 * side})
+      separations.emplace_back(c, -c, c);
+    for (int trial = 0; trial < 100000; ++trial) {
+      const double scale = trial % 2 == 0 ? 0.6 * side : 3.0 * side;
+      separations.emplace_back((rng.uniform() - 0.5) * scale, (rng.uniform() - 0.5) * scale,
+                               (rng.uniform() - 0.5) * scale);
+    }
+    for (const Vec3& s0 : separations) {
+      Vec3 expected = s0;
+      const double kz = std::round(expected.z() / side);
+      expected.x() -= kz * box.offset;
+      expected.z() -= kz * side;
+      expected.x() -= side * std::round(expected.x() / side);
+      expected.y() -= side * std::round(expected.y() / side);
+      int nz = -99;
+      const Vec3 got = box.minimum_image(s0, &nz);
+      ASSERT_EQ(std::memcmp(expected.data(), got.data(), sizeof(Vec3)), 0) << s0.transpose();
+      ASSERT_EQ(nz, static_cast<int>(kz));
+    }
+  }
 }
 
 TEST(LeesEdwards, WrapShiftIsALatticeVectorIntoTheBox) {
