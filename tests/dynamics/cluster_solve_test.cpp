@@ -77,6 +77,15 @@ void perturb(SyntheticCluster& c, double amount, std::uint64_t seed) {
 // Enough random contacts that the factor fills like a floc's.
 constexpr int kContacts = 300;
 
+// The Coulomb law releasing contacts k of a make_cluster(150, ...) cluster: their rows (after
+// the chain's 3 x 149) become dead rows.
+void release_contact_rows(SyntheticCluster& c, const std::vector<int>& released) {
+  const int first_contact = 3 * 149;
+  for (int k : released)
+    c.rows[first_contact + k] =
+        dead_row(c.rows[first_contact + k].seg_a, c.rows[first_contact + k].seg_b);
+}
+
 std::vector<double> solve(RowSystemSolver& solver, const SyntheticCluster& c,
                           ClusterFactorization& cache) {
   std::vector<double> lambda(c.rows.size(), 0.0);
@@ -150,8 +159,7 @@ TEST(ClusterSolve, ReleasedRowsAreSolvedWithTheSameEvaluationsFactor) {
   // Two passes of releases, as the Coulomb law makes them: 3 contact rows, then 2 more.
   const int first_contact = 3 * 149;
   for (const std::vector<int>& released : {std::vector<int>{5, 77, 210}, std::vector<int>{6, 150}}) {
-    for (int k : released) c.rows[first_contact + k] = dead_row(c.rows[first_contact + k].seg_a,
-                                                                c.rows[first_contact + k].seg_b);
+    release_contact_rows(c, released);
     const std::vector<double> updated = solve(solver, c, kept);
     ClusterFactorization fresh;
     const std::vector<double> direct = solve(solver, c, fresh);
@@ -180,7 +188,6 @@ TEST(ClusterSolve, AReSolveThatOnlyReleasedRowsPatchesTheAssembledMatrix) {
   ClusterFactorization kept;
   kept.last_evaluation = 3;
   (void)solve(solver, c, kept);
-  const int first_contact = 3 * 149;
   auto solve_released_only = [&](ClusterFactorization& cache) {
     std::vector<double> lambda(c.rows.size(), 0.0);
     std::vector<Vec6> V = c.V_free;
@@ -189,8 +196,7 @@ TEST(ClusterSolve, AReSolveThatOnlyReleasedRowsPatchesTheAssembledMatrix) {
   };
   for (const std::vector<int>& released :
        {std::vector<int>{2, 40, 41, 299}, std::vector<int>{0, 150}}) {
-    for (int k : released) c.rows[first_contact + k] = dead_row(c.rows[first_contact + k].seg_a,
-                                                                c.rows[first_contact + k].seg_b);
+    release_contact_rows(c, released);
     const std::vector<double> patched = solve_released_only(kept);
     ClusterFactorization fresh;
     const std::vector<double> direct = solve(solver, c, fresh);
