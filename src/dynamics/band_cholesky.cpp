@@ -110,16 +110,17 @@ void check_together(const BandCholesky* const* bands, int count) {
 }
 }  // namespace
 
-void BandCholesky::factorize_and_solve_together(BandCholesky* const* bands, int count,
-                                                double* const* x, bool* ok) {
+void BandCholesky::factorize_and_solve_together(const BandCholesky* const* bands, int count,
+                                                double* const* x, bool* ok,
+                                                std::vector<double>& scratch) {
   check_together(bands, count);
-  std::vector<double> lanes, solutions;
   for (int first = 0; first < count; first += kLanes) {
     const int m = std::min(kLanes, count - first);
     const int n = bands[first]->n_, w = bands[first]->w_;
     const std::size_t entries = bands[first]->band_.size();
-    lanes.resize(kLanes * entries);
-    solutions.resize(kLanes * static_cast<std::size_t>(n));
+    scratch.resize(kLanes * (entries + static_cast<std::size_t>(n)));
+    double* lanes = scratch.data();
+    double* solutions = lanes + kLanes * entries;
     for (int b = 0; b < kLanes; ++b) {
       const int from = first + std::min(b, m - 1);
       const double* band = bands[from]->band_.data();
@@ -127,11 +128,9 @@ void BandCholesky::factorize_and_solve_together(BandCholesky* const* bands, int 
       for (int i = 0; i < n; ++i) solutions[kLanes * i + b] = x[from][i];
     }
     bool lane_ok[kLanes];
-    factorize_lanes(lanes.data(), n, w, lane_ok);
-    solve_lanes(lanes.data(), n, w, solutions.data());
+    factorize_lanes(lanes, n, w, lane_ok);
+    solve_lanes(lanes, n, w, solutions);
     for (int b = 0; b < m; ++b) {
-      double* band = bands[first + b]->band_.data();
-      for (std::size_t e = 0; e < entries; ++e) band[e] = lanes[kLanes * e + b];
       ok[first + b] = lane_ok[b];
       if (lane_ok[b])
         for (int i = 0; i < n; ++i) x[first + b][i] = solutions[kLanes * i + b];

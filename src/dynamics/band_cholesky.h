@@ -22,15 +22,17 @@ class BandCholesky {
   // Solves L L^T x = b in place.
   void solve(double* x) const;
 
-  // Several bands of one size and bandwidth (lone fibers of one length), each factorised and
-  // then solved for its right-hand side x[b] exactly as factorize() and solve() do it, the same
-  // operations in the same order, but side by side: one band's factorisation is a dependent
-  // chain of subtractions and divisions, and a few independent chains run as vector
-  // instructions. ok[b] receives what factorize() returns for band b; a band that fails keeps
-  // its x[b] and a meaningless factor. At most kMaxTogether bands.
+  // Several bands of one size and bandwidth (lone fibers of one length), each solved for its
+  // right-hand side x[b] exactly as factorize() then solve() solve it, the same operations in the
+  // same order, but side by side: one band's factorisation is a dependent chain of subtractions
+  // and divisions, and a few independent chains run as vector instructions. The bands are left
+  // as they are (their factors are not kept); ok[b] receives what factorize() returns for band b,
+  // and a band that fails keeps its x[b]. `scratch` is reused from call to call. At most
+  // kMaxTogether bands.
   static constexpr int kMaxTogether = 8;
-  static void factorize_and_solve_together(BandCholesky* const* bands, int count,
-                                           double* const* x, bool* ok);
+  static void factorize_and_solve_together(const BandCholesky* const* bands, int count,
+                                           double* const* x, bool* ok,
+                                           std::vector<double>& scratch);
 
  private:
   double L(int i, int j) const {

@@ -58,22 +58,21 @@ void KeptPatternLDLT::factorize(const Eigen::SparseMatrix<double>& ap) {
     // Eigen's order (paths in the order of the column's entries, each path's nodes stacked in
     // reverse at the top of one array).
     row_start_.assign(size + 1, 0);
-    scratch_.resize(size);
-    tags_.resize(size);
+    std::vector<int> stack(size), tags(size);
     for (int k = 0; k < size; ++k) {
       int top = size;
-      tags_[k] = k;
+      tags[k] = k;
       for (int q = column_start[k]; q < column_start[k + 1]; ++q) {
         int i = row_of[q];
         if (i > k) continue;
         int len = 0;
-        for (; tags_[i] != k; i = m_parent[i]) {
-          scratch_[len++] = i;
-          tags_[i] = k;
+        for (; tags[i] != k; i = m_parent[i]) {
+          stack[len++] = i;
+          tags[i] = k;
         }
-        while (len > 0) scratch_[--top] = scratch_[--len];
+        while (len > 0) stack[--top] = stack[--len];
       }
-      row_pattern_.insert(row_pattern_.end(), scratch_.begin() + top, scratch_.end());
+      row_pattern_.insert(row_pattern_.end(), stack.begin() + top, stack.end());
       row_start_[k + 1] = static_cast<int>(row_pattern_.size());
     }
   }
@@ -644,7 +643,7 @@ void RowSystemSolver::solve_chains(const std::vector<ConstraintRow>& rows, const
     chain_MJ_.resize(count);
     chain_rhs_.resize(count);
   }
-  BandCholesky* bands[BandCholesky::kMaxTogether];
+  const BandCholesky* bands[BandCholesky::kMaxTogether];
   double* x[BandCholesky::kMaxTogether];
   for (int c = 0; c < count; ++c) {
     std::vector<int>& row_ids = chain_row_ids_[c];
@@ -658,7 +657,7 @@ void RowSystemSolver::solve_chains(const std::vector<ConstraintRow>& rows, const
     bands[c] = &chain_band_[c];
     x[c] = chain_rhs_[c].data();
   }
-  BandCholesky::factorize_and_solve_together(bands, count, x, ok);
+  BandCholesky::factorize_and_solve_together(bands, count, x, ok, chain_lanes_);
   for (int c = 0; c < count; ++c) {
     if (!ok[c]) continue;
     const std::vector<int>& row_ids = chain_row_ids_[c];

@@ -64,8 +64,7 @@ class KeptPatternLDLT
   using Base = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper,
                                      Eigen::NaturalOrdering<int>>;
   std::vector<int> row_start_, row_pattern_;  // row k of L: row_pattern_[row_start_[k] ...]
-  std::vector<double> y_;                     // the sparse triangular solve's scatter, kept zero
-  std::vector<int> scratch_, tags_;
+  std::vector<double> y_;                     // the sparse triangular solve's scatter
 };
 
 // The sparse LDL^T of one cluster, kept from step to step by the caller (Simulation keeps one
@@ -216,6 +215,7 @@ class RowSystemSolver {
   std::vector<BandCholesky> chain_band_;
   std::vector<std::vector<Vec6>> chain_MJ_;
   std::vector<std::vector<double>> chain_rhs_;
+  std::vector<double> chain_lanes_;  // BandCholesky::factorize_and_solve_together's scratch
   // The band of the rows prepared last (prepare): J M J^T with its compliances.
   void assemble_band(const std::vector<ConstraintRow>& rows, const std::vector<int>& row_ids,
                      int band_width, BandCholesky& band);

@@ -63,14 +63,15 @@ TEST(BandCholesky, BandsSideBySideGiveEachBandsOwnBits) {
     // One band that is not positive definite: it fails alone, and must fail together without
     // touching the others.
     if (count >= 3) alone[1].at(5, 5) = together[1].at(5, 5) = -1.0;
-    std::vector<BandCholesky*> bands;
+    std::vector<const BandCholesky*> bands;
     std::vector<double*> x;
     for (int b = 0; b < count; ++b) {
       bands.push_back(&together[b]);
       x.push_back(x_together[b].data());
     }
     bool ok[BandCholesky::kMaxTogether];
-    BandCholesky::factorize_and_solve_together(bands.data(), count, x.data(), ok);
+    std::vector<double> scratch;
+    BandCholesky::factorize_and_solve_together(bands.data(), count, x.data(), ok, scratch);
     for (int b = 0; b < count; ++b) {
       const bool ok_alone = alone[b].factorize();
       if (ok_alone) alone[b].solve(x_alone[b].data());
@@ -84,11 +85,12 @@ TEST(BandCholesky, BandsSideBySideGiveEachBandsOwnBits) {
 
 TEST(BandCholesky, BandsOfDifferentShapesAreRefused) {
   BandCholesky a = random_band(24, 11, 1), b = random_band(18, 11, 2);
-  BandCholesky* bands[] = {&a, &b};
-  std::vector<double> xa(24, 1.0), xb(18, 1.0);
+  const BandCholesky* bands[] = {&a, &b};
+  std::vector<double> xa(24, 1.0), xb(18, 1.0), scratch;
   double* x[] = {xa.data(), xb.data()};
   bool ok[2];
-  EXPECT_THROW(BandCholesky::factorize_and_solve_together(bands, 2, x, ok), std::invalid_argument);
+  EXPECT_THROW(BandCholesky::factorize_and_solve_together(bands, 2, x, ok, scratch),
+               std::invalid_argument);
 }
 
 // solve_chains against solve(), row for row: random chains of 4 joints, 6 rows each (the
