@@ -14,17 +14,20 @@
 #     --new-set K=V    scene override for the new engine's runs (repeatable), e.g. run.dt=3e-3
 #     --jobs J         runs at a time (default 2)
 #     --window A:B     strain window of the comparison (repeatable; default 20:S)
+#     --records DIR    also keep each finished run's window statistics as DIR/old|new/SCENE_sSEED.json
+#                      (compare_engines.py --summarize; the engine named by its binary's file
+#                      name), so that seeds run in different sessions can be compared together
 #
 # Rerunning the same command resumes: finished runs are kept, interrupted ones continue from
 # their last checkpoint (flocsim run --resume). A run the engine stops (exit 3, an instability)
 # is marked failed, reported, and left out of the windows it does not reach.
 set -euo pipefail
 
-usage() { sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 [[ $# -ge 3 ]] || usage
 old=$(realpath "$1") new=$(realpath "$2") out=$3
 shift 3
-strain=200 seeds=4 jobs=2 scenes="fig3a fig3b fig3c" order=""
+strain=200 seeds=4 jobs=2 scenes="fig3a fig3b fig3c" order="" records=""
 declare -A scene_strain=()
 old_set=() new_set=() windows=()
 while [[ $# -gt 0 ]]; do
@@ -39,6 +42,7 @@ while [[ $# -gt 0 ]]; do
     --new-set) new_set+=(--set "$2"); shift 2 ;;
     --jobs) jobs=$2; shift 2 ;;
     --window) windows+=(--window "$2"); shift 2 ;;
+    --records) records=$2; shift 2 ;;
     *) echo "acceptance.sh: unknown option $1" >&2; usage ;;
   esac
 done
@@ -96,6 +100,21 @@ export old_set_text="${old_set[*]+"${old_set[*]}"}" new_set_text="${new_set[*]+"
 xargs -P "$jobs" -L 1 bash -c '
   read -r -a old_set <<<"$old_set_text"; read -r -a new_set <<<"$new_set_text"; run_one "$@"' _ \
   <"$jobs_file"
+
+if [[ -n $records ]]; then
+  for engine in old new; do
+    bin=$old; [[ $engine == new ]] && bin=$new
+    for scene in $scenes; do
+      record_windows=("${windows[@]+"${windows[@]}"}")
+      [[ $default_windows -gt 0 ]] || record_windows=(--window "20:$(strain_of "$scene")")
+      for file in "$out/$engine/${scene}"_s*.h5; do
+        [[ -e $file.done ]] || continue
+        /usr/bin/python3 "$here/bench/compare_engines.py" --summarize "$file" --engine "$(basename "$bin")" \
+          "${record_windows[@]}" --out "$records/$engine"
+      done
+    done
+  done
+fi
 
 for scene in $scenes; do
   echo "== $scene =="

@@ -10,13 +10,25 @@ A difference is "within the spread" when it is at most twice the combined standa
   /usr/bin/python3 bench/compare_engines.py --a old/fig3a_s*.h5 --b new/fig3a_s*.h5 \\
       --window 20:200 --window 1000:1500
 
+A run's window statistics can be kept as a small JSON record instead of its trajectory, so that a
+comparison can gather seeds run at different times and on different machines:
+
+  /usr/bin/python3 bench/compare_engines.py --summarize old/fig3a_s1.h5 --engine 5b44ef8 \\
+      --window 20:200 --window 1000:1500 --out records/old     # writes records/old/fig3a_s1.json
+  /usr/bin/python3 bench/compare_engines.py --a records/old/*.json --b new/fig3a_s*.h5 --window 1000:1500
+
+--a and --b take trajectories (.h5) and records (.json) alike; a record answers only for the
+windows it was made with, and one seed may appear once per set.
+
 Quantities per window: <n_c> (segment contacts per fiber; its per-run error from blocking, which
 corrects for the autocorrelation of the frames), stuck and sliding fractions of the contacts,
 eta_sp (sigma_p,xz), <pp>_xz, g(r) averaged over 0.02-0.2 L (fiber centres, Lees-Edwards minimum
 image), the largest floc as a fraction of the fibers, and the number of flocs of >= 2 fibers.
 """
 import argparse
+import json
 import math
+import os
 import sys
 
 import h5py
@@ -109,6 +121,67 @@ def run_statistics(path, window):
         return out
 
 
+def window_key(window):
+    return f"{window[0]:g}:{window[1]:g}"
+
+
+def run_record(path, windows, engine):
+    """The window statistics of one trajectory with what identifies the run."""
+    with h5py.File(path, "r") as f:
+        par = f["parameters"].attrs
+        t, _ = observable(f, "contacts_per_fiber")
+        record = {"trajectory": os.path.basename(path), "engine": engine,
+                  "scene_text": str(par["scene"]), "seed": int(par["seed"]), "dt": float(par["dt"]),
+                  "fibers": int(par["fibers"]), "strain_reached": float(t[-1]) if len(t) else 0.0}
+    record["windows"] = {window_key(w): run_statistics(path, w) for w in windows}
+    return record
+
+
+class Run:
+    """One run of a set: a trajectory, or the record of one (--summarize)."""
+
+    def __init__(self, path):
+        self.path = path
+        if path.endswith(".json"):
+            with open(path) as f:
+                self.record = json.load(f)
+            self.seed, self.dt = self.record["seed"], self.record["dt"]
+        else:
+            self.record = None
+            with h5py.File(path, "r") as f:
+                self.seed, self.dt = int(f["parameters"].attrs["seed"]), float(f["parameters"].attrs["dt"])
+
+    def statistics(self, window):
+        if self.record is None:
+            return run_statistics(self.path, window)
+        key = window_key(window)
+        if key not in self.record["windows"]:
+            raise SystemExit(f"{self.path}: no statistics for strain {key} (the record holds "
+                             f"{', '.join(self.record['windows']) or 'none'}); summarize the trajectory again")
+        return self.record["windows"][key]
+
+
+def load_set(paths, label):
+    runs = [Run(p) for p in paths]
+    seen = {}
+    for r in runs:
+        if r.seed in seen:
+            raise SystemExit(f"set {label}: seed {r.seed} appears twice ({seen[r.seed]} and {r.path}); "
+                             "each seed is one independent run")
+        seen[r.seed] = r.path
+    return runs
+
+
+def parse_window(text):
+    try:
+        window = tuple(float(v) for v in text.split(":"))
+        if len(window) != 2 or not window[0] < window[1]:
+            raise ValueError
+    except ValueError:
+        raise SystemExit(f"--window {text!r}: expected FROM:TO with FROM < TO")
+    return window
+
+
 QUANTITIES = ["n_c", "stuck_fraction", "sliding_fraction", "eta_sp", "pp_xz", "g_002_02L",
               "largest_floc_fraction", "flocs"]
 
@@ -124,27 +197,44 @@ def pooled(runs, q):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--a", nargs="+", required=True, help="trajectories of set A (one per seed)")
-    ap.add_argument("--b", nargs="+", required=True, help="trajectories of set B (one per seed)")
+    ap.add_argument("--a", nargs="+", help="runs of set A (one per seed): trajectories or records")
+    ap.add_argument("--b", nargs="+", help="runs of set B (one per seed): trajectories or records")
     ap.add_argument("--window", action="append", required=True,
                     help="strain window FROM:TO (repeatable)")
     ap.add_argument("--label-a", default="A")
     ap.add_argument("--label-b", default="B")
+    ap.add_argument("--summarize", nargs="+", metavar="RUN.h5",
+                    help="write each trajectory's window statistics to OUT/STEM.json instead of comparing")
+    ap.add_argument("--out", help="with --summarize: the folder of the records")
+    ap.add_argument("--engine", default="", help="with --summarize: the engine build, e.g. its commit")
     args = ap.parse_args()
+    windows = [parse_window(text) for text in args.window]
+    if args.summarize:
+        if not args.out:
+            raise SystemExit("--summarize needs --out DIR")
+        os.makedirs(args.out, exist_ok=True)
+        for path in args.summarize:
+            record = run_record(path, windows, args.engine)
+            short = [k for k, v in record["windows"].items() if v is None]
+            if short:
+                print(f"{path}: ends at strain {record['strain_reached']:g}, before the end of {', '.join(short)}")
+            target = os.path.join(args.out, os.path.splitext(os.path.basename(path))[0] + ".json")
+            with open(target, "w") as f:
+                json.dump(record, f, indent=1, sort_keys=True)
+                f.write("\n")
+            print(f"{path} -> {target}")
+        return 0
+    if not args.a or not args.b:
+        raise SystemExit("give --a and --b (or --summarize)")
+    set_a, set_b = load_set(args.a, args.label_a), load_set(args.b, args.label_b)
     all_agree = True
-    for text in args.window:
-        try:
-            window = tuple(float(v) for v in text.split(":"))
-            if len(window) != 2 or not window[0] < window[1]:
-                raise ValueError
-        except ValueError:
-            raise SystemExit(f"--window {text!r}: expected FROM:TO with FROM < TO")
+    for window in windows:
         a, b = [], []
-        for runs, paths in ((a, args.a), (b, args.b)):
-            for p in paths:
-                stats = run_statistics(p, window)
+        for runs, members in ((a, set_a), (b, set_b)):
+            for r in members:
+                stats = r.statistics(window)
                 if stats is None:
-                    print(f"{p}: ends before strain {window[1]:g}, left out of this window")
+                    print(f"{r.path}: ends before strain {window[1]:g}, left out of this window")
                 else:
                     runs.append(stats)
         if len(a) < 2 or len(b) < 2:

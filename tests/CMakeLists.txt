@@ -49,6 +49,15 @@ if(TARGET flocsim AND TARGET flocsim_render)
   set_tests_properties(report_in_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 LABELS app)
 endif()
 
+# The acceptance records of bench/compare_engines.py stand for their trajectories
+# (tests/workflow/acceptance_records_test.py).
+if(TARGET flocsim)
+  add_test(NAME acceptance_records_test
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/acceptance_records_test.py
+                   $<TARGET_FILE:flocsim> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/acceptance_records_test)
+  set_tests_properties(acceptance_records_test PROPERTIES LABELS workflow TIMEOUT 300)
+endif()
+
 # Sweeps through Snakemake (workflow/): the CI sweep on 2 local cores, killed half-way and
 # resumed; a threshold search; the same sweep through a one-node Slurm cluster (skipped, saying
 # why, where Slurm cannot start). One at a time: each keeps 2 cores busy.
