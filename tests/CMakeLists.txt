@@ -62,7 +62,7 @@ endif()
 # resumed; a threshold search; the same sweep through a one-node Slurm cluster (skipped, saying
 # why, where Slurm cannot start). One at a time: each keeps 2 cores busy.
 if(TARGET flocsim)
-  foreach(case sweep search slurm_sweep)
+  foreach(case sweep search slurm_sweep failed_sweep)
     add_test(NAME ${case}_test
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/${case}_test.sh
                      $<TARGET_FILE:flocsim> ${PROJECT_BINARY_DIR}/${case}_test)

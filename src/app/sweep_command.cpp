@@ -275,6 +275,12 @@ int call_snakemake(const RunSettings& s) {
 bool point_verdict(const fs::path& dir, const SweepPoint& p, const std::string& verdict) {
   const fs::path file = dir / "points" / (p.id + ".json");
   const json a = read_json(file);
+  if (a.value("failed", false)) {
+    const json& first = a.at("runs_failed").at(0);
+    throw UsageError(fmt::format("{}: the engine stopped every run of this point (run {}: {}), so the "
+                                 "bisection has no verdict there; see the runs' run.log",
+                                 file.string(), first.value("run", "?"), first.value("reason", "?")));
+  }
   if (!a.contains(verdict) || !a.at(verdict).is_boolean())
     throw UsageError(fmt::format("{}: the point's analysis has no boolean \"{}\" ([search] verdict); "
                                  "its booleans: {}", file.string(), verdict, [&] {
@@ -331,11 +337,44 @@ int collect(const fs::path& dir) {
   for (const json& point : plan.at("points")) {
     const std::string id = point.at("id");
     const json a = read_json(dir / "points" / (id + ".json"));
-    // One run: `analyze` prints that run's object; several: the pooled one with "runs".
-    const json runs = a.contains("runs") ? a.at("runs") : json::array({a});
     json row;
     row["point"] = id;
     for (const auto& [k, v] : point.at("values").items()) row[k] = typed_value(v.get<std::string>());
+    // Runs the engine stopped (scripts/run_point.sh) are left out of the point's analysis.
+    row["failed_runs"] = a.contains("runs_failed") ? a.at("runs_failed").size() : 0;
+    if (a.value("failed", false)) {  // every run of the point stopped: no statistics
+      for (const char* metric : kSweepMetrics) row[metric] = nullptr;
+      row["seeds"] = 0;
+    }
+    std::vector<std::string> run_versions, seeds, run_ids;
+    double wall = 0.0;
+    for (const json& r : point.at("runs")) {
+      const fs::path run_dir = dir / "runs" / r.at("id").get<std::string>();
+      wall += wall_seconds(run_dir / "benchmark.tsv");
+      const std::string v = creator_version(run_dir / "run.h5").value_or("unknown");
+      if (std::find(run_versions.begin(), run_versions.end(), v) == run_versions.end())
+        run_versions.push_back(v);
+      versions.insert(v);
+      seeds.push_back(fmt::format("{}", r.at("seed").get<std::int64_t>()));
+      run_ids.push_back(r.at("id"));
+    }
+    row["wall_s"] = std::round(wall * 1e4) / 1e4;  // benchmark.tsv has 0.1 ms resolution
+    std::string version_text;
+    for (const std::string& v : run_versions) version_text += (version_text.empty() ? "" : " ") + v;
+    row["flocsim_version"] = version_text;
+    std::string seed_text, id_text;
+    for (const std::string& s : seeds) seed_text += (seed_text.empty() ? "" : " ") + s;
+    for (const std::string& s : run_ids) id_text += (id_text.empty() ? "" : " ") + s;
+    row["seed_values"] = seed_text;
+    row["runs"] = id_text;
+    row["scene"] = read_file(dir / "runs" / run_ids.front() / "scene.toml");
+    if (a.value("failed", false)) {
+      row["g_r"] = json::array();
+      rows.push_back(std::move(row));
+      continue;
+    }
+    // One run: `analyze` prints that run's object; several: the pooled one with "runs".
+    const json runs = a.contains("runs") ? a.at("runs") : json::array({a});
     row["g_001L"] = a.at("g_001L");
     row["g_001L_error"] = a.contains("g_001L_error") ? a.at("g_001L_error") : json(nullptr);
     row["flocculated"] = a.at("flocculated");
@@ -350,20 +389,7 @@ int collect(const fs::path& dir) {
     const auto n = static_cast<double>(runs.size());
     row["pp_xz"] = pp_xz / n;
     row["flocs"] = flocs / n;
-    row["seeds"] = point.at("runs").size();
-    double wall = 0.0;
-    std::vector<std::string> run_versions, seeds, run_ids;
-    for (const json& r : point.at("runs")) {
-      const fs::path run_dir = dir / "runs" / r.at("id").get<std::string>();
-      wall += wall_seconds(run_dir / "benchmark.tsv");
-      const std::string v = creator_version(run_dir / "run.h5").value_or("unknown");
-      if (std::find(run_versions.begin(), run_versions.end(), v) == run_versions.end())
-        run_versions.push_back(v);
-      versions.insert(v);
-      seeds.push_back(fmt::format("{}", r.at("seed").get<std::int64_t>()));
-      run_ids.push_back(r.at("id"));
-    }
-    row["wall_s"] = std::round(wall * 1e4) / 1e4;  // benchmark.tsv has 0.1 ms resolution
+    row["seeds"] = runs.size();  // the runs pooled: those the engine did not stop
     // g(r) over 0.02-0.2 L: the pooled bins inside that range, and their mean weighted by the
     // ideal-gas count of each bin (shell volume), i.e. all their pairs over all their ideal pairs.
     json g_r = json::array();
@@ -399,15 +425,6 @@ int collect(const fs::path& dir) {
         S = sum / static_cast<double>(a.at("structure_factor").size());
     }
     row["S_k_min"] = S;
-    std::string version_text;
-    for (const std::string& v : run_versions) version_text += (version_text.empty() ? "" : " ") + v;
-    row["flocsim_version"] = version_text;
-    std::string seed_text, id_text;
-    for (const std::string& s : seeds) seed_text += (seed_text.empty() ? "" : " ") + s;
-    for (const std::string& s : run_ids) id_text += (id_text.empty() ? "" : " ") + s;
-    row["seed_values"] = seed_text;
-    row["runs"] = id_text;
-    row["scene"] = read_file(dir / "runs" / run_ids.front() / "scene.toml");
     row["g_r"] = g_r;
     rows.push_back(std::move(row));
   }
@@ -421,7 +438,7 @@ int collect(const fs::path& dir) {
   std::vector<std::string> columns{"point"};
   for (const json& k : plan.at("varied")) columns.push_back(k);
   columns.insert(columns.end(), std::begin(kSweepMetrics), std::end(kSweepMetrics));
-  columns.insert(columns.end(), {"seed_values", "flocsim_version", "runs", "scene"});
+  columns.insert(columns.end(), {"failed_runs", "seed_values", "flocsim_version", "runs", "scene"});
   std::string csv;
   for (std::size_t c = 0; c < columns.size(); ++c) csv += (c ? "," : "") + csv_field(columns[c]);
   csv += "\n";

@@ -25,7 +25,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 # Columns that are not varied keys (sweep_command.cpp writes them after the varied keys).
 NOT_KEYS = {"point", "g_001L", "g_001L_error", "flocculated", "n_c", "eta_sp", "pp_xz", "flocs",
-            "seeds", "wall_s", "g_002_02L", "seed_values", "flocsim_version", "runs", "scene"}
+            "seeds", "wall_s", "g_002_02L", "g_002_02L_error", "n_c_fiber_pairs", "S_k_min",
+            "failed_runs", "seed_values", "flocsim_version", "runs", "scene"}
 ERRORS = {"g_001L": "g_001L_error"}
 LABELS = {"g_001L": "g(0.01 L)", "n_c": "<n_c>", "eta_sp": "eta_sp", "pp_xz": "<pp>_xz",
           "flocs": "flocs (last frame)", "wall_s": "wall time [s]", "g_002_02L": "g(r), 0.02-0.2 L"}
@@ -52,11 +53,16 @@ def pair(text, what):
 
 def draw_map(rows, keys, x, y, out):
     fig, ax = plt.subplots(figsize=(5, 4))
-    for flocculated, label in ((True, "flocculated"), (False, "homogeneous")):
-        pts = [(number(r[x]), number(r[y])) for r in rows if (r["flocculated"] == "1") == flocculated]
+    for verdict, label in (("1", "flocculated"), ("0", "homogeneous")):
+        pts = [(number(r[x]), number(r[y])) for r in rows if r["flocculated"] == verdict]
         if pts:
             ax.scatter([p[0] for p in pts], [p[1] for p in pts], s=70, label=label,
-                       facecolors="tab:blue" if flocculated else "none", edgecolors="tab:blue")
+                       facecolors="tab:blue" if verdict == "1" else "none", edgecolors="tab:blue")
+    # A point whose runs the engine all stopped has no verdict (an empty cell).
+    stopped = [(number(r[x]), number(r[y])) for r in rows if r["flocculated"] == ""]
+    if stopped:
+        ax.scatter([p[0] for p in stopped], [p[1] for p in stopped], s=70, marker="x",
+                   color="tab:red", label="every run stopped by the engine")
     ax.set_xlabel(x)
     ax.set_ylabel(y)
     ax.set_title("floc verdict (filled: g(0.01L) >= threshold)", fontsize=9)
