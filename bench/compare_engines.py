@@ -130,7 +130,10 @@ def run_record(path, windows, engine):
     with h5py.File(path, "r") as f:
         par = f["parameters"].attrs
         t, _ = observable(f, "contacts_per_fiber")
-        record = {"trajectory": os.path.basename(path), "engine": engine,
+        creator = f["h5md/creator"].attrs.get("version", "")
+        creator = creator.decode() if isinstance(creator, bytes) else str(creator)
+        record = {"trajectory": os.path.basename(path), "engine": engine or creator,
+                  "creator_version": creator,
                   "scene_text": str(par["scene"]), "seed": int(par["seed"]), "dt": float(par["dt"]),
                   "fibers": int(par["fibers"]), "strain_reached": float(t[-1]) if len(t) else 0.0}
     record["windows"] = {window_key(w): run_statistics(path, w) for w in windows}
@@ -206,7 +209,8 @@ def main():
     ap.add_argument("--summarize", nargs="+", metavar="RUN.h5",
                     help="write each trajectory's window statistics to OUT/STEM.json instead of comparing")
     ap.add_argument("--out", help="with --summarize: the folder of the records")
-    ap.add_argument("--engine", default="", help="with --summarize: the engine build, e.g. its commit")
+    ap.add_argument("--engine", default="",
+                    help="with --summarize: the engine build (default: the trajectory's /h5md/creator version)")
     args = ap.parse_args()
     windows = [parse_window(text) for text in args.window]
     if args.summarize:
