@@ -83,24 +83,28 @@ def load_points(sweep_dir):
         runs = analysis.get("runs", [analysis])
         from_strain = runs[0]["from_strain"]
         eta, eta_err, pp, pp_err, wall = [], [], [], [], 0.0
+        failed = {f["run"]: f for f in analysis.get("runs_failed", [])}
         for r in p["runs"]:
             run_dir = os.path.join(sweep_dir, "runs", r["id"])
-            e, q = window_series(os.path.join(run_dir, "run.h5"), from_strain)
-            eta.append(float(np.mean(e)))
-            eta_err.append(blocking_error(e))
-            pp.append(float(np.mean(q)))
-            pp_err.append(blocking_error(q))
             bench = os.path.join(run_dir, "benchmark.tsv")
             if os.path.exists(bench):
                 with open(bench) as f:
                     lines = f.read().split("\n")
                 wall += float(lines[1].split("\t")[0])
+            if r["id"] in failed:  # stopped by the engine: not in the point's statistics
+                continue
+            e, q = window_series(os.path.join(run_dir, "run.h5"), from_strain)
+            eta.append(float(np.mean(e)))
+            eta_err.append(blocking_error(e))
+            pp.append(float(np.mean(q)))
+            pp_err.append(blocking_error(q))
         eta_mean, eta_error = point_mean(eta, eta_err)
         pp_mean, pp_error = point_mean(pp, pp_err)
         points.append({
             "kind": kind, "attraction": v["contact.attraction"],
             "concentration": v["suspension.concentration"],
-            "seeds": [r["seed"] for r in p["runs"]], "fibers": runs[0]["fibers"],
+            "seeds": [r["seed"] for r in p["runs"] if r["id"] not in failed],
+            "runs_failed": list(failed.values()), "fibers": runs[0]["fibers"],
             "window": [from_strain, runs[0]["to_strain"]],
             "g_001L": analysis["g_001L"], "g_001L_error": analysis.get("g_001L_error"),
             "flocculated": analysis["flocculated"],
