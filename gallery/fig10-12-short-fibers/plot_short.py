@@ -27,23 +27,15 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+# The autocorrelation-corrected error of bench/compare_engines.py, the acceptance's own.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "bench"))
+from compare_engines import blocking_error  # noqa: E402
+
 KINDS = [  # (name, N_seg, theta_eq), the sweep's [[zip]] in order
     ("rigid", 1, 0.0),
     ("flexible straight", 5, 0.0),
     ("U-shaped", 5, 0.1),
 ]
-
-
-def blocking_error(x):
-    """Standard error of the mean of a correlated series (Flyvbjerg & Petersen 1989)."""
-    x = np.asarray(x, dtype=float)
-    if len(x) < 2:
-        return float("nan")
-    best = np.std(x, ddof=1) / math.sqrt(len(x))
-    while len(x) >= 8:
-        x = 0.5 * (x[: len(x) // 2 * 2 : 2] + x[1 : len(x) // 2 * 2 : 2])
-        best = max(best, np.std(x, ddof=1) / math.sqrt(len(x)))
-    return float(best)
 
 
 def window_series(path, from_strain):
