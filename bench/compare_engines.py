@@ -148,11 +148,11 @@ class Run:
         if path.endswith(".json"):
             with open(path) as f:
                 self.record = json.load(f)
-            self.seed, self.dt = self.record["seed"], self.record["dt"]
+            self.seed = self.record["seed"]
         else:
             self.record = None
             with h5py.File(path, "r") as f:
-                self.seed, self.dt = int(f["parameters"].attrs["seed"]), float(f["parameters"].attrs["dt"])
+                self.seed = int(f["parameters"].attrs["seed"])
 
     def statistics(self, window):
         if self.record is None:

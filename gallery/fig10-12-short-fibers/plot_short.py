@@ -61,6 +61,9 @@ def point_mean(values, errors):
 def load_points(sweep_dir):
     with open(os.path.join(sweep_dir, "plan.json")) as f:
         plan = json.load(f)
+    # The table's wall time per point (`flocsim sweep collect`: its runs' Snakemake benchmarks).
+    with open(os.path.join(sweep_dir, "sweep.json")) as f:
+        wall_of_point = {row["point"]: row["wall_s"] for row in json.load(f)["rows"]}
     points = []
     for p in plan["points"]:
         v = {k: float(x) for k, x in p["values"].items()}
@@ -74,15 +77,10 @@ def load_points(sweep_dir):
             analysis = json.load(f)
         runs = analysis.get("runs", [analysis])
         from_strain = runs[0]["from_strain"]
-        eta, eta_err, pp, pp_err, wall = [], [], [], [], 0.0
+        eta, eta_err, pp, pp_err = [], [], [], []
         failed = {f["run"]: f for f in analysis.get("runs_failed", [])}
         for r in p["runs"]:
             run_dir = os.path.join(sweep_dir, "runs", r["id"])
-            bench = os.path.join(run_dir, "benchmark.tsv")
-            if os.path.exists(bench):
-                with open(bench) as f:
-                    lines = f.read().split("\n")
-                wall += float(lines[1].split("\t")[0])
             if r["id"] in failed:  # stopped by the engine: not in the point's statistics
                 continue
             e, q = window_series(os.path.join(run_dir, "run.h5"), from_strain)
@@ -105,7 +103,7 @@ def load_points(sweep_dir):
             "largest_floc_share": float(np.mean([r["largest_floc_share"] for r in runs])),
             "eta_sp": eta_mean, "eta_sp_error": eta_error, "eta_sp_runs": eta,
             "pp_xz": pp_mean, "pp_xz_error": pp_error, "pp_xz_runs": pp,
-            "g_r": analysis["g_r"], "wall_s": wall,
+            "g_r": analysis["g_r"], "wall_s": wall_of_point[p["id"]],
         })
     return plan, points
 

@@ -25,14 +25,15 @@ def main():
             trajectories.append(os.path.join(run_dir, "run.h5"))
     if trajectories:
         done = subprocess.run([flocsim, "analyze", *trajectories, "--json"], stdout=subprocess.PIPE, check=True)
-        analysis = json.loads(done.stdout)
+        text = done.stdout.decode()  # analyze's own JSON, as it printed it
         if failed:
+            analysis = json.loads(text)
             analysis["runs_failed"] = failed
+            text = json.dumps(analysis) + "\n"
     else:
-        analysis = {"failed": True, "runs_failed": failed}
+        text = json.dumps({"failed": True, "runs_failed": failed}) + "\n"
     with open(output + ".part", "w") as f:
-        json.dump(analysis, f)
-        f.write("\n")
+        f.write(text)
     os.replace(output + ".part", output)
     return 0
 
