@@ -52,6 +52,28 @@ struct LeesEdwardsBox {
     return round_half_away(x / side);
   }
 
+  // Every image of the separation d (crossing nz z images) within `reach` of the origin:
+  // d - k (delta, 0, side) - (m side, p side, 0) for integers k, m, p, each passed to
+  // f(image, nz + k) in increasing (k, p, m). Where 2 reach < side there is at most one, the
+  // minimum image; beyond, a segment longer than half the box can meet another through two
+  // images at once (a one-segment fiber of length L in a box of 1.5 L).
+  template <class F>
+  void for_each_image(const Vec3& d, int nz, double reach, F&& f) const {
+    const auto first = [&](double x) { return static_cast<int>(std::ceil((x - reach) / side)); };
+    const auto last = [&](double x) { return static_cast<int>(std::floor((x + reach) / side)); };
+    const double reach2 = reach * reach;
+    for (int k = first(d.z()), k_end = last(d.z()); k <= k_end; ++k) {
+      const double z = d.z() - k * side, x0 = d.x() - k * offset;
+      for (int p = first(d.y()), p_end = last(d.y()); p <= p_end; ++p) {
+        const double y = d.y() - p * side;
+        for (int m = first(x0), m_end = last(x0); m <= m_end; ++m) {
+          const Vec3 image(x0 - m * side, y, z);
+          if (image.squaredNorm() <= reach2) f(image, nz + k);
+        }
+      }
+    }
+  }
+
   // Velocity that the minimum-image convention adds to a relative velocity when the
   // separation crossed `nz` z images (in units of gammadot b): -nz * side in x.
   Vec3 image_velocity(int nz) const { return Vec3(-nz * side * shear_rate, 0.0, 0.0); }

@@ -1,6 +1,7 @@
 #include "dynamics/initial_configuration.h"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -30,26 +31,48 @@ namespace {
 // jammed for random insertion, and failing here keeps the failure fast.
 constexpr int kAttemptsPerFiber = 2000;
 
+// Segments i and j, j's centre at r_j (an image of it next to i), and where a segment is longer than
+// about half the box, at every other image of j that can touch i: the contact of the least gap
+// (gap +inf where no image is within reach). The search finds contacts at every such image
+// (NeighborSearch::find), so placement and configuration files must avoid overlaps at all.
+SpherocylinderContact least_gap_contact(const Params& P, const LeesEdwardsBox& box,
+                                        const State& s, int i, int j, const Vec3& r_j) {
+  const Vec3 p_i = axis(s.q[i]), p_j = axis(s.q[j]);
+  const double reach = 2.0 * P.l + 2.0;  // centres of overlapping segments are closer
+  if (2.0 * reach < box.side) return spherocylinder_contact(s.r[i], p_i, P.l, r_j, p_j, P.l);
+  SpherocylinderContact least;
+  least.gap = std::numeric_limits<double>::infinity();
+  box.for_each_image(box.minimum_image(r_j - s.r[i]), 0, reach, [&](const Vec3& image, int) {
+    const auto k = spherocylinder_contact(s.r[i], p_i, P.l, s.r[i] + image, p_j, P.l);
+    if (k.gap < least.gap) least = k;
+  });
+  return least;
+}
+
+// Whether some image of the separation d lies within `reach`. The minimum image, rounded z
+// first, need not be the nearest where separations reach half the box (fibers of a small box).
+bool any_image_within(const LeesEdwardsBox& box, const Vec3& d, double reach) {
+  bool any = false;
+  box.for_each_image(box.minimum_image(d), 0, reach, [&](const Vec3&, int) { any = true; });
+  return any;
+}
+
 // True if segment `i` of `s` overlaps any earlier fiber or a non-adjacent segment of its own.
 bool overlaps(const Params& P, const LeesEdwardsBox& box, const State& s, int fiber) {
   const int first = s.first_segment(fiber), end = s.end_segment(fiber);
   const double reach = P.longest_fiber() + 2.0;  // centres of overlapping fibers are closer
   const Vec3 c = fiber_center(s, fiber);
   for (int i = first; i < end; ++i) {
-    const Vec3 p_i = axis(s.q[i]);
     for (int j = i + 2; j < end; ++j) {
-      const auto k = spherocylinder_contact(s.r[i], p_i, P.l, s.r[j], axis(s.q[j]), P.l);
-      if (k.gap <= 0.0) return true;
+      if (least_gap_contact(P, box, s, i, j, s.r[j]).gap <= 0.0) return true;
     }
   }
   for (int f = 0; f < fiber; ++f) {
-    if (box.minimum_image(fiber_center(s, f) - c).norm() > reach) continue;
+    if (!any_image_within(box, fiber_center(s, f) - c, reach)) continue;
     for (int i = first; i < end; ++i) {
-      const Vec3 p_i = axis(s.q[i]);
       for (int j = s.first_segment(f); j < s.end_segment(f); ++j) {
-        const Vec3 rj = s.r[i] + box.minimum_image(s.r[j] - s.r[i]);
-        const auto k = spherocylinder_contact(s.r[i], p_i, P.l, rj, axis(s.q[j]), P.l);
-        if (k.gap <= 0.0) return true;
+        const Vec3 r_j = s.r[i] + box.minimum_image(s.r[j] - s.r[i]);
+        if (least_gap_contact(P, box, s, i, j, r_j).gap <= 0.0) return true;
       }
     }
   }
@@ -183,8 +206,7 @@ void check_configuration(const Params& P, const State& s) {
   for (int f = 0; f < s.fibers(); ++f) centres[static_cast<std::size_t>(f)] = fiber_center(s, f);
   const double reach = P.longest_fiber() + 2.0;
   const auto overlap = [&](int i, int j, const char* what) {
-    const Vec3 rj = s.r[i] + box.minimum_image(s.r[j] - s.r[i]);
-    const auto k = spherocylinder_contact(s.r[i], axis(s.q[i]), P.l, rj, axis(s.q[j]), P.l);
+    const auto k = least_gap_contact(P, box, s, i, j, s.r[i] + box.minimum_image(s.r[j] - s.r[i]));
     if (!(k.gap >= -kConfigurationOverlap)) {
       const int fi = s.fiber_of(i), fj = s.fiber_of(j);
       throw ConfigurationError(fmt::format(
@@ -200,7 +222,7 @@ void check_configuration(const Params& P, const State& s) {
       for (int j = i + 2; j < end; ++j) overlap(i, j, "a fiber overlaps itself");
     for (int g = f + 1; g < s.fibers(); ++g) {
       const auto fg = static_cast<std::size_t>(g), ff = static_cast<std::size_t>(f);
-      if (box.minimum_image(centres[fg] - centres[ff]).norm() > reach) continue;
+      if (!any_image_within(box, centres[fg] - centres[ff], reach)) continue;
       for (int i = first; i < end; ++i)
         for (int j = s.first_segment(g); j < s.end_segment(g); ++j)
           overlap(i, j, "fibers overlap");

@@ -27,7 +27,10 @@ void NeighborSearch::find(const State& s, const LeesEdwardsBox& box,
   const int n = s.segments();
   axes_.resize(n);
   for (int i = 0; i < n; ++i) axes_[i] = axis(s.q[i]);
-  pairs_list_.find_pairs(box, s.r, pairs_);
+  if (2.0 * cutoff_ < box.side)
+    pairs_list_.find_pairs(box, s.r, pairs_);
+  else
+    find_all_images(box, s.r);
   // Candidates are tested in parallel into their own slots, then kept in pair order: the
   // contact list does not depend on the thread count.
   const int np = static_cast<int>(pairs_.size());
@@ -60,6 +63,25 @@ void NeighborSearch::find(const State& s, const LeesEdwardsBox& box,
   });
   for (const Contact& c : candidate_)
     if (c.seg_a >= 0) contacts.push_back(c);
+}
+
+void NeighborSearch::find_all_images(const LeesEdwardsBox& box, std::span<const Vec3> centres) {
+  // A pair may be within the cutoff at several images, each a contact of its own (a one-segment
+  // fiber of length L in a box of 1.5 L meets another at up to two images along each axis), and
+  // the minimum image as box.minimum_image rounds it (z first) need not be the nearest once
+  // separations reach half the box. So every pair's images within the cutoff are taken around
+  // it: O(N^2), as the cell list is in a box this small (one cell).
+  pairs_.clear();
+  const int count = static_cast<int>(centres.size());
+  for (int i = 0; i < count; ++i) {
+    for (int j = i + 1; j < count; ++j) {
+      int nz = 0;
+      const Vec3 d = box.minimum_image(centres[j] - centres[i], &nz);
+      box.for_each_image(d, nz, cutoff_, [&](const Vec3& image, int image_nz) {
+        pairs_.push_back({i, j, image_nz, image});
+      });
+    }
+  }
 }
 
 }  // namespace flocsim

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "dynamics/box.h"
@@ -23,6 +24,8 @@ class NeighborSearch {
 
   // All contacts (h < h_c) between segments of different fibers and non-adjacent segments of
   // one fiber, in deterministic order (by segment pair). Fills geometry only (h, n, G, nz).
+  // Where the cutoff exceeds half the box, a pair may touch at several periodic images: each is
+  // a contact (with its own nz and G_b), listed after the pair's minimum image.
   void find(const State& s, const LeesEdwardsBox& box, std::vector<Contact>& contacts);
 
   // Centre-distance cut-off of candidate pairs: 2l + 2b + h_c [b].
@@ -36,6 +39,9 @@ class NeighborSearch {
   static constexpr double kSkinOfCutoff = 0.1;
 
  private:
+  // Every image of every pair within the cutoff, into pairs_ (used where 2 cutoff >= box side).
+  void find_all_images(const LeesEdwardsBox& box, std::span<const Vec3> centres);
+
   const Params& P_;
   std::unique_ptr<WorkerPool> own_pool_;
   WorkerPool* pool_;

@@ -31,9 +31,15 @@ FlocPercolation floc_percolation(const State& s, const LeesEdwardsBox& box,
   for (const Contact& c : contacts) {
     const int fa = s.fiber_of(c.seg_a), fb = s.fiber_of(c.seg_b);
     if (fa == fb) continue;
-    // Touching segments are closer than 2l + 2b + h_c, far below half the box: the minimum
-    // image is the one the contact uses.
-    const Vec3 d = box.minimum_image(s.r[c.seg_b] - s.r[c.seg_a]);
+    // The contact's image of b: G_a - G_b up to rounding. That is the minimum image unless
+    // segments reach half the box (NeighborSearch::find); the lattice vector between the two
+    // is taken exactly, so a contact at the minimum image gives the minimum image to the bit.
+    Vec3 d = box.minimum_image(s.r[c.seg_b] - s.r[c.seg_a]);
+    const Vec3 t = (c.G_a - c.G_b) - d;
+    const double kz = std::round(t.z() / box.side), ky = std::round(t.y() / box.side);
+    const double kx = std::round((t.x() - kz * box.offset) / box.side);
+    if (kx != 0.0 || ky != 0.0 || kz != 0.0)
+      d += Vec3(kx * box.side + kz * box.offset, ky * box.side, kz * box.side);
     const Vec3 shift = (s.r[c.seg_a] - com[fa]) + d - (s.r[c.seg_b] - com[fb]);
     edges[fa].push_back({fb, shift});
     edges[fb].push_back({fa, -shift});

@@ -270,6 +270,15 @@ Params make_params(const ModelSpec& s) {
   p.number_density = p.N_fib / std::pow(p.box_side, 3);
   p.F_rep = 6.0 * M_PI * p.l * s.repulsion;
   p.h_c = s.range;
+  // A segment reaching its own periodic image would need a contact of a segment with itself;
+  // the contact search takes every other image (box.h, for_each_other_image).
+  const double reach = 2.0 * p.l + 2.0 + p.h_c;
+  if (!(p.box_side > reach))
+    throw ParamError("suspension.box", str(s.box),
+                     fmt::format("a box side zeta L above a segment's reach 2l + 2b + h_c = {:.6g} "
+                                 "b (here zeta L = {:.6g} b), so that no segment meets its own "
+                                 "image: zeta > {:.6g}",
+                                 reach, p.box_side, reach / p.L));
   p.res = spheroid_resistance(p.r_e);
   return p;
 }
