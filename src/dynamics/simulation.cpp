@@ -14,6 +14,7 @@
 #include "dynamics/elastic.h"
 #include "dynamics/friction.h"
 #include "dynamics/neighbor_search.h"
+#include "dynamics/segment_distance.h"
 #include "model/fiber_geometry.h"
 
 namespace flocsim {
@@ -123,18 +124,70 @@ void Simulation::step() {
 // Contacts are found at the start of a (sub)step only, so a pair must not cross much of the
 // contact range within one: a (sub)step whose solved velocities would close some gap by more
 // than max_approach h_c is taken as n equal substeps instead, each found and solved afresh and
-// checked in the same way (to kMaxSubstepDepth levels).
+// checked in the same way (to kMaxSubstepDepth levels). The velocities give the gap's rate at the
+// contact point only; two nearly parallel segments held by a stuck contact pivot about it, and
+// the gap closes elsewhere along them (the closest point then jumps along the pair): Fig. 3(a)
+// at gammadot dt = 2e-3 had two segments 3 degrees apart close 0.4 b a step while n.du dt at
+// their contact point was 0.05 b, and go 1.3 b into each other. So the (sub)step is also checked
+// after it is taken, by the gaps themselves, and taken again in substeps if they closed too far.
 void Simulation::advance(double dt, double strain_before, double strain_after, int depth) {
   const double limit = P_.spec.max_approach * P_.h_c;
   const double approach = diag_.max_approach_per_step;
-  if (!(limit > 0.0 && approach > limit && depth < kMaxSubstepDepth)) {
+  const bool may_split = limit > 0.0 && depth < kMaxSubstepDepth;
+  if (may_split && approach > limit) {
+    const int n = static_cast<int>(std::min<double>(kMaxSubsteps, std::ceil(approach / limit)));
+    take_in_substeps(n, dt, strain_before, strain_after, depth);
+    return;
+  }
+  if (!may_split) {
     ++taken_substeps_;
     worst_taken_approach_ = std::max(worst_taken_approach_, approach);
     integrate(dt, strain_after);
     return;
   }
-  const int n = static_cast<int>(std::min<double>(kMaxSubsteps, std::ceil(approach / limit)));
-  take_in_substeps(n, dt, strain_before, strain_after, depth);
+  State& start = substep_start_[static_cast<std::size_t>(depth)];
+  start = s_;
+  const double joint_before = worst_joint_correction_, rotation_before = worst_rotation_;
+  const int joint_segment_before = worst_correction_segment_;
+  const int rotation_segment_before = worst_rotation_segment_;
+  integrate(dt, strain_after);
+  const GapClosure closure = gap_closure(dt);
+  const double unpredicted_limit = kUnpredictedClosure * P_.h_c;
+  if (closure.closed > limit || closure.unpredicted > unpredicted_limit) {
+    s_ = start;  // this evaluation's contacts and velocities are those of `start`
+    worst_joint_correction_ = joint_before;
+    worst_rotation_ = rotation_before;
+    worst_correction_segment_ = joint_segment_before;
+    worst_rotation_segment_ = rotation_segment_before;
+    const double ratio = std::max(closure.closed / limit, closure.unpredicted / unpredicted_limit);
+    const int n = static_cast<int>(std::min<double>(kMaxSubsteps, std::ceil(ratio)));
+    take_in_substeps(n, dt, strain_before, strain_after, depth);
+    return;
+  }
+  ++taken_substeps_;
+  worst_taken_approach_ = std::max({worst_taken_approach_, approach, closure.closed});
+}
+
+Simulation::GapClosure Simulation::gap_closure(double dt) const {
+  const LeesEdwardsBox now = box();
+  GapClosure out;
+  for (const Contact& c : contacts_) {
+    // The separation of b's image from a at the start is G_a - G_b; the same image now is that
+    // plus the pair's relative move, the one lattice vector off it that the minimum image of
+    // the difference removes (a fiber wrapped into the box, the sheared faces' offset).
+    const Vec3 before = c.G_a - c.G_b;
+    const Vec3 d = before + now.minimum_image(s_.r[c.seg_b] - s_.r[c.seg_a] - before);
+    const double gap = spherocylinder_contact(s_.r[c.seg_a], axis(s_.q[c.seg_a]), P_.l,
+                                              s_.r[c.seg_a] + d, axis(s_.q[c.seg_b]), P_.l)
+                           .gap;
+    const Vec3 u_a = V_[c.seg_a].head<3>() + V_[c.seg_a].tail<3>().cross(c.G_a);
+    const Vec3 u_b = V_[c.seg_b].head<3>() + V_[c.seg_b].tail<3>().cross(c.G_b) +
+                     now.image_velocity(c.nz);
+    const double closed = c.h - gap, predicted = -dt * c.n.dot(u_b - u_a);
+    out.closed = std::max(out.closed, closed);
+    out.unpredicted = std::max(out.unpredicted, closed - predicted);
+  }
+  return out;
 }
 
 // The (sub)step of dt from strain_before to strain_after as n equal substeps, each found,

@@ -4,6 +4,7 @@
 // Loads are kept by term so that tests and the trajectory can look at each.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <map>
@@ -144,6 +145,16 @@ class Simulation {
   void integrate_heun(double dt, double strain_after);
   void close_joints(int fiber);
   void take_in_substeps(int n, double dt, double strain_before, double strain_after, int depth);
+  // How this evaluation's contacts closed over the (sub)step of dt just integrated, by the exact
+  // segment distance at the same image [b]: the largest decrease of a gap, and the largest part
+  // of a decrease that the solved velocities at the contact point did not predict.
+  struct GapClosure {
+    double closed = 0.0, unpredicted = 0.0;
+  };
+  GapClosure gap_closure(double dt) const;
+  // A (sub)step whose gaps closed by more than this [h_c] beyond what the velocities at the
+  // contact points predicted is taken again in substeps (advance).
+  static constexpr double kUnpredictedClosure = 0.1;
   void wrap();
 
   bool solve_cluster(const std::vector<int>& fibers, int thread, ClusterFactorization* cache,
@@ -169,6 +180,9 @@ class Simulation {
   bool split_ = false;          // this step is being taken in substeps
   static constexpr int kMaxSubsteps = 16;      // substeps a (sub)step is split into, at most
   static constexpr int kMaxSubstepDepth = 2;   // levels of splitting: at most 256 per step
+  // State at the start of a (sub)step at each splitting depth, kept while it is integrated so
+  // that a (sub)step whose gaps closed too far can be taken again in substeps (advance).
+  std::array<State, kMaxSubstepDepth> substep_start_;
   int taken_substeps_ = 0;                     // (sub)steps integrated in this step
   double worst_taken_approach_ = 0.0;          // their largest approach [b]
   // Over the (sub)steps of the step: the largest move that closed the joints [b] and turn [rad].

@@ -1,10 +1,14 @@
 // Substeps on demand (Simulation::step, run.max_approach): a step whose solved velocities would
 // close a contact gap by more than max_approach h_c is taken as n equal substeps; a step that
-// opened a joint by more than Simulation::kRetryJointOpening l is taken again in substeps.
+// opened a joint by more than Simulation::kRetryJointOpening l is taken again in substeps; a
+// step whose gaps closed by more than Simulation::kUnpredictedClosure h_c beyond what the
+// velocities at the contact points predicted is taken again in substeps.
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
 
+#include "dynamics/segment_distance.h"
 #include "dynamics/simulation.h"
 #include "model/fiber_geometry.h"
 
@@ -121,6 +125,58 @@ TEST(Substeps, AStepThatOpensAJointIsTakenAgainInSubsteps) {
   for (int i = 0; i < 2; ++i) {
     EXPECT_LE((retried.state().r[i] - plain.state().r[i]).norm(), 1e-12) << "segment " << i;
     EXPECT_LE(retried.state().q[i].angularDistance(plain.state().q[i]), 1e-12) << "segment " << i;
+  }
+}
+
+// Two rods 0.1 degree from parallel in the flow-gradient plane, along the extensional axis at
+// 45 degrees, a's centre 2.1 b from b's across their plane: the closest points are the rods'
+// converging ends, gap 0.048 b, and static friction (mu_stat 1e6) holds the contact. The shear
+// turns the two at slightly different rates. Taken with a step the turn makes large, the pair
+// see-saws: the contact holds one end while the pair pivots about it and the other end closes,
+// then the other; the velocities at the contact point say nothing of the closing end, and the
+// pair goes 0.6 b into itself by strain 2 at gammadot dt = 0.1 (0.37 b at 0.05). The reference
+// at 0.002 opens from the start (0.330 b at strain 2).
+double rod_gap(const Params& P, const State& s) {
+  return spherocylinder_contact(s.r[0], axis(s.q[0]), P.l, s.r[1], axis(s.q[1]), P.l).gap;
+}
+
+struct SeeSawRun {
+  double least_gap, final_gap;
+};
+
+SeeSawRun see_saw_run(double dt) {
+  ModelSpec spec = rod_pair_spec(dt, 0.5);
+  spec.mu_stat = 1e6;
+  spec.repulsion = 150.0;  // the paper's F
+  const Params P = make_params(spec);
+  const double angle = M_PI / 4.0, tilt = 0.1 * M_PI / 180.0;
+  const Vec3 p_a(std::cos(angle), 0.0, std::sin(angle));
+  const Vec3 p_b(std::cos(angle + tilt), 0.0, std::sin(angle + tilt));
+  const Vec3 across(-std::sin(angle), 0.0, std::cos(angle));
+  State s;
+  s.segments_per_fiber = 1;
+  const Vec3 c(0.5 * P.box_side, 0.5 * P.box_side, 0.5 * P.box_side);
+  append_equilibrium_fiber(P, c, Quat::FromTwoVectors(Vec3::UnitZ(), p_a), s);
+  append_equilibrium_fiber(P, c + 2.1 * across, Quat::FromTwoVectors(Vec3::UnitZ(), p_b), s);
+  Simulation sim(P, s);
+  SeeSawRun out{rod_gap(P, sim.state()), 0.0};
+  const int steps = static_cast<int>(std::lround(2.0 / dt));
+  for (int k = 0; k < steps; ++k) {
+    sim.step();
+    out.least_gap = std::min(out.least_gap, rod_gap(P, sim.state()));
+  }
+  out.final_gap = rod_gap(P, sim.state());
+  return out;
+}
+
+TEST(Substeps, NearlyParallelStuckRodsDoNotSeeSawIntoEachOther) {
+  const SeeSawRun reference = see_saw_run(0.002);
+  EXPECT_GT(reference.least_gap, 0.04);  // the pair never comes closer than it starts
+  for (const double dt : {0.1, 0.05}) {
+    const SeeSawRun run = see_saw_run(dt);
+    EXPECT_GT(run.least_gap, 0.0) << "gammadot dt " << dt;
+    // dt 0.02 and 0.1 end within 0.012 b of the reference; the see-saw ends below -0.3 b.
+    EXPECT_NEAR(run.final_gap, reference.final_gap, 0.03) << "gammadot dt " << dt;
   }
 }
 
