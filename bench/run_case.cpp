@@ -15,6 +15,7 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -47,6 +48,7 @@ struct Totals {
   double substepped = 0;    // steps taken in substeps (run.max_approach)
   double retried = 0;       // steps taken again because they opened a joint
   double max_joint_correction = 0;  // [b]
+  double least_gap = std::numeric_limits<double>::infinity();  // of any contact at a step's start [b]
   int largest_cluster = 0;
   void add(const flocsim::StepDiagnostics& d) {
     contacts += d.contacts;
@@ -200,6 +202,7 @@ int main(int argc, char** argv) {
   for (std::int64_t k = 1; k <= steps; ++k) {
     sim.step();
     totals.add(sim.diagnostics());
+    for (const flocsim::Contact& c : sim.contacts()) totals.least_gap = std::min(totals.least_gap, c.h);
     if (stick_slip) episodes.add(sim.contacts(), sim.state().strain);
     if (k % std::max<std::int64_t>(1, steps / 10) == 0 && k < steps) {
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -233,8 +236,9 @@ int main(int argc, char** argv) {
              totals.cg / n, totals.floor_binds / n, totals.relinearized / n,
              totals.kinetic_over_holding / n, totals.largest_cluster);
   fmt::print("  contacts      worst approach in one (sub)step {:.3g} b = {:.3g} h_c; {:g} of {:g} steps "
-             "taken in substeps\n",
-             totals.max_approach, totals.max_approach / P.h_c, totals.substepped, n);
+             "taken in substeps; least gap {:.3g} b (< 0: overlap)\n",
+             totals.max_approach, totals.max_approach / P.h_c, totals.substepped, n,
+             totals.least_gap);
   fmt::print("  joints        widest opening closed after a (sub)step {:.3g} l; {:g} steps taken again "
              "in substeps for opening one beyond {:g} l\n",
              totals.max_joint_correction / P.l, totals.retried,
