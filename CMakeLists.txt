@@ -43,7 +43,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
 
-include(cmake/flocsim_version.cmake)  # FLOCSIM_VERSION_STRING: version and git commit
+include(cmake/flocsim_version.cmake)  # flocsim_version.h: version and git commit, at build time
 
 if(FLOCSIM_FUZZ)
   add_subdirectory(tests/fuzz)

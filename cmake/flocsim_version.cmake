@@ -1,30 +1,19 @@
 # The engine version recorded in every trajectory (/h5md/creator) and sweep table: the project
-# version and the git commit at configure time, "+g<commit>" ("-dirty": uncommitted changes then).
-# A commit re-runs the configure step, so the recorded commit follows HEAD.
-set(FLOCSIM_VERSION_STRING "${PROJECT_VERSION}")
-find_package(Git QUIET)
-if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD
-                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE flocsim_git_commit
-                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE flocsim_git_status)
-  if(flocsim_git_status EQUAL 0)
-    execute_process(COMMAND ${GIT_EXECUTABLE} diff --quiet HEAD --
-                    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} RESULT_VARIABLE flocsim_git_dirty)
-    set(FLOCSIM_VERSION_STRING "${PROJECT_VERSION}+g${flocsim_git_commit}")
-    if(NOT flocsim_git_dirty EQUAL 0)
-      string(APPEND FLOCSIM_VERSION_STRING "-dirty")
-    endif()
-    execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --symbolic-full-name HEAD
-                    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE flocsim_git_ref
-                    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-    foreach(ref HEAD ${flocsim_git_ref})
-      execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --path-format=absolute --git-path ${ref}
-                      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE flocsim_git_file
-                      OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-      if(EXISTS "${flocsim_git_file}")
-        set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${flocsim_git_file}")
-      endif()
-    endforeach()
-  endif()
-endif()
-message(STATUS "flocsim version ${FLOCSIM_VERSION_STRING}")
+# version and the git commit, "+g<commit>" ("-dirty": the tracked files differ from it). It is
+# taken at build time, not at configure time, so that a binary built after an edit says so:
+# the flocsim_version target runs cmake/write_flocsim_version.cmake on every build and rewrites
+# ${FLOCSIM_GENERATED_DIR}/flocsim_version.h only when the string changes. Code that records the
+# version includes "flocsim_version.h" (target flocsim_version_header).
+set(FLOCSIM_GENERATED_DIR ${PROJECT_BINARY_DIR}/generated)
+file(MAKE_DIRECTORY ${FLOCSIM_GENERATED_DIR})
+add_custom_target(flocsim_version ALL
+                  COMMAND ${CMAKE_COMMAND} -DPROJECT_VERSION=${PROJECT_VERSION}
+                          -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                          -DOUT=${FLOCSIM_GENERATED_DIR}/flocsim_version.h
+                          -P ${PROJECT_SOURCE_DIR}/cmake/write_flocsim_version.cmake
+                  BYPRODUCTS ${FLOCSIM_GENERATED_DIR}/flocsim_version.h
+                  COMMENT "flocsim version from git"
+                  VERBATIM)
+add_library(flocsim_version_header INTERFACE)
+target_include_directories(flocsim_version_header INTERFACE ${FLOCSIM_GENERATED_DIR})
+add_dependencies(flocsim_version_header flocsim_version)

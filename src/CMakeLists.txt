@@ -22,9 +22,11 @@ if(flocsim_io_sources)
   target_link_libraries(flocsim_io PUBLIC flocsim_core ${HDF5_C_LIBRARIES} tomlplusplus::tomlplusplus
                                    PRIVATE flocsim_warnings)
 endif()
-# The trajectory's /h5md/creator version; only this file is rebuilt when the commit changes.
-set_source_files_properties(io/h5md.cpp PROPERTIES
-                            COMPILE_DEFINITIONS "FLOCSIM_VERSION=\"${FLOCSIM_VERSION_STRING}\"")
+# The trajectory's /h5md/creator version (flocsim_version.h, written at build time); only
+# h5md.cpp includes it, so only it is rebuilt when the version changes.
+if(TARGET flocsim_io)
+  target_link_libraries(flocsim_io PRIVATE flocsim_version_header)
+endif()
 
 # Metrics of whole trajectories (g(r) over the steady-state window, <n_c>, flocs): reads through
 # flocsim_io, so that io itself depends on no metric.

@@ -63,7 +63,10 @@ def load_points(sweep_dir):
         plan = json.load(f)
     # The table's wall time per point (`flocsim sweep collect`: its runs' Snakemake benchmarks).
     with open(os.path.join(sweep_dir, "sweep.json")) as f:
-        wall_of_point = {row["point"]: row["wall_s"] for row in json.load(f)["rows"]}
+        rows = json.load(f)["rows"]
+    wall_of_point = {row["point"]: row["wall_s"] for row in rows}
+    # A point run again with a later engine keeps the table's record of which engine made it.
+    version_of_point = {row["point"]: row["flocsim_version"] for row in rows}
     points = []
     for p in plan["points"]:
         v = {k: float(x) for k, x in p["values"].items()}
@@ -104,6 +107,7 @@ def load_points(sweep_dir):
             "eta_sp": eta_mean, "eta_sp_error": eta_error, "eta_sp_runs": eta,
             "pp_xz": pp_mean, "pp_xz_error": pp_error, "pp_xz_runs": pp,
             "g_r": analysis["g_r"], "wall_s": wall_of_point[p["id"]],
+            "flocsim_version": version_of_point[p["id"]],
         })
     return plan, points
 
@@ -254,7 +258,8 @@ def main():
     })
     summary = {
         "study": "Figs. 10-12: short fibers with and without weak attraction",
-        "sweep": plan["sweep_file"], "flocsim_version": plan["flocsim_version"],
+        "sweep": plan["sweep_file"],
+        "flocsim_versions": sorted({p["flocsim_version"] for p in points}),
         "parameters": {"r_p": 35, "mu_stat": 20, "mu_kin": 0, "box_L": 1.5, "S_eff": 0.7,
                        "A_N": [0, 9], "repulsion_F": 150, "decay_a": 20, "attraction_decay_aA": 35},
         "wall_s": sum(p["wall_s"] for p in points),

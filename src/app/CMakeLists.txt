@@ -6,8 +6,8 @@ if(flocsim_app_sources)
   target_include_directories(flocsim PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(flocsim PRIVATE flocsim_core CLI11::CLI11 flocsim_warnings)
   # The version it reports (--version, sweep tables) and the workflow/ it runs sweeps with.
-  target_compile_definitions(flocsim PRIVATE FLOCSIM_VERSION="${FLOCSIM_VERSION_STRING}"
-                                             FLOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_definitions(flocsim PRIVATE FLOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(flocsim PRIVATE flocsim_version_header)
   find_package(nlohmann_json 3 REQUIRED)
   target_link_libraries(flocsim PRIVATE nlohmann_json::nlohmann_json)
   if(TARGET flocsim_io)

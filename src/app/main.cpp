@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "app/commands.h"
+#include "flocsim_version.h"
 #include "io/configuration_file.h"
 #include "io/h5md.h"
 #include "io/scene.h"

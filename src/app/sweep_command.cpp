@@ -33,11 +33,9 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
+#include "flocsim_version.h"
 #include "io/sweep_file.h"
 
-#ifndef FLOCSIM_VERSION
-#define FLOCSIM_VERSION "unknown"
-#endif
 #ifndef FLOCSIM_SOURCE_DIR
 #define FLOCSIM_SOURCE_DIR "."
 #endif

@@ -18,16 +18,13 @@
 
 #include "io/journaled_file.h"
 #include "io/scene.h"
+#include "flocsim_version.h"
 
 namespace flocsim {
 
 namespace {
 
-#ifdef FLOCSIM_VERSION
-constexpr const char* kCreatorVersion = FLOCSIM_VERSION;
-#else
-constexpr const char* kCreatorVersion = "0.1.0";  // project(flocsim VERSION ...) in CMakeLists.txt
-#endif
+constexpr const char* kCreatorVersion = FLOCSIM_VERSION;  // flocsim_version.h
 
 // Group paths of the time series with fixed names (DESIGN §6).
 constexpr const char* kPosition = "/particles/segments/position";

@@ -114,6 +114,34 @@ std::vector<double> last_frame_bits(const std::string& file) {
   return v;
 }
 
+// --version and every trajectory name the commit of the tree the binary was built from, and say
+// "-dirty" where its tracked files differed from that commit: taken when the binary is built
+// (cmake/write_flocsim_version.cmake), so an edit after configuring is not recorded as clean.
+TEST_F(Cli, VersionNamesTheCommitAndWhetherTheTreeDiffersFromIt) {
+  const std::string source = FLOCSIM_SOURCE_DIR;
+  const auto shell = [](const std::string& command) {
+    std::string out;
+    FILE* pipe = popen(command.c_str(), "r");
+    if (!pipe) return std::pair<int, std::string>{-1, out};
+    char buffer[256];
+    while (fgets(buffer, sizeof buffer, pipe)) out += buffer;
+    const int status = pclose(pipe);
+    while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+    return std::pair<int, std::string>{WEXITSTATUS(status), out};
+  };
+  const auto [git_status, commit] = shell("git -C '" + source + "' rev-parse --short=12 HEAD 2>/dev/null");
+  if (git_status != 0) GTEST_SKIP() << "the source tree is not a git checkout";
+  const bool dirty = shell("git -C '" + source + "' diff --quiet HEAD -- 2>/dev/null").first != 0;
+  const Result version = run({"--version"});
+  ASSERT_EQ(version.status, 0) << version.err;
+  EXPECT_NE(version.out.find("+g" + commit + (dirty ? "-dirty" : "")), std::string::npos)
+      << version.out << " (HEAD " << commit << (dirty ? ", tree differs" : "")
+      << "; a binary older than the tree needs a build)";
+  if (!dirty) {
+    EXPECT_EQ(version.out.find("-dirty"), std::string::npos) << version.out;
+  }
+}
+
 TEST_F(Cli, RunWritesTrajectoryAndSummary) {
   const Result r = run({"run", "small.toml", "-o", "a.h5", "--quiet"});
   ASSERT_EQ(r.status, 0) << r.err;

@@ -13,7 +13,8 @@ add_library(flocsim_fuzzed STATIC ${fuzzed_sources})
 target_include_directories(flocsim_fuzzed PUBLIC ${PROJECT_SOURCE_DIR}/src ${HDF5_INCLUDE_DIRS})
 target_compile_options(flocsim_fuzzed PUBLIC -fsanitize=fuzzer-no-link,address -fno-omit-frame-pointer -g)
 target_link_libraries(flocsim_fuzzed PUBLIC Eigen3::Eigen fmt::fmt ${HDF5_C_LIBRARIES}
-                                            tomlplusplus::tomlplusplus flocsim_options)
+                                            tomlplusplus::tomlplusplus flocsim_options
+                                            flocsim_version_header)
 
 foreach(name scene_fuzzer trajectory_fuzzer)
   add_executable(${name} ${name}.cpp)
