@@ -180,10 +180,7 @@ Simulation::GapClosure Simulation::gap_closure(double dt) const {
     const double gap = spherocylinder_contact(s_.r[c.seg_a], axis(s_.q[c.seg_a]), P_.l,
                                               s_.r[c.seg_a] + d, axis(s_.q[c.seg_b]), P_.l)
                            .gap;
-    const Vec3 u_a = V_[c.seg_a].head<3>() + V_[c.seg_a].tail<3>().cross(c.G_a);
-    const Vec3 u_b = V_[c.seg_b].head<3>() + V_[c.seg_b].tail<3>().cross(c.G_b) +
-                     now.image_velocity(c.nz);
-    const double closed = c.h - gap, predicted = -dt * c.n.dot(u_b - u_a);
+    const double closed = c.h - gap, predicted = -dt * c.n.dot(contact_relative_velocity(c, now));
     out.closed = std::max(out.closed, closed);
     out.unpredicted = std::max(out.unpredicted, closed - predicted);
   }
@@ -287,11 +284,15 @@ void Simulation::set_free_velocity(int seg) {
   V_[seg] = V_inf_[seg] + apply_mobility(M_[seg], f);
 }
 
-Vec3 Simulation::contact_slip_velocity(const Contact& c) const {
+Vec3 Simulation::contact_relative_velocity(const Contact& c, const LeesEdwardsBox& box) const {
   const Vec3 u_a = V_[c.seg_a].head<3>() + V_[c.seg_a].tail<3>().cross(c.G_a);
   const Vec3 u_b = V_[c.seg_b].head<3>() + V_[c.seg_b].tail<3>().cross(c.G_b) +
-                   box().image_velocity(c.nz);
-  const Vec3 du = u_b - u_a;
+                   box.image_velocity(c.nz);
+  return u_b - u_a;
+}
+
+Vec3 Simulation::contact_slip_velocity(const Contact& c) const {
+  const Vec3 du = contact_relative_velocity(c, box());
   return du - du.dot(c.n) * c.n;  // tangential part
 }
 
@@ -466,10 +467,8 @@ void Simulation::solve_constraints() {
     (c.stuck ? diag_.stuck : diag_.sliding)++;
     if (!c.stuck && P_.spec.mu_kin * std::abs(release_F_N_[k]) > holding_force_[k].norm())
       ++diag_.kinetic_over_holding;
-    const Vec3 u_a = V_[c.seg_a].head<3>() + V_[c.seg_a].tail<3>().cross(c.G_a);
-    const Vec3 u_b = V_[c.seg_b].head<3>() + V_[c.seg_b].tail<3>().cross(c.G_b) +
-                     b.image_velocity(c.nz);
-    diag_.max_approach_per_step = std::max(diag_.max_approach_per_step, -dt * c.n.dot(u_b - u_a));
+    diag_.max_approach_per_step =
+        std::max(diag_.max_approach_per_step, -dt * c.n.dot(contact_relative_velocity(c, b)));
   }
   for (char held : normal_released_) diag_.normal_floor_binds += held;
   for (char passes : relinearized_) diag_.normal_relinearized += passes > 0 ? 1 : 0;

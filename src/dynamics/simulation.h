@@ -161,7 +161,9 @@ class Simulation {
                      int& iterations);
   bool couples(int contact) const;
   void set_free_velocity(int seg);
-  Vec3 contact_slip_velocity(const Contact& c) const;
+  // Velocity of b's contact point relative to a's, with b's image velocity in `box` [b gammadot].
+  Vec3 contact_relative_velocity(const Contact& c, const LeesEdwardsBox& box) const;
+  Vec3 contact_slip_velocity(const Contact& c) const;  // its tangential part
 
   Params P_;
   State s_;
