@@ -25,7 +25,8 @@ class NeighborSearch {
   // All contacts (h < h_c) between segments of different fibers and non-adjacent segments of
   // one fiber, in deterministic order (by segment pair). Fills geometry only (h, n, G, nz).
   // Where the cutoff exceeds half the box, a pair may touch at several periodic images: each is
-  // a contact (with its own nz and G_b), listed after the pair's minimum image.
+  // a contact (with its own nz and G_b), the pair's images in LeesEdwardsBox::for_each_image's
+  // order.
   void find(const State& s, const LeesEdwardsBox& box, std::vector<Contact>& contacts);
 
   // Centre-distance cut-off of candidate pairs: 2l + 2b + h_c [b].

@@ -145,8 +145,9 @@ void Simulation::advance(double dt, double strain_before, double strain_after, i
     integrate(dt, strain_after);
     return;
   }
-  State& start = substep_start_[static_cast<std::size_t>(depth)];
-  start = s_;
+  // The step's own start is step_start_ already (step() calls this at depth 0 only from it).
+  const State& start =
+      depth == 0 ? step_start_ : (substep_start_[static_cast<std::size_t>(depth - 1)] = s_);
   const double joint_before = worst_joint_correction_, rotation_before = worst_rotation_;
   const int joint_segment_before = worst_correction_segment_;
   const int rotation_segment_before = worst_rotation_segment_;

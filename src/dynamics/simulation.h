@@ -182,9 +182,10 @@ class Simulation {
   bool split_ = false;          // this step is being taken in substeps
   static constexpr int kMaxSubsteps = 16;      // substeps a (sub)step is split into, at most
   static constexpr int kMaxSubstepDepth = 2;   // levels of splitting: at most 256 per step
-  // State at the start of a (sub)step at each splitting depth, kept while it is integrated so
-  // that a (sub)step whose gaps closed too far can be taken again in substeps (advance).
-  std::array<State, kMaxSubstepDepth> substep_start_;
+  // State at the start of a substep at splitting depth 1 .. kMaxSubstepDepth - 1 (depth 0 is
+  // the step, step_start_), kept while it is integrated so that a (sub)step whose gaps closed
+  // too far can be taken again in substeps (advance).
+  std::array<State, kMaxSubstepDepth - 1> substep_start_;
   int taken_substeps_ = 0;                     // (sub)steps integrated in this step
   double worst_taken_approach_ = 0.0;          // their largest approach [b]
   // Over the (sub)steps of the step: the largest move that closed the joints [b] and turn [rad].
