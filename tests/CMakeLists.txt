@@ -58,11 +58,18 @@ if(TARGET flocsim)
   set_tests_properties(acceptance_records_test PROPERTIES LABELS workflow TIMEOUT 300)
 endif()
 
+# The claims of the Fig. 6 and 7 studies on planted results with known answers.
+add_test(NAME study_claims_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/workflow/study_claims_test.py
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(study_claims_test PROPERTIES LABELS workflow TIMEOUT 120)
+
 # Sweeps through Snakemake (workflow/): the CI sweep on 2 local cores, killed half-way and
 # resumed; a threshold search; the same sweep through a one-node Slurm cluster (skipped, saying
-# why, where Slurm cannot start). One at a time: each keeps 2 cores busy.
+# why, where Slurm cannot start); CI-sized Fig. 6 and Fig. 7(a) studies through their gallery plots. One at a
+# time: each keeps 2 cores busy.
 if(TARGET flocsim)
-  foreach(case sweep search slurm_sweep failed_sweep)
+  foreach(case sweep search slurm_sweep failed_sweep study_plots)
     add_test(NAME ${case}_test
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/${case}_test.sh
                      $<TARGET_FILE:flocsim> ${PROJECT_BINARY_DIR}/${case}_test)

@@ -1,0 +1,92 @@
+#!/usr/bin/env bash
+# CI-sized versions of the Fig. 6 and Fig. 7 studies run through the sweep and their gallery plots.
+# Fig. 6 (fig6_search_sweep.toml: a bisection on nL^3 per stiffness of the tiny scene):
+# threshold.png drawn; each stiffness's bracket kind agrees with the sweep table's verdicts at the
+# search's two ends, and its points are the table's. Fig. 7 (fig7_map_sweep.toml: 2 x 2 points): both pictures drawn; one summary point per sweep point, with the sweep table's verdict,
+# b/R_U by Eq. 9 against hand values (l = 15 b: 0 and (2/15) tan(0.2) = 0.0270280), nL^3 and the
+# crowding factor (pi/6) nL^3, and <n_c> equal to the run's own `flocsim analyze` (the same frames
+# of the same trajectory, so to round-off); four claims, each decided or null.
+# Usage: fig7_map_test.sh FLOCSIM WORK_DIR
+set -euo pipefail
+flocsim=$1
+work=$2
+here=$(cd "$(dirname "$0")" && pwd)
+source_dir=$(cd "$here/../.." && pwd)
+rm -rf "$work"
+mkdir -p "$work"
+cp "$here/tiny_scene.toml" "$here/fig7_map_sweep.toml" "$here/fig6_search_sweep.toml" "$work/"
+cd "$work"
+"$flocsim" sweep run fig7_map_sweep.toml -o map --cores 2 > sweep.log 2>&1 ||
+  { echo "study_plots_test: FAIL: the sweep failed: $(tail -20 sweep.log)" >&2; exit 1; }
+/usr/bin/python3 "$source_dir/gallery/fig7-curvature/plot_fig7.py" map --contacts-at 10 --out out \
+  > plot.log 2>&1 || { echo "study_plots_test: FAIL: plot_fig7.py failed: $(cat plot.log)" >&2; exit 1; }
+/usr/bin/python3 - "$flocsim" <<'PY'
+import json, math, os, subprocess, sys
+flocsim = sys.argv[1]
+problems = []
+for picture in ("out/curvature_map.png", "out/n_c.png"):
+    if not (os.path.exists(picture) and os.path.getsize(picture) > 1000):
+        problems.append(f"{picture} not drawn")
+summary = json.load(open("out/summary.json"))
+rows = {r["point"]: r for r in json.load(open("map/sweep.json"))["rows"]}
+points = summary["points"]
+if len(points) != 4 or {p["point"] for p in points} != set(rows):
+    problems.append(f"{len(points)} summary points for {len(rows)} sweep points")
+hand = {0.0: 0.0, 0.8: 0.0270280}  # (2/l) tan(theta_eq/4), l = 15 b
+for p in points:
+    r = rows.get(p["point"], {})
+    if p["flocculated"] != r.get("flocculated"):
+        problems.append(f"{p['point']}: verdict {p['flocculated']}, table {r.get('flocculated')}")
+    if abs(p["b_over_R_U"] - hand[p["theta_eq"]]) > 5e-7:
+        problems.append(f"{p['point']}: b/R_U {p['b_over_R_U']} for theta_eq {p['theta_eq']}")
+    if p["nL3"] != r.get("suspension.concentration") or \
+            abs(p["crowding_factor"] - math.pi / 6 * p["nL3"]) > 1e-12:
+        problems.append(f"{p['point']}: nL^3 {p['nL3']} / crowding factor {p['crowding_factor']}")
+    run = r["runs"].split()[0]
+    out = subprocess.run([flocsim, "analyze", f"map/runs/{run}/run.h5", "--json"],
+                         capture_output=True, text=True, check=True).stdout
+    n_c = json.loads(out)["n_c"]
+    if abs(p["n_c"] - n_c) > 1e-9 * max(1.0, abs(n_c)):
+        problems.append(f"{p['point']}: <n_c> {p['n_c']} against analyze's {n_c}")
+claims = summary["claims"]
+if len(claims) != 4 or any(c["agrees"] not in (True, False, None) for c in claims):
+    problems.append(f"claims: {claims}")
+if problems:
+    print("study_plots_test: FAIL:\n  " + "\n  ".join(problems), file=sys.stderr)
+    sys.exit(1)
+print("study_plots_test: passed; " + "; ".join(f"{c['claim']}: {c['agrees']}" for c in claims))
+PY
+
+"$flocsim" sweep run fig6_search_sweep.toml -o search --cores 2 > search.log 2>&1 ||
+  { echo "study_plots_test: FAIL: the Fig. 6 sweep failed: $(tail -20 search.log)" >&2; exit 1; }
+/usr/bin/python3 "$source_dir/gallery/fig6-stiffness/plot_fig6.py" search --out out6 > plot6.log 2>&1 ||
+  { echo "study_plots_test: FAIL: plot_fig6.py failed: $(cat plot6.log)" >&2; exit 1; }
+/usr/bin/python3 - <<'PY'
+import json, os, sys
+problems = []
+if not (os.path.exists("out6/threshold.png") and os.path.getsize("out6/threshold.png") > 1000):
+    problems.append("out6/threshold.png not drawn")
+summary = json.load(open("out6/summary.json"))
+rows = json.load(open("search/sweep.json"))["rows"]
+verdict = {(r["fiber.stiffness"], r["suspension.concentration"]): r["flocculated"] for r in rows}
+ts = summary["thresholds"]
+if sorted(t["stiffness"] for t in ts) != [0.001, 0.05]:
+    problems.append(f"thresholds for stiffnesses {[t['stiffness'] for t in ts]}")
+for t in ts:
+    low, high = verdict[(t["stiffness"], 6)], verdict[(t["stiffness"], 14)]
+    expected = "none" if not low and not high else "below" if low and high else "bracket"
+    if t["kind"] != expected:
+        problems.append(f"S_eff {t['stiffness']}: kind {t['kind']}, ends flocculated {low}, {high}")
+    tried = sorted(p["nL3"] for p in t["points"])
+    table = sorted(c for (s, c) in verdict if s == t["stiffness"])
+    if tried != table:
+        problems.append(f"S_eff {t['stiffness']}: points at {tried}, the table has {table}")
+if [t["inverse_stiffness"] for t in ts] != sorted(t["inverse_stiffness"] for t in ts):
+    problems.append("thresholds not in order of 1/S_eff")
+if len(summary["claims"]) != 2:
+    problems.append(f"claims: {summary['claims']}")
+if problems:
+    print("study_plots_test: FAIL (Fig. 6):\n  " + "\n  ".join(problems), file=sys.stderr)
+    sys.exit(1)
+print("study_plots_test: Fig. 6 passed; " + "; ".join(f"{t['stiffness']}: {t['kind']}" for t in ts))
+PY
