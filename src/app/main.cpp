@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 256));
   run_cmd->add_flag("--resume", run.resume,
                     "Continue the trajectory from its last checkpoint (same final state, bit for "
-                    "bit, as an uninterrupted run with the same thread count)");
+                    "bit, as an uninterrupted run with the same thread count); with a larger "
+                    "--set run.strain=..., extend a finished run");
   run_cmd->add_flag("--force", run.force,
                     "Replace the output file if it exists (without it, run refuses to overwrite)");
   run_cmd->add_flag("-q,--quiet", run.quiet, "No progress line, only errors and the summary");

@@ -124,6 +124,7 @@ int run_command(const RunOptions& o) {
 
   std::optional<TrajectoryWriter> writer;
   State initial;
+  double extended_from = 0.0;  // with --resume: run.strain the file was started with
   if (o.resume) {
     if (!std::filesystem::exists(out)) {
       fmt::print(stderr, "flocsim: --resume: {} does not exist\n", out);
@@ -148,6 +149,11 @@ int run_command(const RunOptions& o) {
     started.overrides = scene.overrides;
     // The [render] section only says what to draw when the run ends; it may change on resume.
     started.render = scene.render;
+    // So may run.strain: a run resumed with a larger one is extended (the steps do not depend on
+    // where the run ends, so the extended run repeats an uninterrupted one to the larger strain,
+    // bit for bit where the old end was a checkpoint of that run too).
+    extended_from = started.model.strain;
+    started.model.strain = scene.model.strain;
     if (format_scene(started) != format_scene(scene)) {
       fmt::print(stderr,
                  "flocsim: --resume: {} (with --set) differs from the scene {} was started with; "
@@ -162,6 +168,14 @@ int run_command(const RunOptions& o) {
       return kExitBadInput;
     }
     initial = cp->state;
+    const std::int64_t steps_asked = steps_for(scene.model.strain, scene.model.dt);
+    if (scene.model.strain != extended_from && initial.step >= steps_asked) {
+      fmt::print(stderr,
+                 "flocsim: --resume: run.strain = {}, but {} is already at strain {:.6g} (its "
+                 "checkpoint); to run it further, give a larger run.strain\n",
+                 scene.model.strain, out, initial.strain);
+      return kExitBadInput;
+    }
   }
   if (!o.resume) {
     try {
@@ -177,6 +191,13 @@ int run_command(const RunOptions& o) {
   }
   const Params P = make_params(scene.model);
   if (!o.resume) writer.emplace(TrajectoryWriter::create(out, P, format_scene(scene)));
+  if (o.resume && scene.model.strain != extended_from) {
+    writer->set_run_length(P, format_scene(scene));
+    if (!o.quiet)
+      fmt::print(stderr, "flocsim run: {} was started to strain {}; run.strain = {} {} it\n", out,
+                 extended_from, scene.model.strain,
+                 scene.model.strain > extended_from ? "extends" : "shortens");
+  }
 
   Simulation sim(P, std::move(initial), threads);
   const double dt = P.spec.dt;

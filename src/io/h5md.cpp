@@ -1405,6 +1405,19 @@ void TrajectoryWriter::write_analysis(const AnalysisRecord& record) {
   });
 }
 
+void TrajectoryWriter::set_run_length(const Params& params, const std::string& scene_text) {
+  Impl& m = *impl_;
+  guarded(m.path, [&] {
+    m.update([&] {
+      Handle parameters = open_group(m.file.get(), "/parameters");
+      write_attribute(parameters.get(), "scene", scene_text);
+      for (const NamedValue& v : parameter_attributes(params))
+        write_attribute(parameters.get(), v.name, v.value);
+      m.commit();
+    });
+  });
+}
+
 void TrajectoryWriter::flush() {
   Impl& m = *impl_;
   guarded(m.path, [&] { m.update([&] { m.commit(); }); });

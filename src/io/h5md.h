@@ -137,6 +137,9 @@ class TrajectoryWriter {
   void write_checkpoint(const State& state, const CheckpointExtras& extras = {});
   // Replaces /analysis and commits.
   void write_analysis(const AnalysisRecord& record);
+  // Rewrites /parameters for a run resumed with another run.strain (`flocsim run --resume`
+  // extending a run): the scene text and the parameters' attributes; commits.
+  void set_run_length(const Params& params, const std::string& scene_text);
   // Commits: frames appended so far survive a crash (open_append still resumes at the checkpoint).
   void flush();
   void close();

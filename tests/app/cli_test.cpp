@@ -223,6 +223,34 @@ TEST_F(Cli, KilledRunStillOpensAndResumesToTheSameBits) {
             TrajectoryReader::open(path("whole.h5")).frames());
 }
 
+TEST_F(Cli, ResumeWithALargerStrainExtendsTheRunToTheSameBits) {
+  // A run to strain 0.2 (a checkpoint of the run to 0.4: checkpoint_every 0.02), resumed with
+  // run.strain = 0.4, takes the steps the run to 0.4 takes: the same last frame bit for bit, the
+  // same frames, and /parameters then names the new end.
+  ASSERT_EQ(run({"run", "small.toml", "-o", "whole.h5", "-q"}).status, 0);
+  ASSERT_EQ(run({"run", "small.toml", "-o", "part.h5", "-q", "--set", "run.strain=0.2"}).status, 0);
+  const Result extended = run({"run", "small.toml", "-o", "part.h5", "--resume", "--set",
+                               "run.strain=0.4"});
+  ASSERT_EQ(extended.status, 0) << extended.err;
+  EXPECT_NE(extended.err.find("was started to strain 0.2; run.strain = 0.4 extends it"),
+            std::string::npos) << extended.err;
+  EXPECT_EQ(last_frame_bits(path("part.h5")), last_frame_bits(path("whole.h5")));
+  const TrajectoryReader part = TrajectoryReader::open(path("part.h5"));
+  EXPECT_EQ(part.frames(), TrajectoryReader::open(path("whole.h5")).frames());
+  EXPECT_EQ(std::get<double>(part.parameters().at("strain")), 0.4);
+  EXPECT_NE(part.scene_text().find("strain = 0.4"), std::string::npos);
+  // A strain the run has already reached is refused, saying where it is; other keys still must
+  // match the stored scene.
+  const Result shorter = run({"run", "small.toml", "-o", "whole.h5", "-q", "--resume", "--set",
+                              "run.strain=0.3"});
+  EXPECT_EQ(shorter.status, 2);
+  EXPECT_NE(shorter.err.find("already at strain 0.4"), std::string::npos) << shorter.err;
+  const Result other = run({"run", "small.toml", "-o", "part.h5", "-q", "--resume", "--set",
+                            "run.strain=0.6", "--set", "contact.mu_stat=5"});
+  EXPECT_EQ(other.status, 2);
+  EXPECT_NE(other.err.find("differs from the scene"), std::string::npos) << other.err;
+}
+
 TEST_F(Cli, PolydisperseRunRepeatsOnTwoThreadsAndAfterAKilledResume) {
   // The small scene as fibers of 3 and 7 segments (half each): the same bits on 1 and 2
   // threads, and after kill -9 at 50 % and --resume.
