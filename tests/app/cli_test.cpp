@@ -312,10 +312,12 @@ TEST_F(Cli, InterruptWritesACheckpointAndResumeFinishes) {
                               "render.height=32"});
   ASSERT_EQ(resumed.status, 0) << resumed.err;
   EXPECT_EQ(last_frame_bits(path("cut.h5")), last_frame_bits(path("whole.h5")));
+#ifdef FLOCSIM_HAVE_RENDER
   int pngs = 0;
   for (const auto& e : fs::directory_iterator(path("cut_snapshots")))
     pngs += e.path().extension() == ".png" ? 1 : 0;
   EXPECT_EQ(pngs, 1);
+#endif
 }
 
 // --resume refuses a scene whose overrides differ from the stored ones, so the hint repeats them.
