@@ -42,6 +42,7 @@ double peak_rss_mib() {
 
 struct Totals {
   double contacts = 0, stuck = 0, coulomb = 0, factorizations = 0, cg = 0, floor_binds = 0;
+  double new_pattern = 0, new_epoch = 0, stale = 0;  // why the factorisations were made
   double relinearized = 0;  // contacts whose repulsion was linearised again (Newton)
   double kinetic_over_holding = 0;  // sliding contacts with mu_kin |F_N| > holding force
   double max_approach = 0;  // [b]
@@ -55,6 +56,9 @@ struct Totals {
     stuck += d.stuck;
     coulomb += d.coulomb_iterations;
     factorizations += d.factorizations;
+    new_pattern += d.factorizations_new_pattern;
+    new_epoch += d.factorizations_new_epoch;
+    stale += d.factorizations_stale;
     cg += d.cg_iterations;
     floor_binds += d.normal_floor_binds;
     relinearized += d.normal_relinearized;
@@ -235,6 +239,11 @@ int main(int argc, char** argv) {
              totals.contacts / n, totals.stuck / n, totals.coulomb / n, totals.factorizations / n,
              totals.cg / n, totals.floor_binds / n, totals.relinearized / n,
              totals.kinetic_over_holding / n, totals.largest_cluster);
+  fmt::print("  factorised    {:.3f} a step because the rows' pattern had none (a contact came or "
+             "went), {:.3f} at a new epoch (every {} steps), {:.3f} because the kept factor no "
+             "longer served\n",
+             totals.new_pattern / n, totals.new_epoch / n,
+             flocsim::ClusterFactorization::kEpochSteps, totals.stale / n);
   fmt::print("  contacts      worst approach in one (sub)step {:.3g} b = {:.3g} h_c; {:g} of {:g} steps "
              "taken in substeps; least gap {:.3g} b (< 0: overlap)\n",
              totals.max_approach, totals.max_approach / P.h_c, totals.substepped, n,

@@ -382,6 +382,8 @@ void Simulation::solve_constraints() {
       cache[k] = &factorization_of_cluster_[clusters[k][0]];
       cache[k]->last_evaluation = evaluations_;
       cache[k]->factorizations = cache[k]->cg_iterations = 0;  // counted for this evaluation
+      cache[k]->factorizations_new_pattern = cache[k]->factorizations_new_epoch = 0;
+      cache[k]->factorizations_stale = 0;
     }
   std::erase_if(factorization_of_cluster_,
                 [&](const auto& entry) { return entry.second.last_evaluation != evaluations_; });
@@ -444,6 +446,9 @@ void Simulation::solve_constraints() {
     diag_.solver_failures += failures[k];
     if (cache[k]) {
       diag_.factorizations += static_cast<int>(cache[k]->factorizations);
+      diag_.factorizations_new_pattern += static_cast<int>(cache[k]->factorizations_new_pattern);
+      diag_.factorizations_new_epoch += static_cast<int>(cache[k]->factorizations_new_epoch);
+      diag_.factorizations_stale += static_cast<int>(cache[k]->factorizations_stale);
       diag_.cg_iterations += static_cast<int>(cache[k]->cg_iterations);
     }
     if (clusters[k].size() > 1) {

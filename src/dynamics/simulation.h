@@ -48,7 +48,10 @@ struct StepDiagnostics {
   int clusters = 0;             // clusters with stuck contacts (>= 2 fibers or self-contact)
   int largest_cluster = 0;      // fibers in the largest such cluster
   int solver_failures = 0;      // singular cluster systems (should stay 0)
-  int factorizations = 0;       // sparse LDL^T numeric factorisations
+  int factorizations = 0;       // sparse LDL^T numeric factorisations; of them, made because
+  int factorizations_new_pattern = 0;  // ... the rows' pattern had no factor yet,
+  int factorizations_new_epoch = 0;    // ... a factorisation epoch began,
+  int factorizations_stale = 0;        // ... the kept factor no longer served (ClusterFactorization)
   int cg_iterations = 0;        // conjugate-gradient iterations between them
   double max_rotation_per_step = 0.0;  // largest |w| dt of the step [rad]
   int max_rotation_segment = -1;       // ... on this segment

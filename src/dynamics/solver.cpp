@@ -262,6 +262,7 @@ int RowSystemSolver::iteration_budget(const Pattern& sym, int n) {
 void ClusterFactorization::start_epoch() {
   std::erase_if(patterns, [](const std::unique_ptr<Pattern>& p) { return !p->used; });
   for (auto& p : patterns) {
+    p->factored_in_an_earlier_epoch = p->factored_in_an_earlier_epoch || p->factored;
     p->factored = false;
     p->last_solution.resize(0);
     p->used = false;
@@ -497,6 +498,12 @@ bool RowSystemSolver::solve_sparse(const std::vector<ConstraintRow>& rows,
     lap(clock, times_.iteration);
   }
   if (!solved) {
+    if (sym.factored)
+      ++cache.factorizations_stale;
+    else if (sym.factored_in_an_earlier_epoch)
+      ++cache.factorizations_new_epoch;
+    else
+      ++cache.factorizations_new_pattern;
     sym.ldlt.factorize(sym.A);
     ++cache.factorizations;
     lap(clock, times_.factorization);

@@ -102,6 +102,7 @@ struct ClusterFactorization {
     std::vector<int> by_row_of_entry;  // position in L_by_row of each stored entry of ldlt's L
     int iteration_budget = -1;      // conjugate-gradient iterations a solve may take (-1: unknown)
     bool factored = false;          // ldlt holds the factor of an A of this epoch
+    bool factored_in_an_earlier_epoch = false;  // (for counting why a factorisation is made)
     Eigen::VectorXd last_solution;  // permuted multipliers of the last solve of this epoch
     bool used = true;               // in this epoch
     // Rows released since the factorisation (see RowSystemSolver::solve_released), valid while
@@ -128,6 +129,11 @@ struct ClusterFactorization {
   long last_evaluation = 0;  // owner's evaluation counter at the last use
   // Counted by the solves since the owner last zeroed them (Simulation: every evaluation).
   long factorizations = 0, cg_iterations = 0;
+  // Why each of the factorisations was made: the rows' pattern had no factor yet (a contact came
+  // or went, or the cluster is new), the epoch dropped the factor of a pattern that had one, or
+  // the kept factor no longer served (conjugate gradients over its budget, a released row's
+  // columns over theirs, or a pattern refactorised every time because its factor is cheap).
+  long factorizations_new_pattern = 0, factorizations_new_epoch = 0, factorizations_stale = 0;
 
   // Drops the numeric state and the patterns unused in the epoch that ends.
   void start_epoch();
