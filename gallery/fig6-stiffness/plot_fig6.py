@@ -157,6 +157,7 @@ def main():
         "flocsim_versions": sorted({r["flocsim_version"] for r in rows}),
         "wall_s": sum(r["wall_s"] for r in rows),
         "thresholds": ts,
+        "missing_points": sweep.get("missing_points", []),
         "claims": claims,
     }
     with open(os.path.join(a.out, "summary.json"), "w") as f:

@@ -8,7 +8,9 @@ map's column at that nL^3) and N_seg 3 (sweeps/fig7_segments.toml).
 
 Writes curvature_map.png (Fig. 7a: filled = flocculated, open = homogeneous, the crowding factor
 N on the right axis), n_c.png (Fig. 7b) and summary.json (every point, then the claims). Without
---segments, Fig. 7(b) has the map's N_seg only and the N_seg 3 claim is left undecided.
+--segments, Fig. 7(b) has the map's N_seg only and the N_seg 3 claim is left undecided. An
+unfinished sweep's interim table (`flocsim sweep collect DIR --partial`) is drawn as far as it
+goes, its missing points listed in summary.json.
 """
 import argparse
 import json
@@ -225,9 +227,9 @@ def main():
 
     sweep, rows = sweep_table.load(a.map_dir, "sweeps/fig7_curvature.toml")
     points = describe(rows)
-    three = []
+    three, sweep3 = [], None
     if a.segments:
-        _, rows3 = sweep_table.load(a.segments, "sweeps/fig7_segments.toml")
+        sweep3, rows3 = sweep_table.load(a.segments, "sweeps/fig7_segments.toml")
         three = [p for p in describe(rows3) if abs(p["nL3"] - a.contacts_at) < 1e-9]
     five = [p for p in points if abs(p["nL3"] - a.contacts_at) < 1e-9]
     segments_of_map = sorted({p["segments"] for p in points})
@@ -247,11 +249,15 @@ def main():
         "contacts_at_nL3": a.contacts_at,
         "wall_s": sum(p["wall_s"] for p in points + three),
         "points": points + three,
+        # An interim table (`flocsim sweep collect --partial`): the points not yet analysed.
+        "missing_points": sweep.get("missing_points", []) + (sweep3.get("missing_points", []) if sweep3 else []),
         "claims": claims,
     }
     with open(os.path.join(a.out, "summary.json"), "w") as f:
         json.dump(summary, f, indent=1)
         f.write("\n")
+    if summary["missing_points"]:
+        print(f"fig7: interim: {len(summary['missing_points'])} points not analysed yet are left out")
     for c in claims:
         print(f"fig7: {'agrees' if c['agrees'] else 'undecided' if c['agrees'] is None else 'DISAGREES'}: "
               f"{c['claim']}: {c['flocsim']}")

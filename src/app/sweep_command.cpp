@@ -327,14 +327,28 @@ json typed_value(const std::string& toml_text) {
   return toml_text;
 }
 
-int collect(const fs::path& dir) {
+// `partial`: the points whose analysis is not written yet (runs unfinished) are left out and
+// listed in sweep.json as "missing_points", so that a long sweep has an interim table.
+int collect(const fs::path& dir, bool partial = false) {
   const json plan = read_json(dir / kPlanFile);
   const bool allow_mixed = plan.value("allow_mixed_versions", false);
   json rows = json::array();
+  json missing = json::array();
   std::set<std::string> versions;
   for (const json& point : plan.at("points")) {
     const std::string id = point.at("id");
-    const json a = read_json(dir / "points" / (id + ".json"));
+    const fs::path analysis = dir / "points" / (id + ".json");
+    if (!fs::exists(analysis)) {
+      if (!partial)
+        throw SweepError(fmt::format(
+            "point {} has no analysis yet ({} is missing: its runs have not finished); finish "
+            "the sweep with `flocsim sweep run`, or take an interim table with `flocsim sweep "
+            "collect --partial`",
+            id, analysis.string()));
+      missing.push_back(id);
+      continue;
+    }
+    const json a = read_json(analysis);
     json row;
     row["point"] = id;
     for (const auto& [k, v] : point.at("values").items()) row[k] = typed_value(v.get<std::string>());
@@ -456,9 +470,14 @@ int collect(const fs::path& dir) {
              {"g_r_range", {kGrFrom, kGrTo}},
              {"report", plan.at("report")},
              {"rows", rows}};
+  if (partial) table["missing_points"] = missing;
   write_file(dir / "sweep.json", table.dump(1) + "\n");
   fmt::print("flocsim sweep collect: {} points -> {}, {}\n", rows.size(),
              (dir / "sweep.csv").string(), (dir / "sweep.json").string());
+  if (!missing.empty())
+    fmt::print("flocsim sweep collect: --partial: {} of {} points not analysed yet, left out "
+               "(sweep.json \"missing_points\")\n",
+               missing.size(), plan.at("points").size());
   return kExitOk;
 }
 
@@ -732,6 +751,9 @@ CLI::App* add_sweep_command(CLI::App& cli, SweepOptions& o) {
       "collect", "Write DIR/sweep.csv and DIR/sweep.json from the point analyses (the workflow's "
                  "last rule)");
   collect_cmd->add_option("dir", o.dir, "Sweep directory")->required()->check(CLI::ExistingDirectory);
+  collect_cmd->add_flag("--partial", o.partial,
+                        "An interim table of an unfinished sweep: leave out the points not "
+                        "analysed yet (listed in sweep.json as missing_points)");
   collect_cmd->callback([&o] { o.action = "collect"; });
 
   auto* report_cmd = sweep->add_subcommand(
@@ -753,7 +775,7 @@ int sweep_command(const SweepOptions& o) {
   try {
     if (o.action == "expand") return expand(o);
     if (o.action == "run") return run(o);
-    if (o.action == "collect") return collect(o.dir);
+    if (o.action == "collect") return collect(o.dir, o.partial);
     if (o.action == "report") return report(o);
   } catch (const SweepError& e) {
     fmt::print(stderr, "flocsim sweep: {}\n", e.what());

@@ -5,7 +5,9 @@
 # search's two ends, and its points are the table's. Fig. 7 (fig7_map_sweep.toml: 2 x 2 points): both pictures drawn; one summary point per sweep point, with the sweep table's verdict,
 # b/R_U by Eq. 9 against hand values (l = 15 b: 0 and (2/15) tan(0.2) = 0.0270280), nL^3 and the
 # crowding factor (pi/6) nL^3, and <n_c> equal to the run's own `flocsim analyze` (the same frames
-# of the same trajectory, so to round-off); four claims, each decided or null.
+# of the same trajectory, so to round-off); four claims, each decided or null. Then the same map
+# with one point's analysis missing: `sweep collect` refuses it, `--partial` gives the interim
+# table, and the plot draws the other three points and lists the missing one.
 # Usage: fig7_map_test.sh FLOCSIM WORK_DIR
 set -euo pipefail
 flocsim=$1
@@ -55,6 +57,29 @@ if problems:
     print("study_plots_test: FAIL:\n  " + "\n  ".join(problems), file=sys.stderr)
     sys.exit(1)
 print("study_plots_test: passed; " + "; ".join(f"{c['claim']}: {c['agrees']}" for c in claims))
+PY
+
+# An interim map: one point's analysis taken away, the table collected --partial, the plot
+# draws the other three and lists the missing one.
+cp -r map interim
+missing=$(ls interim/points | head -1)
+rm "interim/points/$missing"
+"$flocsim" sweep collect interim > /dev/null 2>&1 &&
+  { echo "study_plots_test: FAIL: collect took a sweep with a point missing" >&2; exit 1; }
+"$flocsim" sweep collect interim --partial > collect.log 2>&1 ||
+  { echo "study_plots_test: FAIL: collect --partial failed: $(cat collect.log)" >&2; exit 1; }
+/usr/bin/python3 "$source_dir/gallery/fig7-curvature/plot_fig7.py" interim --contacts-at 10 \
+  --out out_interim > plot_interim.log 2>&1 ||
+  { echo "study_plots_test: FAIL: plot_fig7.py on the interim table: $(cat plot_interim.log)" >&2; exit 1; }
+/usr/bin/python3 - "${missing%.json}" <<'PY'
+import json, sys
+s = json.load(open("out_interim/summary.json"))
+if len(s["points"]) != 3 or s["missing_points"] != [sys.argv[1]] or \
+        sys.argv[1] in {p["point"] for p in s["points"]}:
+    print(f"study_plots_test: FAIL: interim summary {len(s['points'])} points, missing "
+          f"{s['missing_points']}, expected 3 and [{sys.argv[1]}]", file=sys.stderr)
+    sys.exit(1)
+print("study_plots_test: interim table passed")
 PY
 
 "$flocsim" sweep run fig6_search_sweep.toml -o search --cores 2 > search.log 2>&1 ||
