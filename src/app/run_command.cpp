@@ -214,9 +214,10 @@ int run_command(const RunOptions& o) {
   g_signal.store(0);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  // A step still running 5 s after a signal is abandoned (a normal run reaches the next epoch
-  // boundary within a second or two; schedulers send SIGKILL some 30 s after SIGTERM).
-  sim.set_interrupt_flag(&g_signal, 5.0);
+  // A step still running 20 s after a signal is abandoned: a run reaches the next epoch boundary
+  // (at most ClusterFactorization::kEpochSteps steps on) within that even at 0.2 s a step, and
+  // schedulers send SIGKILL some 30 s after SIGTERM.
+  sim.set_interrupt_flag(&g_signal, 20.0);
   const bool tty = isatty(STDERR_FILENO) && !o.quiet;
   if (!o.quiet)
     fmt::print(stderr, "flocsim run {}: {}, box {:.4g} b, dt {}, to strain {}{}\n",

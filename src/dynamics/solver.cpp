@@ -265,6 +265,7 @@ void ClusterFactorization::start_epoch() {
     p->factored_in_an_earlier_epoch = p->factored_in_an_earlier_epoch || p->factored;
     p->factored = false;
     p->last_solution.resize(0);
+    p->earlier_solution.resize(0);
     p->used = false;
   }
 }
@@ -488,7 +489,11 @@ bool RowSystemSolver::solve_sparse(const std::vector<ConstraintRow>& rows,
   bool solved = solve_released(sym, rows, row_ids, cache);
   if (solved) lap(clock, times_.iteration);
   if (!solved && iterate_ && sym.factored && sym.iteration_budget >= kMinIterationBudget) {
-    if (sym.last_solution.size() == n) {
+    if (sym.last_solution.size() == n && sym.earlier_solution.size() == n &&
+        sym.last_solution_evaluation == cache.last_evaluation - 1 &&
+        sym.earlier_solution_evaluation == cache.last_evaluation - 2) {
+      solution_ = 2.0 * sym.last_solution - sym.earlier_solution;  // linear extrapolation
+    } else if (sym.last_solution.size() == n) {
       solution_ = sym.last_solution;
     } else {
       solution_ = permuted_rhs_;
@@ -520,7 +525,12 @@ bool RowSystemSolver::solve_sparse(const std::vector<ConstraintRow>& rows,
     sym.solve_in_place(solution_);
     lap(clock, times_.iteration);
   }
+  if (sym.last_solution_evaluation != cache.last_evaluation) {
+    sym.earlier_solution = sym.last_solution;
+    sym.earlier_solution_evaluation = sym.last_solution_evaluation;
+  }
   sym.last_solution = solution_;
+  sym.last_solution_evaluation = cache.last_evaluation;
   for (int k = 0; k < n; ++k) rhs_[k] = solution_[sym.new_of_row[k]];
   return true;
 }

@@ -87,7 +87,7 @@ class KeptPatternLDLT
 // for bit.
 struct ClusterFactorization {
   // Steps between start_epoch() calls (Simulation::step calls it when step % kEpochSteps == 0).
-  static constexpr int kEpochSteps = 20;
+  static constexpr int kEpochSteps = 100;
 
   // One pattern the cluster has had.
   struct Pattern {
@@ -104,6 +104,9 @@ struct ClusterFactorization {
     bool factored = false;          // ldlt holds the factor of an A of this epoch
     bool factored_in_an_earlier_epoch = false;  // (for counting why a factorisation is made)
     Eigen::VectorXd last_solution;  // permuted multipliers of the last solve of this epoch
+    long last_solution_evaluation = -1;  // the owner's evaluation that made last_solution
+    Eigen::VectorXd earlier_solution;    // the last one of the evaluation before that
+    long earlier_solution_evaluation = -1;
     bool used = true;               // in this epoch
     // Rows released since the factorisation (see RowSystemSolver::solve_released), valid while
     // factor_evaluation is the owner's current evaluation.
