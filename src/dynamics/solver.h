@@ -80,7 +80,8 @@ class KeptPatternLDLT
 // steps ago is a preconditioner that conjugate gradients converges with in a few iterations
 // (each one pair of triangular solves). Clusters whose factorisation costs much more than an
 // iteration (the fill of a dense floc; RowSystemSolver::iteration_budget) are solved that way,
-// started from the pattern's previous multipliers, and refactorised when conjugate gradients has
+// started from the pattern's previous multipliers (a step's first solve from those of the two
+// steps before, extrapolated linearly), and refactorised when conjugate gradients has
 // not converged within the budget. Sparse clusters with little fill are refactorised every
 // time. The numbers depend on the factor and the start, so both are dropped on a fixed schedule
 // of steps (start_epoch()): a run resumed at an epoch boundary repeats the uninterrupted run bit
