@@ -79,3 +79,17 @@ def curvature(scene):
 def crowding_factor(nL3):
     """N = (2/3) C_v r_p^2 with C_v = (pi/4) d^2 L n: (pi/6) nL^3 for straight cylinders."""
     return math.pi / 6.0 * nL3
+
+
+def add_crowding_axis(ax):
+    """A right-hand axis of the crowding factor over an axis of nL^3 (call once its limits are set)."""
+    lo, hi = ax.get_ylim()
+    right = ax.twinx()
+    right.set_ylim(crowding_factor(lo), crowding_factor(hi))
+    right.set_ylabel("crowding factor N = (2/3) C$_v$ r$_p^2$")
+
+
+def print_claims(study, claims):
+    for c in claims:
+        verdict = "agrees" if c["agrees"] else "undecided" if c["agrees"] is None else "DISAGREES"
+        print(f"{study}: {verdict}: {c['claim']}: {c['flocsim']}")

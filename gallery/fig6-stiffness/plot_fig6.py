@@ -115,10 +115,7 @@ def plot(ts, path):
     ax.set_xlabel(r"1 / S$^{eff}$  ($\propto \eta_0$)")
     ax.set_ylabel(r"(nL$^3$)$_{thr}$")
     ax.set_title("Fig. 6: bars = brackets; v = below the lowest tried; ^ = no flocs up to", fontsize=8)
-    lo, hi = ax.get_ylim()
-    right = ax.twinx()
-    right.set_ylim(sweep_table.crowding_factor(lo), sweep_table.crowding_factor(hi))
-    right.set_ylabel("crowding factor N = (2/3) C$_v$ r$_p^2$")
+    sweep_table.add_crowding_axis(ax)
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)
@@ -163,9 +160,7 @@ def main():
     with open(os.path.join(a.out, "summary.json"), "w") as f:
         json.dump(summary, f, indent=1)
         f.write("\n")
-    for c in claims:
-        print(f"fig6: {'agrees' if c['agrees'] else 'undecided' if c['agrees'] is None else 'DISAGREES'}: "
-              f"{c['claim']}: {c['flocsim']}")
+    sweep_table.print_claims("fig6", claims)
 
 
 if __name__ == "__main__":

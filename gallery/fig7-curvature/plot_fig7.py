@@ -186,10 +186,7 @@ def plot_map(points, path):
     ax.set_xlabel("b / R_U")
     ax.set_ylabel("nL$^3$")
     ax.set_title("Fig. 7(a): filled = flocculated, open = homogeneous", fontsize=9)
-    lo, hi = ax.get_ylim()
-    right = ax.twinx()
-    right.set_ylim(sweep_table.crowding_factor(lo), sweep_table.crowding_factor(hi))
-    right.set_ylabel("crowding factor N = (2/3) C$_v$ r$_p^2$")
+    sweep_table.add_crowding_axis(ax)
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)
@@ -258,9 +255,7 @@ def main():
         f.write("\n")
     if summary["missing_points"]:
         print(f"fig7: interim: {len(summary['missing_points'])} points not analysed yet are left out")
-    for c in claims:
-        print(f"fig7: {'agrees' if c['agrees'] else 'undecided' if c['agrees'] is None else 'DISAGREES'}: "
-              f"{c['claim']}: {c['flocsim']}")
+    sweep_table.print_claims("fig7", claims)
 
 
 if __name__ == "__main__":
