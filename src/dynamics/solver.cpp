@@ -525,8 +525,8 @@ bool RowSystemSolver::solve_sparse(const std::vector<ConstraintRow>& rows,
     sym.solve_in_place(solution_);
     lap(clock, times_.iteration);
   }
-  if (sym.last_solution_evaluation != cache.last_evaluation) {
-    sym.earlier_solution = sym.last_solution;
+  if (sym.last_solution_evaluation != cache.last_evaluation) {  // keep the last evaluation's
+    sym.earlier_solution.swap(sym.last_solution);
     sym.earlier_solution_evaluation = sym.last_solution_evaluation;
   }
   sym.last_solution = solution_;

@@ -1027,6 +1027,14 @@ std::vector<NamedValue> parameter_attributes(const Params& p) {
   };
 }
 
+namespace {
+// /parameters' attributes of a run: its scene text and the parameters the scene resolves to.
+void write_run_parameters(hid_t parameters, const Params& params, const std::string& scene_text) {
+  write_attribute(parameters, "scene", scene_text);
+  for (const NamedValue& v : parameter_attributes(params)) write_attribute(parameters, v.name, v.value);
+}
+}  // namespace
+
 // -----------------------------------------------------------------------------------------------
 // Writer.
 
@@ -1203,10 +1211,7 @@ TrajectoryWriter TrajectoryWriter::create(const std::string& path, const Params&
       }
       {
         Handle parameters = create_group(f, "/parameters");
-        write_attribute(parameters.get(), "scene", scene_text);
-        for (const NamedValue& v : parameter_attributes(params)) {
-          write_attribute(parameters.get(), v.name, v.value);
-        }
+        write_run_parameters(parameters.get(), params, scene_text);
         if (params.polydisperse()) write_fiber_parameters(parameters.get(), params);
       }
       m->commit();
@@ -1410,9 +1415,7 @@ void TrajectoryWriter::set_run_length(const Params& params, const std::string& s
   guarded(m.path, [&] {
     m.update([&] {
       Handle parameters = open_group(m.file.get(), "/parameters");
-      write_attribute(parameters.get(), "scene", scene_text);
-      for (const NamedValue& v : parameter_attributes(params))
-        write_attribute(parameters.get(), v.name, v.value);
+      write_run_parameters(parameters.get(), params, scene_text);
       m.commit();
     });
   });
