@@ -5,6 +5,7 @@
 //   ./build/bench/run_case scenes/fig3a.toml --strain 50 [--set key=value ...] [--threads N]
 //   ./build/bench/run_case scenes/fig3a.toml --state tests/data/fig3a_floc_state.h5 --strain 2
 //   ./build/bench/run_case SCENE --strain 4 --stick-slip      # also the contacts' slip episodes
+//   ./build/bench/run_case SCENE --state STATE.h5 --strain 0.5 --direct  # every solve exact
 //
 // --state starts from the last frame of a trajectory (its own scene, with the --set overrides,
 // then sets the model) and shears a further --strain; otherwise the scene's fibers are placed from run.seed and sheared
@@ -152,6 +153,7 @@ int main(int argc, char** argv) {
   std::optional<double> strain;
   int threads = 1;
   bool stick_slip = false;
+  bool direct = false;
   app.add_option("scene", scene_path, "scene file (TOML)")->required()->check(CLI::ExistingFile);
   app.add_option("--strain", strain, "strain to shear (default: the scene's run.strain)")
       ->check(CLI::PositiveNumber);
@@ -159,6 +161,9 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--set", overrides, "override a scene key, section.key=value");
   app.add_option("--threads", threads, "worker threads")->check(CLI::Range(1, 256));
+  app.add_flag("--direct", direct,
+               "refactorise every cluster solve instead of iterating on a kept factor (the exact "
+               "solve the iterative one is measured against)");
   app.add_flag("--stick-slip", stick_slip,
                "also follow the contacts' slip episodes (their lengths, and how near the bound a "
                "contact sticks again)");
@@ -192,10 +197,12 @@ int main(int argc, char** argv) {
   const std::int64_t steps = std::max<std::int64_t>(1, std::llround(span / P.spec.dt));
 
   Simulation sim(P, std::move(start), threads);
+  if (direct) sim.set_iterative_cluster_solves(false);
   fmt::print("run_case {}: {}, box {:.4g} b, dt {}, strain {:.4g} -> {:.4g} ({} steps), {} "
              "thread{}\n",
              scene.name, describe_fibers(P), P.box_side, P.spec.dt, sim.state().strain,
              sim.state().strain + span, steps, threads, threads > 1 ? "s" : "");
+  if (direct) fmt::print("  every cluster solve refactorised (--direct)\n");
   if (state_path.empty()) fmt::print("  placement     {:.2f} s\n", place_seconds);
   std::fflush(stdout);
 

@@ -192,11 +192,12 @@ class RowSystemSolver {
   static constexpr int kMaxIterations = 15;
   // Relative residual |b - A lambda| / |b|. A residual of 1e-8 moves a segment by ~1e-8 of its
   // step, far below the time-stepping error (1e-2 b over a strain of 0.2, bench/README.md), and
-  // costs 0.6 of the iterations and factorisations of 1e-12 on the 2 L floc. It decides a stick
-  // or slip differently from the direct solve only for a contact within 1e-8 of the Coulomb
-  // limit, so the trajectory leaves the direct solve's within a few hundred steps, as any
-  // chaotic trajectory does from a round-off difference: the statistics are the check
-  // (bench/README.md, "Acceptance").
+  // costs 0.6 of the iterations and factorisations of 1e-12 on the 2 L floc. Stuck-contact rows
+  // touching at nearly equivalent points give eigenvalues ~kStuckContactCompliance (1e-9) of the
+  // diagonal, along which a residual of 1e-8 leaves the split of a load undetermined, so the
+  // Coulomb decisions part from the direct solve's within a step (at 1e-12 they do not, over
+  // hundreds of steps). Fig. 3(a) over eight seeds a side leans more flocculated at 1e-12 at
+  // |z| < 2, undecided (bench/README.md, "The solves' tolerance").
   static constexpr double kRelativeResidual = 1e-8;
 
   // The same system, (J M J^T + compliances) lambda = target - J V (lower triangle), without
