@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""The claims of the Fig. 6 and Fig. 7 studies (gallery/fig6-stiffness/plot_fig6.py,
-gallery/fig7-curvature/plot_fig7.py) on planted results whose answer is known: each claim must
+"""The claims of the Fig. 6, Fig. 7 and Fig. 8 studies (gallery/fig6-stiffness/plot_fig6.py,
+gallery/fig7-curvature/plot_fig7.py, gallery/fig8-kinetic/plot_fig8.py) on planted results whose answer is known: each claim must
 agree where the planted result has the paper's trend, disagree where it has the opposite one, and
 stay undecided (None) where the result cannot test it.
 
@@ -23,6 +23,7 @@ def load(name, path):
 
 fig6 = load("plot_fig6", "gallery/fig6-stiffness/plot_fig6.py")
 fig7 = load("plot_fig7", "gallery/fig7-curvature/plot_fig7.py")
+fig8 = load("plot_fig8", "gallery/fig8-kinetic/plot_fig8.py")
 problems = []
 
 
@@ -101,6 +102,56 @@ expect("fig7 N_seg 3 never", fig7.claim_segments(five, three_beyond[:2]), True)
 three_earlier = [point(0.012, 20, True, segments=3), point(0.025, 20, True, segments=3)]
 expect("fig7 N_seg 3 earlier", fig7.claim_segments(five, three_earlier), False)
 expect("fig7 no N_seg 3 sweep", fig7.claim_segments(five, []), None)
+
+# Fig. 8: the planted points of the five (mu_stat, mu_kin) pairs.
+def pair(mu_stat, mu_kin, flocculated, g_band, n_c, error=0.1, seeds=2, failed=()):
+    return {"mu_stat": mu_stat, "mu_kin": mu_kin, "flocculated": flocculated,
+            "g_001L": 9.0 if flocculated else 1.0, "g_001L_error": 1.0, "g_002_02L": g_band,
+            "g_002_02L_error": error, "n_c": n_c, "n_c_error": error, "seeds": seeds,
+            "runs_failed": [{"run": f, "reason": "a joint opened", "strain_reached": 3.0} for f in failed]}
+
+
+paper8 = [pair(20, 0, True, 4.0, 6.0), pair(20, 20, True, 3.9, 6.1), pair(1, 0, False, 1.1, 2.0),
+          pair(1, 1, False, 1.1, 2.1), pair(20, 200, False, 1.5, 3.0)]
+expect("fig8 floc at (20, 0)", fig8.claim_floc(paper8), True)
+expect("fig8 (20, 20) like (20, 0)", fig8.claim_little(paper8), True)
+expect("fig8 (1, 1) homogeneous", fig8.claim_incipient(paper8), True)
+expect("fig8 (20, 200) less heterogeneous", fig8.claim_inhibits(paper8), True)
+moved = [pair(20, 0, True, 4.0, 6.0), pair(20, 20, True, 3.0, 6.0)]
+expect("fig8 (20, 20) beyond twice its error", fig8.claim_little(moved), False)
+contacts_moved = [pair(20, 0, True, 4.0, 6.0), pair(20, 20, True, 4.0, 5.5)]
+expect("fig8 (20, 20) with <n_c> moved", fig8.claim_little(contacts_moved), False)
+homogeneous_at_20 = [pair(20, 0, False, 1.2, 3.0)]
+expect("fig8 no floc at (20, 0)", fig8.claim_floc(homogeneous_at_20), False)
+expect("fig8 (1, 1) flocculates",
+       fig8.claim_incipient([pair(1, 0, False, 1.1, 2.0), pair(1, 1, True, 3.5, 5.0)]), False)
+expect("fig8 (20, 200) as heterogeneous",
+       fig8.claim_inhibits([pair(20, 0, True, 4.0, 6.0), pair(20, 200, True, 3.95, 6.0)]), False)
+stopped = [pair(20, 0, True, 4.0, 6.0), pair(20, 200, None, None, None, seeds=0, failed=("r1", "r2"))]
+claim = fig8.claim_inhibits(stopped)
+expect("fig8 (20, 200) stopped by the engine", claim, None)
+if "a joint opened" not in claim["flocsim"]:
+    problems.append(f"fig8 stopped runs not reported: {claim['flocsim']}")
+expect("fig8 (20, 0) missing", fig8.claim_little([pair(20, 20, True, 4.0, 6.0)]), None)
+
+
+def bisection(found, low=None, high=None, ends=(False, True), done=True):
+    rounds = [[{"value": 0.0, "point": "a", "flocculated": ends[0]},
+               {"value": 40.0, "point": "b", "flocculated": ends[1]}]]
+    if found:
+        return {"found": True, "low": low, "high": high, "rounds": rounds}
+    if done:
+        return {"found": False, "rounds": rounds}
+    return {"done": False, "low": low, "high": high, "rounds": rounds}
+
+
+expect("fig8 mu_min in (8.75, 10]", fig8.claim_mu_min(bisection(True, 8.75, 10.0)), True)
+expect("fig8 mu_min in (2.5, 5]", fig8.claim_mu_min(bisection(True, 2.5, 5.0)), False)
+expect("fig8 mu_min in (20, 22.5]", fig8.claim_mu_min(bisection(True, 20.0, 22.5)), False)
+expect("fig8 mu_min bisection open", fig8.claim_mu_min(bisection(False, 5.0, 20.0, done=False)), None)
+expect("fig8 mu_min: homogeneous at both ends",
+       fig8.claim_mu_min(bisection(False, ends=(False, False))), False)
+expect("fig8 mu_min not run", fig8.claim_mu_min(None), None)
 
 if problems:
     print("study_claims_test: FAIL:\n  " + "\n  ".join(problems), file=sys.stderr)

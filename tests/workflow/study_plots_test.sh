@@ -8,7 +8,11 @@
 # of the same trajectory, so to round-off); four claims, each decided or null. Then the same map
 # with one point's analysis missing: `sweep collect` refuses it, `--partial` gives the interim
 # table, and the plot draws the other three points and lists the missing one.
-# Usage: fig7_map_test.sh FLOCSIM WORK_DIR
+# Fig. 8 (fig8_kinetic_sweep.toml: (mu_stat, mu_kin) = (20, 0) and (20, 20)): both pictures drawn;
+# one summary point per sweep point with the table's verdict and g over 0.02-0.2 L, and <n_c>
+# equal to the run's own `flocsim analyze`; five claims, the mu_min one undecided without its
+# bisection.
+# Usage: study_plots_test.sh FLOCSIM WORK_DIR
 set -euo pipefail
 flocsim=$1
 work=$2
@@ -16,7 +20,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 source_dir=$(cd "$here/../.." && pwd)
 rm -rf "$work"
 mkdir -p "$work"
-cp "$here/tiny_scene.toml" "$here/fig7_map_sweep.toml" "$here/fig6_search_sweep.toml" "$work/"
+cp "$here/tiny_scene.toml" "$here/fig7_map_sweep.toml" "$here/fig6_search_sweep.toml" \
+  "$here/fig8_kinetic_sweep.toml" "$work/"
 cd "$work"
 "$flocsim" sweep run fig7_map_sweep.toml -o map --cores 2 > sweep.log 2>&1 ||
   { echo "study_plots_test: FAIL: the sweep failed: $(tail -20 sweep.log)" >&2; exit 1; }
@@ -114,4 +119,41 @@ if problems:
     print("study_plots_test: FAIL (Fig. 6):\n  " + "\n  ".join(problems), file=sys.stderr)
     sys.exit(1)
 print("study_plots_test: Fig. 6 passed; " + "; ".join(f"{t['stiffness']}: {t['kind']}" for t in ts))
+PY
+
+"$flocsim" sweep run fig8_kinetic_sweep.toml -o kinetic --cores 2 > kinetic.log 2>&1 ||
+  { echo "study_plots_test: FAIL: the Fig. 8 sweep failed: $(tail -20 kinetic.log)" >&2; exit 1; }
+/usr/bin/python3 "$source_dir/gallery/fig8-kinetic/plot_fig8.py" kinetic --out out8 > plot8.log 2>&1 ||
+  { echo "study_plots_test: FAIL: plot_fig8.py failed: $(cat plot8.log)" >&2; exit 1; }
+/usr/bin/python3 - "$flocsim" <<'PY'
+import json, os, subprocess, sys
+flocsim = sys.argv[1]
+problems = []
+for picture in ("out8/g_r.png", "out8/n_c.png"):
+    if not (os.path.exists(picture) and os.path.getsize(picture) > 1000):
+        problems.append(f"{picture} not drawn")
+summary = json.load(open("out8/summary.json"))
+rows = {r["point"]: r for r in json.load(open("kinetic/sweep.json"))["rows"]}
+points = summary["points"]
+if sorted((p["mu_stat"], p["mu_kin"]) for p in points) != [(20.0, 0.0), (20.0, 20.0)] or \
+        {p["point"] for p in points} != set(rows):
+    problems.append(f"summary points {[(p['mu_stat'], p['mu_kin']) for p in points]} for {len(rows)} sweep points")
+for p in points:
+    r = rows.get(p["point"], {})
+    if p["flocculated"] != r.get("flocculated") or p["g_002_02L"] != r.get("g_002_02L"):
+        problems.append(f"{p['point']}: verdict / g band {p['flocculated']}, {p['g_002_02L']}; table "
+                        f"{r.get('flocculated')}, {r.get('g_002_02L')}")
+    out = subprocess.run([flocsim, "analyze", f"kinetic/runs/{p['runs'][0]}/run.h5", "--json"],
+                         capture_output=True, text=True, check=True).stdout
+    n_c = json.loads(out)["n_c"]
+    if abs(p["n_c"] - n_c) > 1e-9 * max(1.0, abs(n_c)):
+        problems.append(f"{p['point']}: <n_c> {p['n_c']} against analyze's {n_c}")
+claims = summary["claims"]
+if len(claims) != 5 or any(c["agrees"] not in (True, False, None) for c in claims) or \
+        claims[-1]["agrees"] is not None:
+    problems.append(f"claims: {claims}")
+if problems:
+    print("study_plots_test: FAIL (Fig. 8):\n  " + "\n  ".join(problems), file=sys.stderr)
+    sys.exit(1)
+print("study_plots_test: Fig. 8 passed; " + "; ".join(f"{c['claim']}: {c['agrees']}" for c in claims))
 PY

@@ -1,0 +1,273 @@
+#!/usr/bin/python3
+"""The paper's Fig. 8 and Sec. 3.4 from two sweeps: g(r) at steady state for five pairs
+(mu_stat, mu_kin) of the fibers (N_seg, r_p, nL^3, S_eff, theta_eq, phi_eq) = (5, 75, 20, 0.05,
+0.6, 0) (sweeps/fig8_kinetic.toml), and mu_min at mu_kin = 0 for the same fibers, a bisection on
+mu_stat (sweeps/fig8_mu_min.toml).
+
+  /usr/bin/python3 gallery/fig8-kinetic/plot_fig8.py runs/fig8_kinetic \\
+      --mu-min runs/fig8_mu_min --out gallery/fig8-kinetic
+
+Writes g_r.png (Fig. 8: g(r) of the fiber centres per pair, the threshold g = 3 at r = 0.01 L
+marked), n_c.png (<n_c> against strain, every run) and summary.json (every point, then the
+claims). Without --mu-min, or while its bisection is open, the mu_min claim is left undecided.
+An unfinished sweep's interim table (`flocsim sweep collect DIR --partial`) is drawn as far as
+it goes, its missing points listed in summary.json and their claims left undecided.
+
+Errors: g(0.01L) and g over 0.02-0.2 L as `flocsim analyze` pools them over a point's runs;
+<n_c> per point as gallery/sweep_table.py takes it (the larger of the runs' blocking errors
+combined and their spread). Runs the engine stopped (a joint opened: run.json "failed") are
+left out of their point's statistics and listed with the reason.
+
+The claims' rules, fixed before the runs were made:
+- "flocculates": the pooled g(0.01L) >= 3 (the paper's criterion).
+- "changes little": the same verdict, and g over 0.02-0.2 L and <n_c> each within twice their
+  combined error.
+- "less heterogeneous": g over 0.02-0.2 L lower by more than twice the combined error, or
+  homogeneous where the reference flocculates.
+- "mu_min ~ 10": the bisection's bracket (low, high] meets [10/1.5, 10 x 1.5].
+"""
+import argparse
+import json
+import math
+import os
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import sweep_table  # noqa: E402
+
+PAIRS = [(20.0, 0.0), (20.0, 20.0), (1.0, 0.0), (1.0, 1.0), (20.0, 200.0)]  # the paper's Fig. 8
+PAPER = {
+    "floc": "the pair distribution function for a simulation with mu_stat = 20 and mu_kin = 0 "
+            "exhibits a flocculated structure (g(r = 0.01L) ~ 9)",
+    "little": "Adding sliding friction does not substantially influence the structure, as "
+              "illustrated by the similar pair distribution function for mu_stat = 20 and mu_kin = 20",
+    "incipient": "The addition of kinetic friction with mu_kin = mu_stat = 1 is not sufficient to "
+                 "cause the suspension to flocculate",
+    "inhibits": "the pair distribution function for mu_stat = 20 and mu_kin = 200 characterizes a "
+                "structure less heterogenous than that obtained for mu_stat = 20 and mu_kin = 0",
+    "mu_min": "In the absence of kinetic friction (mu_kin = 0), flocculation only occurs for "
+              "mu_stat >= mu_min ~ 10",
+}
+MU_MIN_PAPER = 10.0
+MU_MIN_FACTOR = 1.5  # "~ 10": a bracket that meets [10 / 1.5, 10 x 1.5] agrees
+
+
+def find(points, mu_stat, mu_kin):
+    """The point of (mu_stat, mu_kin) with statistics, or None (missing, or every run stopped)."""
+    for p in points:
+        if p["mu_stat"] == mu_stat and p["mu_kin"] == mu_kin:
+            return p if p["seeds"] else None
+    return None
+
+
+def label(p):
+    return f"(mu_stat, mu_kin) = ({p['mu_stat']:g}, {p['mu_kin']:g})"
+
+
+def stats(p):
+    return (f"{label(p)}: g(0.01L) {p['g_001L']:.2f}" +
+            (f" +- {p['g_001L_error']:.2f}" if p.get("g_001L_error") is not None else "") +
+            f", g(0.02-0.2 L) {p['g_002_02L']:.3f} +- {p['g_002_02L_error']:.3f}, "
+            f"<n_c> {p['n_c']:.2f} +- {p['n_c_error']:.2f}, {p['seeds']} run(s)")
+
+
+def z_of(a, b, key):
+    """(b - a) / combined error of quantity key."""
+    e = math.hypot(a[key + "_error"] or 0.0, b[key + "_error"] or 0.0)
+    d = b[key] - a[key]
+    return d / e if e > 0 else (0.0 if d == 0 else math.copysign(math.inf, d))
+
+
+def stopped(points, mu_stat, mu_kin):
+    """Text for a point whose runs the engine stopped, or nothing."""
+    for p in points:
+        if p["mu_stat"] == mu_stat and p["mu_kin"] == mu_kin and p["runs_failed"]:
+            reasons = "; ".join(f"run {f['run']} at strain {f.get('strain_reached')}: {f.get('reason')}"
+                                for f in p["runs_failed"])
+            return f" (stopped by the engine: {reasons})"
+    return ""
+
+
+def undecided(claim, paper, why):
+    return {"claim": claim, "paper": paper, "flocsim": why, "agrees": None}
+
+
+def claim_floc(points):
+    claim = "mu_stat 20, mu_kin 0 flocculates (Fig. 8)"
+    p = find(points, 20.0, 0.0)
+    if p is None:
+        return undecided(claim, PAPER["floc"], "no finished runs at (20, 0)" + stopped(points, 20.0, 0.0))
+    return {"claim": claim, "paper": PAPER["floc"], "flocsim": stats(p), "agrees": bool(p["flocculated"])}
+
+
+def claim_little(points):
+    claim = "Kinetic friction mu_kin = mu_stat = 20 leaves the structure as it is at mu_kin = 0 (Fig. 8)"
+    a, b = find(points, 20.0, 0.0), find(points, 20.0, 20.0)
+    if a is None or b is None:
+        return undecided(claim, PAPER["little"], "(20, 0) or (20, 20) has no finished runs" +
+                         stopped(points, 20.0, 20.0))
+    z_g, z_n = z_of(a, b, "g_002_02L"), z_of(a, b, "n_c")
+    text = (f"{stats(a)}; {stats(b)}; difference of g(0.02-0.2 L) z {z_g:+.1f}, of <n_c> z {z_n:+.1f}")
+    return {"claim": claim, "paper": PAPER["little"], "flocsim": text,
+            "agrees": bool(a["flocculated"] == b["flocculated"] and abs(z_g) <= 2 and abs(z_n) <= 2)}
+
+
+def claim_incipient(points):
+    claim = "At mu_stat 1 (below mu_min) kinetic friction mu_kin = 1 does not make flocs (Fig. 8)"
+    a, b = find(points, 1.0, 0.0), find(points, 1.0, 1.0)
+    if b is None:
+        return undecided(claim, PAPER["incipient"], "(1, 1) has no finished runs" + stopped(points, 1.0, 1.0))
+    text = stats(b) + (f"; {stats(a)}" if a is not None else "")
+    # The claim is about (1, 1); (1, 0) homogeneous too shows that mu_stat 1 is below mu_min.
+    return {"claim": claim, "paper": PAPER["incipient"], "flocsim": text,
+            "agrees": bool(not b["flocculated"] and (a is None or not a["flocculated"]))}
+
+
+def claim_inhibits(points):
+    claim = "mu_kin 200 >> mu_stat 20 makes the suspension less heterogeneous than mu_kin 0 (Fig. 8)"
+    a, b = find(points, 20.0, 0.0), find(points, 20.0, 200.0)
+    if a is None or b is None:
+        return undecided(claim, PAPER["inhibits"], "(20, 0) or (20, 200) has no finished runs" +
+                         stopped(points, 20.0, 200.0))
+    z_g = z_of(a, b, "g_002_02L")
+    text = f"{stats(a)}; {stats(b)}; difference of g(0.02-0.2 L) z {z_g:+.1f}" + stopped(points, 20.0, 200.0)
+    return {"claim": claim, "paper": PAPER["inhibits"], "flocsim": text,
+            "agrees": bool(z_g < -2 or (a["flocculated"] and not b["flocculated"]))}
+
+
+def claim_mu_min(search):
+    claim = f"mu_min at mu_kin = 0 is ~ {MU_MIN_PAPER:g} for these fibers (Sec. 3.4)"
+    if search is None:
+        return undecided(claim, PAPER["mu_min"], "the bisection (sweeps/fig8_mu_min.toml) has not been run")
+    if not search.get("found"):
+        ends = sorted(search["rounds"][0], key=lambda r: r["value"]) if search.get("rounds") else []
+        if len(ends) == 2 and ends[0]["flocculated"] == ends[1]["flocculated"] and search.get("done", True):
+            word = "flocculated" if ends[0]["flocculated"] else "homogeneous"
+            return {"claim": claim, "paper": PAPER["mu_min"],
+                    "flocsim": f"{word} at both ends of the search, mu_stat {ends[0]['value']:g} and "
+                               f"{ends[1]['value']:g}: no mu_min inside", "agrees": False}
+        return undecided(claim, PAPER["mu_min"], f"the bisection is open: bracket ({search['low']:g}, "
+                         f"{search['high']:g}] so far")
+    low, high = float(search["low"]), float(search["high"])
+    agrees = low < MU_MIN_PAPER * MU_MIN_FACTOR and high > MU_MIN_PAPER / MU_MIN_FACTOR
+    return {"claim": claim, "paper": PAPER["mu_min"],
+            "flocsim": f"mu_min in ({low:g}, {high:g}] (homogeneous at {low:g}, flocculated at {high:g})",
+            "agrees": bool(agrees)}
+
+
+def load_points(sweep_dir):
+    sweep, rows = sweep_table.load(sweep_dir, "sweeps/fig8_kinetic.toml")
+    points = []
+    for r in rows:
+        analysis_path = os.path.join(sweep_dir, "points", r["point"] + ".json")
+        with open(analysis_path) as f:
+            analysis = json.load(f)
+        failed = analysis.get("runs_failed", [])
+        failed_ids = {f["run"] for f in failed}
+        # <n_c> again from the finished runs only (sweep_table takes every run of the row).
+        from_strain = sweep_table.tomllib.loads(r["scene"]).get("analysis", {}).get("from_strain")
+        kept = [run for run in r["runs"].split() if run not in failed_ids]
+        n_c, n_c_error = (None, None)
+        if kept:
+            per_run = [sweep_table.run_n_c(os.path.join(sweep_dir, "runs", run, "run.h5"), from_strain)
+                       for run in kept]
+            n_c, n_c_error = sweep_table.point_mean([v for v, _ in per_run], [e for _, e in per_run])
+        points.append({
+            "point": r["point"], "mu_stat": float(r["contact.mu_stat"]), "mu_kin": float(r["contact.mu_kin"]),
+            "seeds": r["seeds"], "runs": kept, "runs_failed": failed,
+            "g_001L": r["g_001L"], "g_001L_error": r["g_001L_error"], "flocculated": r["flocculated"],
+            "g_002_02L": r["g_002_02L"], "g_002_02L_error": r["g_002_02L_error"],
+            "S_k_min": r["S_k_min"], "n_c": n_c, "n_c_error": n_c_error,
+            "n_c_fiber_pairs": r["n_c_fiber_pairs"], "eta_sp": r["eta_sp"], "flocs": r["flocs"],
+            "g_r": r["g_r"], "wall_s": r["wall_s"], "flocsim_version": r["flocsim_version"],
+        })
+    order = {pair: k for k, pair in enumerate(PAIRS)}
+    points.sort(key=lambda p: order.get((p["mu_stat"], p["mu_kin"]), len(PAIRS)))
+    return sweep, points
+
+
+def plot_g_r(points, path):
+    fig, ax = plt.subplots(figsize=(6.0, 4.4))
+    for p in points:
+        if not p["seeds"] or not p["g_r"]:
+            continue
+        r = [b[0] for b in p["g_r"] if b[1] is not None]
+        g = [b[1] for b in p["g_r"] if b[1] is not None]
+        ax.plot(r, g, marker=".", label=f"{label(p)}, {p['seeds']} run(s)")
+    ax.axhline(1.0, color="grey", lw=0.8)
+    ax.plot([0.01], [3.0], marker="_", ms=14, color="k", ls="none", label="floc threshold g(0.01L) = 3")
+    ax.set_xlim(0, 0.5)
+    ax.set_xlabel("r / L (fiber centres)")
+    ax.set_ylabel("g(r)")
+    ax.set_title("Fig. 8: (N_seg, r_p, nL^3, S_eff, theta_eq, phi_eq) = (5, 75, 20, 0.05, 0.6, 0)",
+                 fontsize=8.5)
+    ax.legend(fontsize=7.5)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
+def plot_n_c(sweep_dir, points, path):
+    fig, ax = plt.subplots(figsize=(6.0, 4.0))
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, p in enumerate(points):
+        for j, run in enumerate(p["runs"]):
+            with h5py.File(os.path.join(sweep_dir, "runs", run, "run.h5"), "r") as f:
+                t = np.asarray(f["observables/contacts_per_fiber/time"])
+                n_c = np.asarray(f["observables/contacts_per_fiber/value"])
+            ax.plot(t, n_c, color=colours[k % len(colours)], lw=0.8,
+                    label=label(p) if j == 0 else None)
+    ax.set_xlabel("strain")
+    ax.set_ylabel("<n_c> (segment pairs per fiber)")
+    ax.legend(fontsize=7.5)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("sweep_dir", help="the sweep of sweeps/fig8_kinetic.toml")
+    ap.add_argument("--mu-min", help="the sweep of sweeps/fig8_mu_min.toml (its search.json)")
+    ap.add_argument("--out", required=True)
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    sweep, points = load_points(a.sweep_dir)
+    search = None
+    if a.mu_min and os.path.exists(os.path.join(a.mu_min, "search.json")):
+        with open(os.path.join(a.mu_min, "search.json")) as f:
+            search = json.load(f)
+    plot_g_r(points, os.path.join(a.out, "g_r.png"))
+    plot_n_c(a.sweep_dir, points, os.path.join(a.out, "n_c.png"))
+    claims = [claim_floc(points), claim_little(points), claim_incipient(points),
+              claim_inhibits(points), claim_mu_min(search)]
+    summary = {
+        "study": "Fig. 8: kinetic friction",
+        "sweep": sweep.get("sweep_file"),
+        "flocsim_versions": sorted({p["flocsim_version"] for p in points}),
+        "parameters": {"N_seg": 5, "r_p": 75, "nL3": 20, "S_eff": 0.05, "theta_eq": 0.6, "phi_eq": 0,
+                       "box_L": 2, "strain": 1500, "kinetic_law": "eq7"},
+        "wall_s": sum(p["wall_s"] or 0.0 for p in points),
+        "points": [{k: v for k, v in p.items() if k != "g_r"} for p in points],
+        "mu_min": None if search is None else {k: search.get(k) for k in ("found", "low", "high", "width")},
+        "missing_points": sweep.get("missing_points", []),
+        "claims": claims,
+    }
+    with open(os.path.join(a.out, "summary.json"), "w") as f:
+        json.dump(summary, f, indent=1)
+        f.write("\n")
+    sweep_table.print_claims("fig8", claims)
+    if summary["missing_points"]:
+        print(f"fig8: interim: {len(summary['missing_points'])} points not analysed yet are left out")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
