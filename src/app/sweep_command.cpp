@@ -7,6 +7,8 @@
 //   collect DIR              the table DIR/sweep.csv and DIR/sweep.json from the analyses
 //                            (the workflow's last rule)
 //   report  DIR              plots from the table alone (workflow/scripts/sweep_report.py)
+//   status  DIR              where each run stands: done, failed, half-way (with its strain,
+//                            speed and ETA), or waiting; whether a `sweep run` holds DIR
 //
 // Layout of DIR: runs/<run id>/{scene.toml, run.h5, run.json (its own `flocsim analyze --json`),
 // run.log, benchmark.tsv}, points/<point id>.json (`flocsim analyze` of the point's runs, pooled
@@ -19,12 +21,15 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
+#include <regex>
 #include <set>
 #include <sstream>
 
@@ -713,6 +718,181 @@ int report(const SweepOptions& o) {
   return status == 0 ? kExitOk : status == 2 ? kExitBadInput : kExitRunFailure;
 }
 
+
+// ---- status ------------------------------------------------------------------------------------
+
+// Whether a `sweep run` (DirectoryLock) holds DIR now: its flock cannot be shared.
+bool sweep_running(const fs::path& dir) {
+  const fs::path path = dir / ".sweep.lock";
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool held = ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  ::close(fd);  // drops the shared lock if it was taken
+  return held;
+}
+
+// The last progress line of a run's log (`flocsim run`: "strain X / Y (P%), R steps/s, ETA T"),
+// lines ended by '\n' or, on a terminal, '\r'.
+struct RunProgress {
+  double strain = 0.0, target = 0.0, steps_per_s = 0.0;
+  std::string eta;
+};
+std::optional<RunProgress> last_progress(const fs::path& log) {
+  std::ifstream in(log, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::ostringstream text;
+  text << in.rdbuf();
+  static const std::regex line(
+      R"(strain ([0-9.eE+-]+) / ([0-9.eE+-]+) \([0-9]+%\), ([0-9.eE+-]+) steps/s, ETA ([^,\r\n]+))");
+  std::optional<RunProgress> last;
+  const std::string all = text.str();
+  for (auto it = std::sregex_iterator(all.begin(), all.end(), line); it != std::sregex_iterator(); ++it) {
+    RunProgress p;
+    p.strain = std::stod((*it)[1].str());
+    p.target = std::stod((*it)[2].str());
+    p.steps_per_s = std::stod((*it)[3].str());
+    p.eta = (*it)[4].str();
+    last = p;
+  }
+  return last;
+}
+
+// Seconds since `path` was last written; nullopt if it does not exist.
+std::optional<double> seconds_since_written(const fs::path& path) {
+  std::error_code ec;
+  const auto written = fs::last_write_time(path, ec);
+  if (ec) return std::nullopt;
+  return std::chrono::duration<double>(fs::file_time_type::clock::now() - written).count();
+}
+
+std::string describe_age(double seconds) {
+  if (seconds < 120) return fmt::format("{:.0f} s ago", seconds);
+  if (seconds < 7200) return fmt::format("{:.0f} min ago", seconds / 60);
+  return fmt::format("{:.1f} h ago", seconds / 3600);
+}
+
+// `flocsim sweep status DIR`: each run of DIR/plan.json as done (run.json), failed (run.json
+// "failed"), running or stopped half-way (a trajectory or log, no run.json; running while a
+// `sweep run` holds DIR), or waiting (nothing written yet); the points analysed; a search's
+// bracket so far.
+int status(const SweepOptions& o) {
+  const fs::path dir = o.dir;
+  const fs::path plan_path = dir / kPlanFile;
+  if (!fs::exists(plan_path))
+    throw UsageError(fmt::format("{} does not exist: {} is not a sweep directory (`flocsim sweep "
+                                 "run SWEEP -o {}` makes one)", plan_path.string(), dir.string(),
+                                 dir.string()));
+  const json plan = read_json(plan_path);
+  const bool running = sweep_running(dir);
+  json runs = json::array();
+  std::map<std::string, int> counts{{"done", 0}, {"failed", 0}, {"running", 0}, {"stopped", 0},
+                                    {"waiting", 0}};
+  int points_analysed = 0;
+  for (const json& point : plan.at("points")) {
+    const std::string point_id = point.at("id").get<std::string>();
+    if (fs::exists(dir / "points" / (point_id + ".json"))) ++points_analysed;
+    std::string values;
+    for (const auto& [k, v] : point.at("values").items())
+      values += fmt::format("{}{}={}", values.empty() ? "" : " ", k, v.get<std::string>());
+    for (const json& run : point.at("runs")) {
+      const std::string run_id = run.at("id").get<std::string>();
+      const fs::path run_dir = dir / "runs" / run_id;
+      json r{{"point", point_id}, {"run", run_id}, {"seed", run.at("seed")}, {"values", values}};
+      const auto progress = last_progress(run_dir / "run.log");
+      if (progress) {
+        r["strain"] = progress->strain;
+        r["strain_target"] = progress->target;
+      }
+      std::optional<double> age = seconds_since_written(run_dir / "run.h5");
+      if (!age) age = seconds_since_written(run_dir / "run.log");
+      if (age) r["written_s_ago"] = *age;
+      std::string state;
+      if (fs::exists(run_dir / "run.json")) {
+        const json done = read_json(run_dir / "run.json");
+        if (done.value("failed", false)) {
+          state = "failed";
+          r["reason"] = done.value("reason", std::string("?"));
+          if (done.contains("strain_reached")) r["strain"] = done.at("strain_reached");
+        } else {
+          state = "done";
+          if (done.contains("strain_reached")) r["strain"] = done.at("strain_reached");
+        }
+      } else if (fs::exists(run_dir / "run.h5") || progress) {
+        state = running ? "running" : "stopped";
+        if (progress && running) {
+          r["steps_per_s"] = progress->steps_per_s;
+          r["eta"] = progress->eta;
+        }
+      } else {
+        state = "waiting";
+      }
+      r["state"] = state;
+      ++counts[state];
+      runs.push_back(r);
+    }
+  }
+  json search;
+  if (fs::exists(dir / "search.json")) search = read_json(dir / "search.json");
+
+  if (o.json) {
+    json out{{"sweep", plan.value("sweep", std::string())},
+             {"running", running},
+             {"points", plan.at("points").size()},
+             {"points_analysed", points_analysed},
+             {"counts", counts},
+             {"runs", runs}};
+    if (!search.is_null()) out["search"] = search;
+    fmt::print("{}\n", out.dump(1));
+    return kExitOk;
+  }
+  fmt::print("sweep {} in {}: {}\n", plan.value("sweep", std::string("?")), dir.string(),
+             running ? "a `flocsim sweep run` is working on it"
+                     : "no `flocsim sweep run` holds it (the same command resumes it)");
+  fmt::print("{} runs: {} done, {} failed, {} running, {} stopped half-way, {} waiting; {} of {} "
+             "points analysed\n",
+             runs.size(), counts["done"], counts["failed"], counts["running"], counts["stopped"],
+             counts["waiting"], points_analysed, plan.at("points").size());
+  fmt::print("{:<16}  {:>4}  {:<8}  {:>15}  {:<24}  {}\n", "run", "seed", "state", "strain",
+             "progress", "values");
+  for (const json& r : runs) {
+    std::string strain;
+    if (r.contains("strain") && !r.at("strain").is_null()) {
+      strain = fmt::format("{:g}", r.at("strain").get<double>());
+      if (r.contains("strain_target")) strain += fmt::format(" / {:g}", r.at("strain_target").get<double>());
+    }
+    std::string progress;
+    if (r.contains("eta"))
+      progress = fmt::format("{:.0f} steps/s, ETA {}", r.at("steps_per_s").get<double>(),
+                             r.at("eta").get<std::string>());
+    else if (r.at("state") == "failed")
+      progress = r.at("reason").get<std::string>();
+    else if (r.at("state") != "done" && r.contains("written_s_ago"))
+      progress = "written " + describe_age(r.at("written_s_ago").get<double>());
+    fmt::print("{:<16}  {:>4}  {:<8}  {:>15}  {:<24}  {}\n", r.at("run").get<std::string>(),
+               r.at("seed").dump(), r.at("state").get<std::string>(), strain, progress,
+               r.at("values").get<std::string>());
+  }
+  if (!search.is_null()) {
+    const auto bracket = [](const json& s) {
+      const std::string rounds = fmt::format("{} round{}", s.value("rounds", json::array()).size(),
+                                             s.value("rounds", json::array()).size() == 1 ? "" : "s");
+      if (s.contains("low") && s.contains("high"))
+        return fmt::format("({:g}, {:g}] after {}{}", s.at("low").get<double>(),
+                           s.at("high").get<double>(), rounds,
+                           s.value("found", false) ? ", found" : "");
+      return fmt::format("no threshold inside the search's ends after {}", rounds);
+    };
+    if (search.contains("searches")) {
+      for (const json& one : search.at("searches"))
+        fmt::print("search on {} at {}: {}\n", search.value("key", std::string("?")),
+                   one.at("values").dump(), bracket(one));
+    } else {
+      fmt::print("search on {}: {}\n", search.value("key", std::string("?")), bracket(search));
+    }
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 CLI::App* add_sweep_command(CLI::App& cli, SweepOptions& o) {
@@ -768,6 +948,13 @@ CLI::App* add_sweep_command(CLI::App& cli, SweepOptions& o) {
     o.action = "report";
     o.report_json = (fs::path(o.dir) / "sweep.json").string();
   });
+
+  auto* status_cmd = sweep->add_subcommand(
+      "status", "Where each run of a sweep directory stands: done, failed, running or stopped "
+                "half-way (its strain, speed and ETA), or waiting; and a search's bracket so far");
+  status_cmd->add_option("dir", o.dir, "Sweep directory")->required()->check(CLI::ExistingDirectory);
+  status_cmd->add_flag("--json", o.json, "Print it as JSON");
+  status_cmd->callback([&o] { o.action = "status"; });
   return sweep;
 }
 
@@ -777,6 +964,7 @@ int sweep_command(const SweepOptions& o) {
     if (o.action == "run") return run(o);
     if (o.action == "collect") return collect(o.dir, o.partial);
     if (o.action == "report") return report(o);
+    if (o.action == "status") return status(o);
   } catch (const SweepError& e) {
     fmt::print(stderr, "flocsim sweep: {}\n", e.what());
     return kExitBadInput;

@@ -4,7 +4,9 @@
 # and another is half-way, then resumed with the same command. Checks that the finished runs are
 # kept as they were, that the half-way run resumed from its checkpoint and ends as an
 # uninterrupted run of its scene does, that a third call has nothing to do, and that the table
-# agrees with the runs' own `flocsim analyze` (check_table.py).
+# agrees with the runs' own `flocsim analyze` (check_table.py). `flocsim sweep status` is read at
+# each stage: the half-way run "running" while the sweep holds the directory, "stopped" at its
+# strain after the kill, every run "done" at the end.
 # Usage: sweep_test.sh FLOCSIM WORK_DIR
 set -euo pipefail
 flocsim=$1
@@ -41,6 +43,7 @@ for _ in $(seq 1200); do
   sleep 0.1
 done
 [ -n "$half" ] || fail "no run reached 30 % within 120 s"
+"$flocsim" sweep status out --json > status_running.json || fail "sweep status failed while running"
 kill -KILL -- "-$leader"
 wait "$leader" 2> /dev/null || true
 sleep 0.5
@@ -54,6 +57,31 @@ for d in out/runs/*; do
 done
 [ -n "$half" ] || fail "no half-way run with a checkpoint after the kill"
 echo "sweep_test: killed after $(finished_runs) finished runs; $half at its $checkpoint"
+"$flocsim" sweep status out --json > status_stopped.json || fail "sweep status failed after the kill"
+/usr/bin/python3 - "$(basename "$half")" "$(finished_runs)" <<'PY' || fail "sweep status: see above"
+import json, sys
+half, finished = sys.argv[1], int(sys.argv[2])
+problems = []
+running = json.load(open("status_running.json"))
+seen = {r["run"]: r for r in running["runs"]}
+if not running["running"] or seen[half]["state"] not in ("running", "done") or \
+        running["counts"]["running"] < 1:
+    problems.append(f"while the sweep ran: running {running['running']}, {half} {seen[half]['state']}")
+stopped = json.load(open("status_stopped.json"))
+runs = {r["run"]: r for r in stopped["runs"]}
+if stopped["running"] or len(runs) != 8:
+    problems.append(f"after the kill: running {stopped['running']}, {len(runs)} runs")
+if runs[half]["state"] != "stopped" or not runs[half].get("strain", 0) > 0 or runs[half].get("strain_target") != 0.4:
+    problems.append(f"the half-way run after the kill: {runs[half]}")
+if stopped["counts"]["done"] != finished or sum(stopped["counts"].values()) != 8:
+    problems.append(f"counts {stopped['counts']} with {finished} runs finished")
+for r in runs.values():
+    if r["state"] == "done" and r.get("strain") != 0.4:
+        problems.append(f"done run {r['run']} at strain {r.get('strain')}")
+if problems:
+    print("sweep_test: FAIL: " + "; ".join(problems), file=sys.stderr)
+    sys.exit(1)
+PY
 # The finished runs: run.json written and the job closed in Snakemake's books. A kill in the
 # moment between a run writing run.json and Snakemake closing its job leaves the output marked
 # incomplete (.snakemake/incomplete/<urlsafe base64 of the output path>), and the resumed sweep
@@ -91,6 +119,12 @@ cmp -s direct.json resumed.json || fail "the resumed run's analysis differs from
 "$flocsim" sweep run tiny_sweep.toml -o out --cores 2 > third.log 2>&1 || fail "third call failed"
 grep -q "Nothing to be done" third.log || fail "a finished sweep ran again: $(grep -m3 'rule ' third.log)"
 
+"$flocsim" sweep status out --json > status_done.json || fail "sweep status failed at the end"
+/usr/bin/python3 -c '
+import json, sys
+s = json.load(open("status_done.json"))
+sys.exit(0 if s["counts"]["done"] == 8 and s["points_analysed"] == 4 and not s["running"] else 1)' ||
+  fail "sweep status at the end: $(cat status_done.json | head -20)"
 /usr/bin/python3 "$here/check_table.py" "$flocsim" out 4 2
 "$flocsim" sweep report out > report.log || fail "sweep report failed"
 [ -s out/map.png ] && [ -s out/curve.png ] || fail "sweep report drew no map.png / curve.png"
