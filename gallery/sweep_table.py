@@ -93,3 +93,105 @@ def print_claims(study, claims):
     for c in claims:
         verdict = "agrees" if c["agrees"] else "undecided" if c["agrees"] is None else "DISAGREES"
         print(f"{study}: {verdict}: {c['claim']}: {c['flocsim']}")
+
+
+def scene_value(value):
+    """A varied value of the table as a number (a float, inf included) or a string: the table
+    keeps what JSON cannot hold as its TOML text ('pin', inf)."""
+    if isinstance(value, str):
+        try:
+            value = tomllib.loads(f"v = {value}")["v"]
+        except tomllib.TOMLDecodeError:
+            return value
+    return float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else value
+
+
+def study_points(sweep_dir, sweep_file, keys):
+    """Per row of DIR/sweep.json: the values of `keys` (scene_value), the pooled statistics of the
+    table, and <n_c> with its error over the runs the engine did not stop (run.json "failed":
+    left out of the point's analysis and listed under "runs_failed" with their reasons)."""
+    sweep, rows = load(sweep_dir, sweep_file)
+    points = []
+    for r in rows:
+        with open(os.path.join(sweep_dir, "points", r["point"] + ".json")) as f:
+            analysis = json.load(f)
+        failed = analysis.get("runs_failed", [])
+        failed_ids = {f["run"] for f in failed}
+        from_strain = r["scene_values"].get("analysis", {}).get("from_strain")
+        kept = [run for run in r["runs"].split() if run not in failed_ids]
+        n_c, n_c_error = None, None
+        if kept:
+            per_run = [run_n_c(os.path.join(sweep_dir, "runs", run, "run.h5"), from_strain) for run in kept]
+            n_c, n_c_error = point_mean([v for v, _ in per_run], [e for _, e in per_run])
+        p = {"point": r["point"]}
+        for k in keys:
+            p[k] = scene_value(r[k])
+        p.update({
+            "seeds": r["seeds"], "runs": kept, "runs_failed": failed,
+            "g_001L": r["g_001L"], "g_001L_error": r["g_001L_error"], "flocculated": r["flocculated"],
+            "g_002_02L": r["g_002_02L"], "g_002_02L_error": r["g_002_02L_error"],
+            "S_k_min": r["S_k_min"], "n_c": n_c, "n_c_error": n_c_error,
+            "n_c_fiber_pairs": r["n_c_fiber_pairs"], "eta_sp": r["eta_sp"], "flocs": r["flocs"],
+            "g_r": r["g_r"], "wall_s": r["wall_s"], "flocsim_version": r["flocsim_version"],
+        })
+        points.append(p)
+    return sweep, points
+
+
+def z_of(a, b, key):
+    """(b - a) / the combined error of quantity key of two points."""
+    e = math.hypot(a.get(key + "_error") or 0.0, b.get(key + "_error") or 0.0)
+    d = b[key] - a[key]
+    return d / e if e > 0 else (0.0 if d == 0 else math.copysign(math.inf, d))
+
+
+def point_stats(p, label):
+    """One point's statistics in words, for a claim's "flocsim" text."""
+    g_error = f" +- {p['g_001L_error']:.2f}" if p.get("g_001L_error") is not None else ""
+    return (f"{label}: g(0.01L) {p['g_001L']:.2f}{g_error}, g(0.02-0.2 L) {p['g_002_02L']:.3f} +- "
+            f"{p['g_002_02L_error']:.3f}, <n_c> {p['n_c']:.2f} +- {p['n_c_error']:.2f}, {p['seeds']} run(s)")
+
+
+def stopped_runs(p):
+    """Text for the runs of a point the engine stopped, or nothing."""
+    if not p or not p.get("runs_failed"):
+        return ""
+    return " (stopped by the engine: " + "; ".join(
+        f"run {f['run']} at strain {f.get('strain_reached')}: {f.get('reason')}" for f in p["runs_failed"]) + ")"
+
+
+def undecided(claim, paper, why):
+    return {"claim": claim, "paper": paper, "flocsim": why, "agrees": None}
+
+
+def bisection_claim(claim, paper, search, expected, factor=1.5):
+    """A threshold found by a sweep's [search] (one bisection's search.json, or None) against the
+    paper's value `expected`: agrees where the bracket (low, high] meets [expected / factor,
+    expected x factor]; disagrees where both ends of the search gave one verdict (no threshold
+    inside); undecided while the bisection is open or was not run."""
+    if search is None:
+        return undecided(claim, paper, "the bisection has not been run")
+    if not search.get("found"):
+        ends = sorted(search["rounds"][0], key=lambda r: r["value"]) if search.get("rounds") else []
+        if len(ends) == 2 and ends[0]["flocculated"] == ends[1]["flocculated"] and search.get("done", True):
+            word = "flocculated" if ends[0]["flocculated"] else "homogeneous"
+            return {"claim": claim, "paper": paper,
+                    "flocsim": f"{word} at both ends of the search, {ends[0]['value']:g} and "
+                               f"{ends[1]['value']:g}: no threshold inside", "agrees": False}
+        return undecided(claim, paper, f"the bisection is open: bracket ({search['low']:g}, "
+                         f"{search['high']:g}] so far")
+    low, high = float(search["low"]), float(search["high"])
+    return {"claim": claim, "paper": paper,
+            "flocsim": f"threshold in ({low:g}, {high:g}] (homogeneous at {low:g}, flocculated at {high:g})",
+            "agrees": bool(low < expected * factor and high > expected / factor)}
+
+
+def load_search(sweep_dir):
+    """DIR/search.json, or None where the directory or the file does not exist."""
+    if not sweep_dir:
+        return None
+    path = os.path.join(sweep_dir, "search.json")
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        return json.load(f)

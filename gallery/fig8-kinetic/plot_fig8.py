@@ -28,7 +28,6 @@ The claims' rules, fixed before the runs were made:
 """
 import argparse
 import json
-import math
 import os
 import sys
 
@@ -61,10 +60,12 @@ MU_MIN_FACTOR = 1.5  # "~ 10": a bracket that meets [10 / 1.5, 10 x 1.5] agrees
 
 def find(points, mu_stat, mu_kin):
     """The point of (mu_stat, mu_kin) with statistics, or None (missing, or every run stopped)."""
-    for p in points:
-        if p["mu_stat"] == mu_stat and p["mu_kin"] == mu_kin:
-            return p if p["seeds"] else None
-    return None
+    p = point_of(points, mu_stat, mu_kin)
+    return p if p and p["seeds"] else None
+
+
+def point_of(points, mu_stat, mu_kin):
+    return next((p for p in points if p["mu_stat"] == mu_stat and p["mu_kin"] == mu_kin), None)
 
 
 def label(p):
@@ -72,31 +73,15 @@ def label(p):
 
 
 def stats(p):
-    return (f"{label(p)}: g(0.01L) {p['g_001L']:.2f}" +
-            (f" +- {p['g_001L_error']:.2f}" if p.get("g_001L_error") is not None else "") +
-            f", g(0.02-0.2 L) {p['g_002_02L']:.3f} +- {p['g_002_02L_error']:.3f}, "
-            f"<n_c> {p['n_c']:.2f} +- {p['n_c_error']:.2f}, {p['seeds']} run(s)")
-
-
-def z_of(a, b, key):
-    """(b - a) / combined error of quantity key."""
-    e = math.hypot(a[key + "_error"] or 0.0, b[key + "_error"] or 0.0)
-    d = b[key] - a[key]
-    return d / e if e > 0 else (0.0 if d == 0 else math.copysign(math.inf, d))
+    return sweep_table.point_stats(p, label(p))
 
 
 def stopped(points, mu_stat, mu_kin):
-    """Text for a point whose runs the engine stopped, or nothing."""
-    for p in points:
-        if p["mu_stat"] == mu_stat and p["mu_kin"] == mu_kin and p["runs_failed"]:
-            reasons = "; ".join(f"run {f['run']} at strain {f.get('strain_reached')}: {f.get('reason')}"
-                                for f in p["runs_failed"])
-            return f" (stopped by the engine: {reasons})"
-    return ""
+    return sweep_table.stopped_runs(point_of(points, mu_stat, mu_kin))
 
 
-def undecided(claim, paper, why):
-    return {"claim": claim, "paper": paper, "flocsim": why, "agrees": None}
+undecided = sweep_table.undecided
+z_of = sweep_table.z_of
 
 
 def claim_floc(points):
@@ -143,51 +128,16 @@ def claim_inhibits(points):
 
 
 def claim_mu_min(search):
-    claim = f"mu_min at mu_kin = 0 is ~ {MU_MIN_PAPER:g} for these fibers (Sec. 3.4)"
-    if search is None:
-        return undecided(claim, PAPER["mu_min"], "the bisection (sweeps/fig8_mu_min.toml) has not been run")
-    if not search.get("found"):
-        ends = sorted(search["rounds"][0], key=lambda r: r["value"]) if search.get("rounds") else []
-        if len(ends) == 2 and ends[0]["flocculated"] == ends[1]["flocculated"] and search.get("done", True):
-            word = "flocculated" if ends[0]["flocculated"] else "homogeneous"
-            return {"claim": claim, "paper": PAPER["mu_min"],
-                    "flocsim": f"{word} at both ends of the search, mu_stat {ends[0]['value']:g} and "
-                               f"{ends[1]['value']:g}: no mu_min inside", "agrees": False}
-        return undecided(claim, PAPER["mu_min"], f"the bisection is open: bracket ({search['low']:g}, "
-                         f"{search['high']:g}] so far")
-    low, high = float(search["low"]), float(search["high"])
-    agrees = low < MU_MIN_PAPER * MU_MIN_FACTOR and high > MU_MIN_PAPER / MU_MIN_FACTOR
-    return {"claim": claim, "paper": PAPER["mu_min"],
-            "flocsim": f"mu_min in ({low:g}, {high:g}] (homogeneous at {low:g}, flocculated at {high:g})",
-            "agrees": bool(agrees)}
+    return sweep_table.bisection_claim(
+        f"mu_min at mu_kin = 0 is ~ {MU_MIN_PAPER:g} for these fibers (Sec. 3.4)", PAPER["mu_min"],
+        search, MU_MIN_PAPER, MU_MIN_FACTOR)
 
 
 def load_points(sweep_dir):
-    sweep, rows = sweep_table.load(sweep_dir, "sweeps/fig8_kinetic.toml")
-    points = []
-    for r in rows:
-        analysis_path = os.path.join(sweep_dir, "points", r["point"] + ".json")
-        with open(analysis_path) as f:
-            analysis = json.load(f)
-        failed = analysis.get("runs_failed", [])
-        failed_ids = {f["run"] for f in failed}
-        # <n_c> again from the finished runs only (sweep_table takes every run of the row).
-        from_strain = sweep_table.tomllib.loads(r["scene"]).get("analysis", {}).get("from_strain")
-        kept = [run for run in r["runs"].split() if run not in failed_ids]
-        n_c, n_c_error = (None, None)
-        if kept:
-            per_run = [sweep_table.run_n_c(os.path.join(sweep_dir, "runs", run, "run.h5"), from_strain)
-                       for run in kept]
-            n_c, n_c_error = sweep_table.point_mean([v for v, _ in per_run], [e for _, e in per_run])
-        points.append({
-            "point": r["point"], "mu_stat": float(r["contact.mu_stat"]), "mu_kin": float(r["contact.mu_kin"]),
-            "seeds": r["seeds"], "runs": kept, "runs_failed": failed,
-            "g_001L": r["g_001L"], "g_001L_error": r["g_001L_error"], "flocculated": r["flocculated"],
-            "g_002_02L": r["g_002_02L"], "g_002_02L_error": r["g_002_02L_error"],
-            "S_k_min": r["S_k_min"], "n_c": n_c, "n_c_error": n_c_error,
-            "n_c_fiber_pairs": r["n_c_fiber_pairs"], "eta_sp": r["eta_sp"], "flocs": r["flocs"],
-            "g_r": r["g_r"], "wall_s": r["wall_s"], "flocsim_version": r["flocsim_version"],
-        })
+    sweep, points = sweep_table.study_points(sweep_dir, "sweeps/fig8_kinetic.toml",
+                                             ["contact.mu_stat", "contact.mu_kin"])
+    for p in points:
+        p["mu_stat"], p["mu_kin"] = p.pop("contact.mu_stat"), p.pop("contact.mu_kin")
     order = {pair: k for k, pair in enumerate(PAIRS)}
     points.sort(key=lambda p: order.get((p["mu_stat"], p["mu_kin"]), len(PAIRS)))
     return sweep, points
@@ -240,10 +190,7 @@ def main():
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     sweep, points = load_points(a.sweep_dir)
-    search = None
-    if a.mu_min and os.path.exists(os.path.join(a.mu_min, "search.json")):
-        with open(os.path.join(a.mu_min, "search.json")) as f:
-            search = json.load(f)
+    search = sweep_table.load_search(a.mu_min)
     plot_g_r(points, os.path.join(a.out, "g_r.png"))
     plot_n_c(a.sweep_dir, points, os.path.join(a.out, "n_c.png"))
     claims = [claim_floc(points), claim_little(points), claim_incipient(points),

@@ -1,6 +1,8 @@
 #!/usr/bin/python3
-"""The claims of the Fig. 6, Fig. 7 and Fig. 8 studies (gallery/fig6-stiffness/plot_fig6.py,
-gallery/fig7-curvature/plot_fig7.py, gallery/fig8-kinetic/plot_fig8.py) on planted results whose answer is known: each claim must
+"""The claims of the gallery's sweep studies (gallery/fig6-stiffness/plot_fig6.py,
+gallery/fig7-curvature/plot_fig7.py, gallery/fig8-kinetic/plot_fig8.py,
+gallery/mu-range/plot_mu_range.py, gallery/fig9-attraction/plot_fig9.py,
+gallery/fig13-joints/plot_fig13.py) on planted results whose answer is known: each claim must
 agree where the planted result has the paper's trend, disagree where it has the opposite one, and
 stay undecided (None) where the result cannot test it.
 
@@ -24,6 +26,9 @@ def load(name, path):
 fig6 = load("plot_fig6", "gallery/fig6-stiffness/plot_fig6.py")
 fig7 = load("plot_fig7", "gallery/fig7-curvature/plot_fig7.py")
 fig8 = load("plot_fig8", "gallery/fig8-kinetic/plot_fig8.py")
+mu_range = load("plot_mu_range", "gallery/mu-range/plot_mu_range.py")
+fig9 = load("plot_fig9", "gallery/fig9-attraction/plot_fig9.py")
+fig13 = load("plot_fig13", "gallery/fig13-joints/plot_fig13.py")
 problems = []
 
 
@@ -152,6 +157,91 @@ expect("fig8 mu_min bisection open", fig8.claim_mu_min(bisection(False, 5.0, 20.
 expect("fig8 mu_min: homogeneous at both ends",
        fig8.claim_mu_min(bisection(False, ends=(False, False))), False)
 expect("fig8 mu_min not run", fig8.claim_mu_min(None), None)
+
+
+def stat_point(flocculated, g_band, n_c, g=None, error=0.1, seeds=2, **values):
+    p = {"flocculated": flocculated, "g_001L": g if g is not None else (9.0 if flocculated else 1.0),
+         "g_001L_error": 1.0, "g_002_02L": g_band, "g_002_02L_error": error, "n_c": n_c,
+         "n_c_error": error, "seeds": seeds, "runs_failed": []}
+    p.update(values)
+    return p
+
+
+# Sec. 3.2: homogeneous at 0, heterogeneity rising from 5 to 10, flat from 10 on.
+mu = lambda m, *a, **k: stat_point(*a, mu_stat=m, **k)  # noqa: E731
+paper_mu = [mu(0, False, 1.0, 0.5), mu(5, True, 2.0, 4.0), mu(10, True, 3.0, 6.0),
+            mu(20, True, 3.1, 6.1, g=9.5), mu(40, True, 3.0, 6.0, g=9.2)]
+expect("mu-range zero", mu_range.claim_zero(paper_mu), True)
+expect("mu-range rises", mu_range.claim_rises(paper_mu), True)
+expect("mu-range flat from 10", mu_range.claim_mu_max(paper_mu), True)
+expect("mu-range flocs without friction", mu_range.claim_zero([mu(0, True, 3.0, 6.0)]), False)
+expect("mu-range saturated at 5",
+       mu_range.claim_rises([mu(5, True, 3.0, 6.0), mu(10, True, 3.05, 6.0)]), False)
+still_rising = [mu(10, True, 3.0, 6.0), mu(20, True, 3.5, 7.0), mu(40, True, 4.0, 8.0)]
+expect("mu-range still rising above 10", mu_range.claim_mu_max(still_rising), False)
+expect("mu-range 40 missing", mu_range.claim_mu_max(paper_mu[:4]), None)
+expect("mu-range mu_min ~ 5", mu_range.claim_mu_min(bisection(True, 4.375, 5.0)), True)
+expect("mu-range mu_min 12", mu_range.claim_mu_min(bisection(True, 11.25, 12.5)), False)
+
+# Fig. 9: both flocculate at 5 (attraction a little higher), both homogeneous at 1.
+att = lambda a, m, *r, **k: stat_point(*r, attraction=a, mu_stat=m, **k)  # noqa: E731
+paper9 = [att(0, 5, True, 3.0, 6.0, g=6.0), att(9, 5, True, 3.2, 6.3, g=8.0),
+          att(0, 1, False, 1.0, 2.0), att(9, 1, False, 1.1, 2.5)]
+expect("fig9 both flocculate at 5", fig9.claim_floc5(paper9), True)
+expect("fig9 attraction higher at 5", fig9.claim_higher(paper9), True)
+expect("fig9 both homogeneous at 1", fig9.claim_homog1(paper9), True)
+expect("fig9 only attraction flocculates at 5",
+       fig9.claim_floc5([att(0, 5, False, 1.2, 3.0), att(9, 5, True, 3.0, 6.0)]), False)
+expect("fig9 attraction lower at 5",
+       fig9.claim_higher([att(0, 5, True, 3.0, 6.0, g=8.0), att(9, 5, True, 3.0, 6.0, g=6.0)]), False)
+expect("fig9 attraction flocculates at 1",
+       fig9.claim_homog1([att(0, 1, False, 1.0, 2.0), att(9, 1, True, 3.0, 5.0)]), False)
+expect("fig9 mu = 1 missing", fig9.claim_homog1(paper9[:2]), None)
+
+
+def two_bisections(b0, b9):
+    entries = []
+    for a, b in ((0, b0), (9, b9)):
+        b = dict(b)
+        b["values"] = {"contact.attraction": a}
+        entries.append(b)
+    return {"key": "contact.mu_stat", "searches": entries}
+
+
+expect("fig9 mu_min brackets overlap",
+       fig9.claim_mu_min(two_bisections(bisection(True, 4.375, 5.0), bisection(True, 3.75, 4.375))), True)
+expect("fig9 mu_min moved far",
+       fig9.claim_mu_min(two_bisections(bisection(True, 4.375, 5.0), bisection(True, 1.25, 1.875))), False)
+expect("fig9 mu_min apart by less than a bracket",
+       fig9.claim_mu_min(two_bisections(bisection(True, 4.375, 5.0), bisection(True, 5.5, 6.0))), None)
+expect("fig9 mu_min open",
+       fig9.claim_mu_min(two_bisections(bisection(True, 4.375, 5.0), bisection(False, 2.5, 5.0, done=False))), None)
+expect("fig9 mu_min not run", fig9.claim_mu_min(None), None)
+
+# Fig. 13: the paper's verdicts, and each case against them.
+case = lambda name, *a, **k: stat_point(*a, case=name, **k)  # noqa: E731
+paper13 = [case("isotropic", True, 4.0, 7.0), case("pin (A)", False, 1.2, 3.0),
+           case("pin (B), mu_stat inf", True, 3.0, 6.0), case("pin (C), S_easy 0.01", False, 1.1, 2.0),
+           case("anisotropic ball, S_hard = 5 S_easy", False, 1.3, 3.0),
+           case("anisotropic ball, S_hard = 2 S_easy", False, 1.2, 3.0)]
+if [c["agrees"] for c in fig13.claims_of(paper13)] != [True] * 6:
+    problems.append(f"fig13 paper's verdicts: {[c['agrees'] for c in fig13.claims_of(paper13)]}")
+b_as_iso = list(paper13)
+b_as_iso[2] = case("pin (B), mu_stat inf", True, 3.95, 7.0)
+if fig13.claims_of(b_as_iso)[3]["agrees"] is not False:
+    problems.append("fig13 (B) as heterogeneous as isotropic: not a disagreement")
+aniso_flocs = list(paper13)
+aniso_flocs[5] = case("anisotropic ball, S_hard = 2 S_easy", True, 3.0, 6.0)
+if fig13.claims_of(aniso_flocs)[5]["agrees"] is not False:
+    problems.append("fig13 an anisotropic ball case flocculates: not a disagreement")
+if fig13.claims_of(paper13[:1])[1]["agrees"] is not None:
+    problems.append("fig13 (A) missing: not undecided")
+for p, name in (({"fiber.joint": "pin", "fiber.stiffness": 0.05, "fiber.stiffness_hard": 0.0,
+                  "contact.mu_stat": float("inf")}, "pin (B), mu_stat inf"),
+                ({"fiber.joint": "ball", "fiber.stiffness": 0.05, "fiber.stiffness_hard": 0.1,
+                  "contact.mu_stat": 20.0}, "anisotropic ball, S_hard = 2 S_easy")):
+    if fig13.case_of(p) != name:
+        problems.append(f"fig13 case of {p}: {fig13.case_of(p)}, expected {name}")
 
 if problems:
     print("study_claims_test: FAIL:\n  " + "\n  ".join(problems), file=sys.stderr)

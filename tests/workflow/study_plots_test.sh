@@ -11,7 +11,10 @@
 # Fig. 8 (fig8_kinetic_sweep.toml: (mu_stat, mu_kin) = (20, 0) and (20, 20)): both pictures drawn;
 # one summary point per sweep point with the table's verdict and g over 0.02-0.2 L, and <n_c>
 # equal to the run's own `flocsim analyze`; five claims, the mu_min one undecided without its
-# bisection.
+# bisection. The Sec. 3.2, Fig. 9 and Fig. 13 studies likewise (mu_range_sweep.toml,
+# fig9_gr_sweep.toml, fig13_joints_sweep.toml: two points each, Fig. 13's with a joint kind and
+# mu_stat = inf as sweep values): picture drawn, one summary point per table row with its verdict,
+# every Fig. 13 point named as its case, the claims decided or null.
 # Usage: study_plots_test.sh FLOCSIM WORK_DIR
 set -euo pipefail
 flocsim=$1
@@ -21,7 +24,8 @@ source_dir=$(cd "$here/../.." && pwd)
 rm -rf "$work"
 mkdir -p "$work"
 cp "$here/tiny_scene.toml" "$here/fig7_map_sweep.toml" "$here/fig6_search_sweep.toml" \
-  "$here/fig8_kinetic_sweep.toml" "$work/"
+  "$here/fig8_kinetic_sweep.toml" "$here/mu_range_sweep.toml" "$here/fig9_gr_sweep.toml" \
+  "$here/fig13_joints_sweep.toml" "$work/"
 cd "$work"
 "$flocsim" sweep run fig7_map_sweep.toml -o map --cores 2 > sweep.log 2>&1 ||
   { echo "study_plots_test: FAIL: the sweep failed: $(tail -20 sweep.log)" >&2; exit 1; }
@@ -157,3 +161,39 @@ if problems:
     sys.exit(1)
 print("study_plots_test: Fig. 8 passed; " + "; ".join(f"{c['claim']}: {c['agrees']}" for c in claims))
 PY
+
+# The Sec. 3.2, Fig. 9 and Fig. 13 studies: sweep, plot, and the summary against the table.
+for study in "mu_range_sweep.toml mu-range/plot_mu_range.py mu_range.png 4" \
+             "fig9_gr_sweep.toml fig9-attraction/plot_fig9.py g_r.png 4" \
+             "fig13_joints_sweep.toml fig13-joints/plot_fig13.py g_r.png 6"; do
+  read -r sweep script picture claims <<< "$study"
+  dir=${sweep%_sweep.toml}
+  "$flocsim" sweep run "$sweep" -o "$dir" --cores 2 > "$dir.log" 2>&1 ||
+    { echo "study_plots_test: FAIL: the sweep $sweep failed: $(tail -20 "$dir.log")" >&2; exit 1; }
+  /usr/bin/python3 "$source_dir/gallery/$script" "$dir" --out "out_$dir" > "plot_$dir.log" 2>&1 ||
+    { echo "study_plots_test: FAIL: $script failed: $(cat "plot_$dir.log")" >&2; exit 1; }
+  /usr/bin/python3 - "$dir" "$picture" "$claims" <<'PY'
+import json, os, sys
+dir, picture, claims = sys.argv[1], sys.argv[2], int(sys.argv[3])
+problems = []
+if not (os.path.exists(f"out_{dir}/{picture}") and os.path.getsize(f"out_{dir}/{picture}") > 1000):
+    problems.append(f"out_{dir}/{picture} not drawn")
+summary = json.load(open(f"out_{dir}/summary.json"))
+rows = {r["point"]: r for r in json.load(open(f"{dir}/sweep.json"))["rows"]}
+if {p["point"] for p in summary["points"]} != set(rows) or len(summary["points"]) != 2:
+    problems.append(f"{len(summary['points'])} summary points for {len(rows)} table rows")
+for p in summary["points"]:
+    r = rows.get(p["point"], {})
+    if p["flocculated"] != r.get("flocculated") or p["g_001L"] != r.get("g_001L"):
+        problems.append(f"{p['point']}: {p['flocculated']}, {p['g_001L']}; table {r.get('flocculated')}, "
+                        f"{r.get('g_001L')}")
+    if dir == "fig13_joints" and p.get("case") not in ("isotropic", "pin (B), mu_stat inf"):
+        problems.append(f"{p['point']}: case {p.get('case')}")
+if len(summary["claims"]) != claims or any(c["agrees"] not in (True, False, None) for c in summary["claims"]):
+    problems.append(f"claims: {summary['claims']}")
+if problems:
+    print(f"study_plots_test: FAIL ({dir}):\n  " + "\n  ".join(problems), file=sys.stderr)
+    sys.exit(1)
+print(f"study_plots_test: {dir} passed; " + "; ".join(f"{c['agrees']}" for c in summary["claims"]))
+PY
+done

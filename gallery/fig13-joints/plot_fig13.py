@@ -1,0 +1,170 @@
+#!/usr/bin/python3
+"""The paper's Fig. 13 and Sec. 3.6 from the sweep sweeps/fig13_joints.toml: fibers with a
+preferred bending direction at (N_seg, r_p, nL^3, theta_eq, phi_eq, mu_kin) = (5, 75, 20, 0.6, 0,
+0), strain 1500: isotropic ball joints (S_eff 0.05, mu_stat 20), pin joints (A) S_easy 0.05, mu_stat
+20, (B) S_easy 0.05, mu_stat infinite (contacts never slide), (C) S_easy 0.01, mu_stat 20, and
+anisotropic ball joints with S_hard = 5 S_easy = 0.25 and S_hard = 2 S_easy = 0.1.
+
+  /usr/bin/python3 gallery/fig13-joints/plot_fig13.py runs/fig13_joints --out gallery/fig13-joints
+
+Writes g_r.png (Fig. 13: g(r) of the fiber centres per case) and summary.json (every case, then
+the claims). An interim table (`flocsim sweep collect DIR --partial`) is drawn as far as it goes;
+the claims of its missing cases are left undecided.
+
+The claims' rules, fixed before the runs were made:
+- "flocculates" / "homogeneous" (also "relatively homogeneous", "no longer flocculates"): the
+  pooled g(0.01L) >= 3 / < 3.
+- "less heterogeneous than the isotropic fibers": g over 0.02-0.2 L lower than the isotropic
+  case's by more than twice the combined error.
+"""
+import argparse
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import sweep_table  # noqa: E402
+
+# (name, joint, S_eff (easy), S_hard, mu_stat): the sweep's [[zip]] in order.
+CASES = [
+    ("isotropic", "ball", 0.05, 0.0, 20.0),
+    ("pin (A)", "pin", 0.05, 0.0, 20.0),
+    ("pin (B), mu_stat inf", "pin", 0.05, 0.0, math.inf),
+    ("pin (C), S_easy 0.01", "pin", 0.01, 0.0, 20.0),
+    ("anisotropic ball, S_hard = 5 S_easy", "ball", 0.05, 0.25, 20.0),
+    ("anisotropic ball, S_hard = 2 S_easy", "ball", 0.05, 0.1, 20.0),
+]
+PAPER = {
+    "iso": "the isotropic fibers ... flocculate strongly at the same conditions",
+    "A": "The anisotropically bending fibers (A), result in a relatively homogeneous suspension at "
+         "steady state",
+    "B": "Increasing the coefficient of friction for the anisotropic fibers to infinity (B) results in "
+         "a flocculated suspension",
+    "B_less": "although it is less heterogeneous than the equivalent suspension of isotropic fibers "
+              "with mu_stat = 20",
+    "C": "Decreasing the effective stiffness in the bending direction also results in a homogeneous "
+         "distribution of fibers (C)",
+    "aniso": "If the pin joints are replaced by anisotropic ball and socket joints with (S_eff)_hard = "
+             "5 (S_eff)_easy = 0.25 or (S_eff)_hard = 2 (S_eff)_easy = 0.1 ... the suspension no "
+             "longer flocculates",
+}
+undecided = sweep_table.undecided
+
+
+def case_of(p):
+    for name, joint, s_easy, s_hard, mu in CASES:
+        if (p["fiber.joint"] == joint and p["fiber.stiffness"] == s_easy and
+                p["fiber.stiffness_hard"] == s_hard and p["contact.mu_stat"] == mu):
+            return name
+    return None
+
+
+def find(points, name):
+    return next((p for p in points if p["case"] == name and p["seeds"]), None)
+
+
+def stats(p):
+    return sweep_table.point_stats(p, p["case"])
+
+
+def verdict_claim(points, names, claim, paper, flocculated):
+    ps = [find(points, n) for n in names]
+    if any(p is None for p in ps):
+        return undecided(claim, paper, " or ".join(names) + " has no finished runs")
+    return {"claim": claim, "paper": paper, "flocsim": "; ".join(stats(p) for p in ps),
+            "agrees": all(bool(p["flocculated"]) == flocculated for p in ps)}
+
+
+def claim_less(points):
+    claim = "Pin joints at mu_stat inf (B) are less heterogeneous than isotropic fibers at mu_stat 20 (Fig. 13)"
+    iso, b = find(points, "isotropic"), find(points, "pin (B), mu_stat inf")
+    if iso is None or b is None:
+        return undecided(claim, PAPER["B_less"], "the isotropic case or (B) has no finished runs")
+    z = sweep_table.z_of(iso, b, "g_002_02L")
+    return {"claim": claim, "paper": PAPER["B_less"],
+            "flocsim": f"{stats(iso)}; {stats(b)}; difference of g(0.02-0.2 L) z {z:+.1f}",
+            "agrees": bool(z < -2)}
+
+
+def claims_of(points):
+    return [
+        verdict_claim(points, ["isotropic"], "Isotropic fibers flocculate (Fig. 13)", PAPER["iso"], True),
+        verdict_claim(points, ["pin (A)"], "Pin joints at mu_stat 20 (A) stay homogeneous (Fig. 13)",
+                      PAPER["A"], False),
+        verdict_claim(points, ["pin (B), mu_stat inf"], "Pin joints at mu_stat inf (B) flocculate (Fig. 13)",
+                      PAPER["B"], True),
+        claim_less(points),
+        verdict_claim(points, ["pin (C), S_easy 0.01"], "Pin joints with S_easy 0.01 (C) stay homogeneous "
+                      "(Fig. 13)", PAPER["C"], False),
+        verdict_claim(points, ["anisotropic ball, S_hard = 5 S_easy", "anisotropic ball, S_hard = 2 S_easy"],
+                      "Anisotropic ball joints (S_hard 0.25 and 0.1, S_easy 0.05) do not flocculate (Sec. 3.6)",
+                      PAPER["aniso"], False),
+    ]
+
+
+def plot(points, path):
+    fig, ax = plt.subplots(figsize=(6.0, 4.4))
+    for p in points:
+        if not p["seeds"] or not p["g_r"]:
+            continue
+        r = [b[0] for b in p["g_r"] if b[1] is not None]
+        g = [b[1] for b in p["g_r"] if b[1] is not None]
+        ax.plot(r, g, marker=".", ls="-" if p["fiber.joint"] == "pin" else "--",
+                label=f"{p['case']}, {p['seeds']} run(s)")
+    ax.axhline(1.0, color="grey", lw=0.8)
+    ax.plot([0.01], [3.0], marker="_", ms=14, color="k", ls="none", label="floc threshold g(0.01L) = 3")
+    ax.set_xlim(0, 0.5)
+    ax.set_xlabel("r / L (fiber centres)")
+    ax.set_ylabel("g(r)")
+    ax.set_title("Fig. 13: (N_seg, r_p, nL^3, theta_eq, phi_eq, mu_kin) = (5, 75, 20, 0.6, 0, 0)", fontsize=8.5)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("sweep_dir", help="the sweep of sweeps/fig13_joints.toml")
+    ap.add_argument("--out", required=True)
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    sweep, points = sweep_table.study_points(
+        a.sweep_dir, "sweeps/fig13_joints.toml",
+        ["fiber.joint", "fiber.stiffness", "fiber.stiffness_hard", "contact.mu_stat"])
+    for p in points:
+        p["case"] = case_of(p)
+    order = {c[0]: k for k, c in enumerate(CASES)}
+    points.sort(key=lambda p: order.get(p["case"], len(CASES)))
+    plot(points, os.path.join(a.out, "g_r.png"))
+    claims = claims_of(points)
+    summary = {
+        "study": "Fig. 13: anisotropic bending",
+        "sweep": sweep.get("sweep_file"),
+        "flocsim_versions": sorted({p["flocsim_version"] for p in points}),
+        "parameters": {"N_seg": 5, "r_p": 75, "nL3": 20, "theta_eq": 0.6, "phi_eq": 0, "mu_kin": 0,
+                       "box_L": 2, "strain": 1500},
+        "wall_s": sum(p["wall_s"] or 0.0 for p in points),
+        # JSON has no infinity: mu_stat inf is written as the string "inf".
+        "points": [{k: ("inf" if isinstance(v, float) and math.isinf(v) else v) for k, v in p.items()
+                    if k != "g_r"} for p in points],
+        "missing_points": sweep.get("missing_points", []),
+        "claims": claims,
+    }
+    with open(os.path.join(a.out, "summary.json"), "w") as f:
+        json.dump(summary, f, indent=1)
+        f.write("\n")
+    sweep_table.print_claims("fig13", claims)
+    if summary["missing_points"]:
+        print(f"fig13: interim: {len(summary['missing_points'])} points not analysed yet are left out")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
