@@ -195,3 +195,56 @@ def load_search(sweep_dir):
         return None
     with open(path) as f:
         return json.load(f)
+
+
+def plot_g_r(points, path, title, label, dashed=lambda p: False):
+    """g(r) of the fiber centres of every point with finished runs, one line each, the floc
+    threshold g(0.01L) = 3 marked (the caller has chosen matplotlib's backend)."""
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.0, 4.4))
+    for p in points:
+        if not p["seeds"] or not p["g_r"]:
+            continue
+        r = [b[0] for b in p["g_r"] if b[1] is not None]
+        g = [b[1] for b in p["g_r"] if b[1] is not None]
+        ax.plot(r, g, marker=".", ls="--" if dashed(p) else "-", label=f"{label(p)}, {p['seeds']} run(s)")
+    ax.axhline(1.0, color="grey", lw=0.8)
+    ax.plot([0.01], [3.0], marker="_", ms=14, color="k", ls="none", label="floc threshold g(0.01L) = 3")
+    ax.set_xlim(0, 0.5)
+    ax.set_xlabel("r / L (fiber centres)")
+    ax.set_ylabel("g(r)")
+    ax.set_title(title, fontsize=8.5)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
+def json_safe(value):
+    """inf as the string "inf" (JSON has no infinity), everything else as it is."""
+    return "inf" if isinstance(value, float) and math.isinf(value) else value
+
+
+def write_summary(out_dir, name, study, sweep, points, parameters, claims, **extra):
+    """OUT/summary.json of a study: its sweep, engine versions, parameters, wall time, every point
+    (without its g(r) bins), `extra`, the points not analysed yet, then the claims; and the claims
+    printed."""
+    summary = {
+        "study": study,
+        "sweep": sweep.get("sweep_file"),
+        "flocsim_versions": sorted({p["flocsim_version"] for p in points}),
+        "parameters": parameters,
+        "wall_s": sum(p["wall_s"] or 0.0 for p in points),
+        "points": [{k: json_safe(v) for k, v in p.items() if k != "g_r"} for p in points],
+        **extra,
+        "missing_points": sweep.get("missing_points", []),
+        "claims": claims,
+    }
+    with open(os.path.join(out_dir, "summary.json"), "w") as f:
+        json.dump(summary, f, indent=1)
+        f.write("\n")
+    print_claims(name, claims)
+    if summary["missing_points"]:
+        print(f"{name}: interim: {len(summary['missing_points'])} points not analysed yet are left out")
+    return summary

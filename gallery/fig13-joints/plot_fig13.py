@@ -18,7 +18,6 @@ The claims' rules, fixed before the runs were made:
   case's by more than twice the combined error.
 """
 import argparse
-import json
 import math
 import os
 import sys
@@ -26,7 +25,6 @@ import sys
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 import sweep_table  # noqa: E402
@@ -108,27 +106,6 @@ def claims_of(points):
     ]
 
 
-def plot(points, path):
-    fig, ax = plt.subplots(figsize=(6.0, 4.4))
-    for p in points:
-        if not p["seeds"] or not p["g_r"]:
-            continue
-        r = [b[0] for b in p["g_r"] if b[1] is not None]
-        g = [b[1] for b in p["g_r"] if b[1] is not None]
-        ax.plot(r, g, marker=".", ls="-" if p["fiber.joint"] == "pin" else "--",
-                label=f"{p['case']}, {p['seeds']} run(s)")
-    ax.axhline(1.0, color="grey", lw=0.8)
-    ax.plot([0.01], [3.0], marker="_", ms=14, color="k", ls="none", label="floc threshold g(0.01L) = 3")
-    ax.set_xlim(0, 0.5)
-    ax.set_xlabel("r / L (fiber centres)")
-    ax.set_ylabel("g(r)")
-    ax.set_title("Fig. 13: (N_seg, r_p, nL^3, theta_eq, phi_eq, mu_kin) = (5, 75, 20, 0.6, 0, 0)", fontsize=8.5)
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("sweep_dir", help="the sweep of sweeps/fig13_joints.toml")
@@ -142,27 +119,14 @@ def main():
         p["case"] = case_of(p)
     order = {c[0]: k for k, c in enumerate(CASES)}
     points.sort(key=lambda p: order.get(p["case"], len(CASES)))
-    plot(points, os.path.join(a.out, "g_r.png"))
+    sweep_table.plot_g_r(points, os.path.join(a.out, "g_r.png"),
+                         "Fig. 13: (N_seg, r_p, nL^3, theta_eq, phi_eq, mu_kin) = (5, 75, 20, 0.6, 0, 0)",
+                         lambda p: p["case"], dashed=lambda p: p["fiber.joint"] != "pin")
     claims = claims_of(points)
-    summary = {
-        "study": "Fig. 13: anisotropic bending",
-        "sweep": sweep.get("sweep_file"),
-        "flocsim_versions": sorted({p["flocsim_version"] for p in points}),
-        "parameters": {"N_seg": 5, "r_p": 75, "nL3": 20, "theta_eq": 0.6, "phi_eq": 0, "mu_kin": 0,
-                       "box_L": 2, "strain": 1500},
-        "wall_s": sum(p["wall_s"] or 0.0 for p in points),
-        # JSON has no infinity: mu_stat inf is written as the string "inf".
-        "points": [{k: ("inf" if isinstance(v, float) and math.isinf(v) else v) for k, v in p.items()
-                    if k != "g_r"} for p in points],
-        "missing_points": sweep.get("missing_points", []),
-        "claims": claims,
-    }
-    with open(os.path.join(a.out, "summary.json"), "w") as f:
-        json.dump(summary, f, indent=1)
-        f.write("\n")
-    sweep_table.print_claims("fig13", claims)
-    if summary["missing_points"]:
-        print(f"fig13: interim: {len(summary['missing_points'])} points not analysed yet are left out")
+    sweep_table.write_summary(
+        a.out, "fig13", "Fig. 13: anisotropic bending", sweep, points,
+        {"N_seg": 5, "r_p": 75, "nL3": 20, "theta_eq": 0.6, "phi_eq": 0, "mu_kin": 0, "box_L": 2,
+         "strain": 1500}, claims)
     return 0
 
 

@@ -27,7 +27,6 @@ The claims' rules, fixed before the runs were made:
 - "mu_min ~ 10": the bisection's bracket (low, high] meets [10/1.5, 10 x 1.5].
 """
 import argparse
-import json
 import os
 import sys
 
@@ -143,27 +142,6 @@ def load_points(sweep_dir):
     return sweep, points
 
 
-def plot_g_r(points, path):
-    fig, ax = plt.subplots(figsize=(6.0, 4.4))
-    for p in points:
-        if not p["seeds"] or not p["g_r"]:
-            continue
-        r = [b[0] for b in p["g_r"] if b[1] is not None]
-        g = [b[1] for b in p["g_r"] if b[1] is not None]
-        ax.plot(r, g, marker=".", label=f"{label(p)}, {p['seeds']} run(s)")
-    ax.axhline(1.0, color="grey", lw=0.8)
-    ax.plot([0.01], [3.0], marker="_", ms=14, color="k", ls="none", label="floc threshold g(0.01L) = 3")
-    ax.set_xlim(0, 0.5)
-    ax.set_xlabel("r / L (fiber centres)")
-    ax.set_ylabel("g(r)")
-    ax.set_title("Fig. 8: (N_seg, r_p, nL^3, S_eff, theta_eq, phi_eq) = (5, 75, 20, 0.05, 0.6, 0)",
-                 fontsize=8.5)
-    ax.legend(fontsize=7.5)
-    fig.tight_layout()
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
-
-
 def plot_n_c(sweep_dir, points, path):
     fig, ax = plt.subplots(figsize=(6.0, 4.0))
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
@@ -191,28 +169,16 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     sweep, points = load_points(a.sweep_dir)
     search = sweep_table.load_search(a.mu_min)
-    plot_g_r(points, os.path.join(a.out, "g_r.png"))
+    sweep_table.plot_g_r(points, os.path.join(a.out, "g_r.png"),
+                         "Fig. 8: (N_seg, r_p, nL^3, S_eff, theta_eq, phi_eq) = (5, 75, 20, 0.05, 0.6, 0)", label)
     plot_n_c(a.sweep_dir, points, os.path.join(a.out, "n_c.png"))
     claims = [claim_floc(points), claim_little(points), claim_incipient(points),
               claim_inhibits(points), claim_mu_min(search)]
-    summary = {
-        "study": "Fig. 8: kinetic friction",
-        "sweep": sweep.get("sweep_file"),
-        "flocsim_versions": sorted({p["flocsim_version"] for p in points}),
-        "parameters": {"N_seg": 5, "r_p": 75, "nL3": 20, "S_eff": 0.05, "theta_eq": 0.6, "phi_eq": 0,
-                       "box_L": 2, "strain": 1500, "kinetic_law": "eq7"},
-        "wall_s": sum(p["wall_s"] or 0.0 for p in points),
-        "points": [{k: v for k, v in p.items() if k != "g_r"} for p in points],
-        "mu_min": None if search is None else {k: search.get(k) for k in ("found", "low", "high", "width")},
-        "missing_points": sweep.get("missing_points", []),
-        "claims": claims,
-    }
-    with open(os.path.join(a.out, "summary.json"), "w") as f:
-        json.dump(summary, f, indent=1)
-        f.write("\n")
-    sweep_table.print_claims("fig8", claims)
-    if summary["missing_points"]:
-        print(f"fig8: interim: {len(summary['missing_points'])} points not analysed yet are left out")
+    sweep_table.write_summary(
+        a.out, "fig8", "Fig. 8: kinetic friction", sweep, points,
+        {"N_seg": 5, "r_p": 75, "nL3": 20, "S_eff": 0.05, "theta_eq": 0.6, "phi_eq": 0, "box_L": 2,
+         "strain": 1500, "kinetic_law": "eq7"}, claims,
+        mu_min=None if search is None else {k: search.get(k) for k in ("found", "low", "high", "width")})
     return 0
 
 

@@ -21,14 +21,12 @@ The claims' rules, fixed before the runs were made:
   touch; apart by more than the wider bracket's width, it disagrees; in between, undecided.
 """
 import argparse
-import json
 import os
 import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 import sweep_table  # noqa: E402
@@ -112,27 +110,6 @@ def claim_mu_min(search):
     return {"claim": claim, "paper": PAPER["mu_min"], "flocsim": text, "agrees": agrees}
 
 
-def plot(points, path):
-    fig, ax = plt.subplots(figsize=(6.0, 4.4))
-    for p in points:
-        if not p["seeds"] or not p["g_r"]:
-            continue
-        r = [b[0] for b in p["g_r"] if b[1] is not None]
-        g = [b[1] for b in p["g_r"] if b[1] is not None]
-        ax.plot(r, g, marker=".", ls="-" if p["attraction"] == 0 else "--",
-                label=f"A_N {p['attraction']:g}, mu_stat {p['mu_stat']:g}, {p['seeds']} run(s)")
-    ax.axhline(1.0, color="grey", lw=0.8)
-    ax.plot([0.01], [3.0], marker="_", ms=14, color="k", ls="none", label="floc threshold g(0.01L) = 3")
-    ax.set_xlim(0, 0.5)
-    ax.set_xlabel("r / L (fiber centres)")
-    ax.set_ylabel("g(r)")
-    ax.set_title("Fig. 9: (5, 75, 20, 0.05, 0.8, 0.7), F 150, a 20, a_A 35", fontsize=9)
-    ax.legend(fontsize=7.5)
-    fig.tight_layout()
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("sweep_dir", help="the sweep of sweeps/fig9_gr.toml")
@@ -146,28 +123,17 @@ def main():
         p["attraction"], p["mu_stat"] = p.pop("contact.attraction"), p.pop("contact.mu_stat")
     points.sort(key=lambda p: (-p["mu_stat"], p["attraction"]))
     search = sweep_table.load_search(a.mu_min)
-    plot(points, os.path.join(a.out, "g_r.png"))
+    sweep_table.plot_g_r(points, os.path.join(a.out, "g_r.png"),
+                         "Fig. 9: (5, 75, 20, 0.05, 0.8, 0.7), F 150, a 20, a_A 35",
+                         lambda p: f"A_N {p['attraction']:g}, mu_stat {p['mu_stat']:g}",
+                         dashed=lambda p: p["attraction"] != 0)
     claims = [claim_floc5(points), claim_higher(points), claim_homog1(points), claim_mu_min(search)]
-    summary = {
-        "study": "Fig. 9: weak attraction",
-        "sweep": sweep.get("sweep_file"),
-        "flocsim_versions": sorted({p["flocsim_version"] for p in points}),
-        "parameters": {"N_seg": 5, "r_p": 75, "nL3": 20, "S_eff": 0.05, "theta_eq": 0.8, "phi_eq": 0.7,
-                       "mu_kin": 0, "repulsion_F": 150, "decay_a": 20, "attraction_decay_aA": 35,
-                       "box_L": 2, "strain": 1500},
-        "wall_s": sum(p["wall_s"] or 0.0 for p in points),
-        "points": [{k: v for k, v in p.items() if k != "g_r"} for p in points],
-        "mu_min": {f"A_N {k:g}": {kk: s.get(kk) for kk in ("found", "low", "high", "width")}
-                   for k, s in brackets(search).items()},
-        "missing_points": sweep.get("missing_points", []),
-        "claims": claims,
-    }
-    with open(os.path.join(a.out, "summary.json"), "w") as f:
-        json.dump(summary, f, indent=1)
-        f.write("\n")
-    sweep_table.print_claims("fig9", claims)
-    if summary["missing_points"]:
-        print(f"fig9: interim: {len(summary['missing_points'])} points not analysed yet are left out")
+    sweep_table.write_summary(
+        a.out, "fig9", "Fig. 9: weak attraction", sweep, points,
+        {"N_seg": 5, "r_p": 75, "nL3": 20, "S_eff": 0.05, "theta_eq": 0.8, "phi_eq": 0.7, "mu_kin": 0,
+         "repulsion_F": 150, "decay_a": 20, "attraction_decay_aA": 35, "box_L": 2, "strain": 1500},
+        claims, mu_min={f"A_N {k:g}": {kk: s.get(kk) for kk in ("found", "low", "high", "width")}
+                        for k, s in brackets(search).items()})
     return 0
 
 

@@ -24,7 +24,6 @@ The claims' rules, fixed before the runs were made:
   twice the combined error of mu_stat 10's.
 """
 import argparse
-import json
 import os
 import sys
 
@@ -138,24 +137,11 @@ def main():
     search = sweep_table.load_search(a.mu_min)
     plot(points, search, os.path.join(a.out, "mu_range.png"))
     claims = [claim_zero(points), claim_mu_min(search), claim_rises(points), claim_mu_max(points)]
-    summary = {
-        "study": "Sec. 3.2: structure against mu_stat, mu_min and mu_max",
-        "sweep": sweep.get("sweep_file"),
-        "flocsim_versions": sorted({p["flocsim_version"] for p in points}),
-        "parameters": {"N_seg": 5, "r_p": 75, "nL3": 20, "S_eff": 0.05, "theta_eq": 0.8, "phi_eq": 0.7,
-                       "mu_kin": 0, "box_L": 2, "strain": 1500},
-        "wall_s": sum(p["wall_s"] or 0.0 for p in points),
-        "points": [{k: v for k, v in p.items() if k != "g_r"} for p in points],
-        "mu_min": None if search is None else {k: search.get(k) for k in ("found", "low", "high", "width")},
-        "missing_points": sweep.get("missing_points", []),
-        "claims": claims,
-    }
-    with open(os.path.join(a.out, "summary.json"), "w") as f:
-        json.dump(summary, f, indent=1)
-        f.write("\n")
-    sweep_table.print_claims("mu-range", claims)
-    if summary["missing_points"]:
-        print(f"mu-range: interim: {len(summary['missing_points'])} points not analysed yet are left out")
+    sweep_table.write_summary(
+        a.out, "mu-range", "Sec. 3.2: structure against mu_stat, mu_min and mu_max", sweep, points,
+        {"N_seg": 5, "r_p": 75, "nL3": 20, "S_eff": 0.05, "theta_eq": 0.8, "phi_eq": 0.7, "mu_kin": 0,
+         "box_L": 2, "strain": 1500}, claims,
+        mu_min=None if search is None else {k: search.get(k) for k in ("found", "low", "high", "width")})
     return 0
 
 
