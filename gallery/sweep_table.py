@@ -125,7 +125,7 @@ def study_points(sweep_dir, sweep_file, keys):
             n_c, n_c_error = point_mean([v for v, _ in per_run], [e for _, e in per_run])
         p = {"point": r["point"]}
         for k in keys:
-            p[k] = scene_value(r[k])
+            p[k] = scene_value(r.get(k))  # None: not varied in this table
         p.update({
             "seeds": r["seeds"], "runs": kept, "runs_failed": failed,
             "g_001L": r["g_001L"], "g_001L_error": r["g_001L_error"], "flocculated": r["flocculated"],

@@ -2,7 +2,7 @@
 # The paper's Fig. 8 and Sec. 3.4 as flocsim reproduces them: kinetic friction at (N_seg, r_p,
 # nL^3, S_eff, theta_eq, phi_eq) = (5, 75, 20, 0.05, 0.6, 0).
 #   1. runs sweeps/fig8_kinetic.toml ((mu_stat, mu_kin) = (20, 0), (20, 20), (1, 0), (1, 1),
-#      (20, 200), 2 seeds each) and sweeps/fig8_mu_min.toml (a bisection on mu_stat at mu_kin = 0,
+#      (20, 200), and (20, 200) again with the stable form of the sliding law, 2 seeds each) and sweeps/fig8_mu_min.toml (a bisection on mu_stat at mu_kin = 0,
 #      2 seeds a point), each run to strain 1500 in a 2 L box; a stopped sweep resumes where it was,
 #   2. plots g(r) per pair (g_r.png, Fig. 8) and <n_c> against strain (n_c.png),
 #   3. writes summary.json: every point with its verdict, g(0.01L), g over 0.02-0.2 L, <n_c> and

@@ -23,7 +23,10 @@ The claims' rules, fixed before the runs were made:
 - "changes little": the same verdict, and g over 0.02-0.2 L and <n_c> each within twice their
   combined error.
 - "less heterogeneous": g over 0.02-0.2 L lower by more than twice the combined error, or
-  homogeneous where the reference flocculates.
+  homogeneous where the reference flocculates. (20, 200) is judged with Eq. 7 as written where
+  its runs go through; where the engine stops them (a joint opens: kinetic forces above the
+  holding force have no sliding solution, README.md, Friction), with the law's stable form
+  contact.kinetic_law = "no_reversal", and the claim says so.
 - "mu_min ~ 10": the bisection's bracket (low, high] meets [10/1.5, 10 x 1.5].
 """
 import argparse
@@ -40,7 +43,10 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 import sweep_table  # noqa: E402
 
-PAIRS = [(20.0, 0.0), (20.0, 20.0), (1.0, 0.0), (1.0, 1.0), (20.0, 200.0)]  # the paper's Fig. 8
+# The paper's Fig. 8 pairs with the sliding law of each, and (20, 200) again with the law's stable
+# form (sweeps/fig8_kinetic.toml).
+PAIRS = [(20.0, 0.0, "eq7"), (20.0, 20.0, "eq7"), (1.0, 0.0, "eq7"), (1.0, 1.0, "eq7"),
+         (20.0, 200.0, "eq7"), (20.0, 200.0, "no_reversal")]
 PAPER = {
     "floc": "the pair distribution function for a simulation with mu_stat = 20 and mu_kin = 0 "
             "exhibits a flocculated structure (g(r = 0.01L) ~ 9)",
@@ -57,18 +63,20 @@ MU_MIN_PAPER = 10.0
 MU_MIN_FACTOR = 1.5  # "~ 10": a bracket that meets [10 / 1.5, 10 x 1.5] agrees
 
 
-def find(points, mu_stat, mu_kin):
-    """The point of (mu_stat, mu_kin) with statistics, or None (missing, or every run stopped)."""
-    p = point_of(points, mu_stat, mu_kin)
+def find(points, mu_stat, mu_kin, law="eq7"):
+    """The point of (mu_stat, mu_kin, law) with statistics, or None (missing, or every run stopped)."""
+    p = point_of(points, mu_stat, mu_kin, law)
     return p if p and p["seeds"] else None
 
 
-def point_of(points, mu_stat, mu_kin):
-    return next((p for p in points if p["mu_stat"] == mu_stat and p["mu_kin"] == mu_kin), None)
+def point_of(points, mu_stat, mu_kin, law="eq7"):
+    return next((p for p in points if p["mu_stat"] == mu_stat and p["mu_kin"] == mu_kin and
+                 p["law"] == law), None)
 
 
 def label(p):
-    return f"(mu_stat, mu_kin) = ({p['mu_stat']:g}, {p['mu_kin']:g})"
+    law = "" if p["law"] == "eq7" else f", {p['law']}"
+    return f"(mu_stat, mu_kin) = ({p['mu_stat']:g}, {p['mu_kin']:g}{law})"
 
 
 def stats(p):
@@ -115,13 +123,23 @@ def claim_incipient(points):
 
 
 def claim_inhibits(points):
+    """(20, 200) against (20, 0): with Eq. 7 as written where its runs go through, else with its
+    stable form ("no_reversal"), saying why."""
     claim = "mu_kin 200 >> mu_stat 20 makes the suspension less heterogeneous than mu_kin 0 (Fig. 8)"
-    a, b = find(points, 20.0, 0.0), find(points, 20.0, 200.0)
+    a = find(points, 20.0, 0.0)
+    b = find(points, 20.0, 200.0)
+    why = ""
+    if b is None:
+        why = "Eq. 7 as written: no run went through" + stopped(points, 20.0, 200.0)
+        b = find(points, 20.0, 200.0, "no_reversal")
+        if b is not None:
+            why += ("; with its stable form (contact.kinetic_law = \"no_reversal\": a released contact "
+                    "whose kinetic force exceeds the force that held it holds instead)")
     if a is None or b is None:
         return undecided(claim, PAPER["inhibits"], "(20, 0) or (20, 200) has no finished runs" +
-                         stopped(points, 20.0, 200.0))
+                         (f" ({why})" if why else ""))
     z_g = z_of(a, b, "g_002_02L")
-    text = f"{stats(a)}; {stats(b)}; difference of g(0.02-0.2 L) z {z_g:+.1f}" + stopped(points, 20.0, 200.0)
+    text = (f"{why + ': ' if why else ''}{stats(a)}; {stats(b)}; difference of g(0.02-0.2 L) z {z_g:+.1f}")
     return {"claim": claim, "paper": PAPER["inhibits"], "flocsim": text,
             "agrees": bool(z_g < -2 or (a["flocculated"] and not b["flocculated"]))}
 
@@ -134,11 +152,12 @@ def claim_mu_min(search):
 
 def load_points(sweep_dir):
     sweep, points = sweep_table.study_points(sweep_dir, "sweeps/fig8_kinetic.toml",
-                                             ["contact.mu_stat", "contact.mu_kin"])
+                                             ["contact.mu_stat", "contact.mu_kin", "contact.kinetic_law"])
     for p in points:
         p["mu_stat"], p["mu_kin"] = p.pop("contact.mu_stat"), p.pop("contact.mu_kin")
+        p["law"] = p.pop("contact.kinetic_law") or "eq7"  # the default law where not varied
     order = {pair: k for k, pair in enumerate(PAIRS)}
-    points.sort(key=lambda p: order.get((p["mu_stat"], p["mu_kin"]), len(PAIRS)))
+    points.sort(key=lambda p: order.get((p["mu_stat"], p["mu_kin"], p["law"]), len(PAIRS)))
     return sweep, points
 
 
@@ -177,7 +196,7 @@ def main():
     sweep_table.write_summary(
         a.out, "fig8", "Fig. 8: kinetic friction", sweep, points,
         {"N_seg": 5, "r_p": 75, "nL3": 20, "S_eff": 0.05, "theta_eq": 0.6, "phi_eq": 0, "box_L": 2,
-         "strain": 1500, "kinetic_law": "eq7"}, claims,
+         "strain": 1500}, claims,
         mu_min=None if search is None else {k: search.get(k) for k in ("found", "low", "high", "width")})
     return 0
 

@@ -109,8 +109,8 @@ expect("fig7 N_seg 3 earlier", fig7.claim_segments(five, three_earlier), False)
 expect("fig7 no N_seg 3 sweep", fig7.claim_segments(five, []), None)
 
 # Fig. 8: the planted points of the five (mu_stat, mu_kin) pairs.
-def pair(mu_stat, mu_kin, flocculated, g_band, n_c, error=0.1, seeds=2, failed=()):
-    return {"mu_stat": mu_stat, "mu_kin": mu_kin, "flocculated": flocculated,
+def pair(mu_stat, mu_kin, flocculated, g_band, n_c, error=0.1, seeds=2, failed=(), law="eq7"):
+    return {"mu_stat": mu_stat, "mu_kin": mu_kin, "law": law, "flocculated": flocculated,
             "g_001L": 9.0 if flocculated else 1.0, "g_001L_error": 1.0, "g_002_02L": g_band,
             "g_002_02L_error": error, "n_c": n_c, "n_c_error": error, "seeds": seeds,
             "runs_failed": [{"run": f, "reason": "a joint opened", "strain_reached": 3.0} for f in failed]}
@@ -138,6 +138,17 @@ expect("fig8 (20, 200) stopped by the engine", claim, None)
 if "a joint opened" not in claim["flocsim"]:
     problems.append(f"fig8 stopped runs not reported: {claim['flocsim']}")
 expect("fig8 (20, 0) missing", fig8.claim_little([pair(20, 20, True, 4.0, 6.0)]), None)
+# Eq. 7 stopped at (20, 200): judged with the stable form, and said so.
+for stable, verdict in ((pair(20, 200, False, 1.5, 3.0, law="no_reversal"), True),
+                        (pair(20, 200, True, 4.2, 6.5, law="no_reversal"), False)):
+    claim = fig8.claim_inhibits(stopped + [stable])
+    expect(f"fig8 (20, 200) by no_reversal, {verdict}", claim, verdict)
+    if "no_reversal" not in claim["flocsim"] or "a joint opened" not in claim["flocsim"]:
+        problems.append(f"fig8 the stable form's use not said: {claim['flocsim']}")
+# Where Eq. 7 went through, it is the one judged.
+expect("fig8 (20, 200) by eq7 before no_reversal",
+       fig8.claim_inhibits([pair(20, 0, True, 4.0, 6.0), pair(20, 200, True, 4.0, 6.0),
+                            pair(20, 200, False, 1.5, 3.0, law="no_reversal")]), False)
 
 
 def bisection(found, low=None, high=None, ends=(False, True), done=True):
