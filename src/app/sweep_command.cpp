@@ -772,9 +772,9 @@ std::string describe_age(double seconds) {
 }
 
 // `flocsim sweep status DIR`: each run of DIR/plan.json as done (run.json), failed (run.json
-// "failed"), running or stopped half-way (a trajectory or log, no run.json; running while a
-// `sweep run` holds DIR), or waiting (nothing written yet); the points analysed; a search's
-// bracket so far.
+// "failed"), running or stopped half-way (started: a log or a trajectory, no run.json; running
+// while a `sweep run` holds DIR), or waiting (nothing written yet); the points analysed; a
+// search's bracket so far.
 int status(const SweepOptions& o) {
   const fs::path dir = o.dir;
   const fs::path plan_path = dir / kPlanFile;
@@ -817,7 +817,7 @@ int status(const SweepOptions& o) {
           state = "done";
           if (done.contains("strain_reached")) r["strain"] = done.at("strain_reached");
         }
-      } else if (fs::exists(run_dir / "run.h5") || progress) {
+      } else if (fs::exists(run_dir / "run.h5") || fs::exists(run_dir / "run.log")) {  // started
         state = running ? "running" : "stopped";
         if (progress && running) {
           r["steps_per_s"] = progress->steps_per_s;

@@ -5,8 +5,8 @@
 # kept as they were, that the half-way run resumed from its checkpoint and ends as an
 # uninterrupted run of its scene does, that a third call has nothing to do, and that the table
 # agrees with the runs' own `flocsim analyze` (check_table.py). `flocsim sweep status` is read at
-# each stage: the half-way run "running" while the sweep holds the directory, "stopped" at its
-# strain after the kill, every run "done" at the end.
+# each stage: runs "running" (none "stopped") while the sweep holds the directory, the half-way
+# run "stopped" at its strain after the kill, every run "done" at the end.
 # Usage: sweep_test.sh FLOCSIM WORK_DIR
 set -euo pipefail
 flocsim=$1
@@ -28,6 +28,12 @@ finished_runs() {
 start=$(date +%s.%N)
 setsid "$flocsim" sweep run tiny_sweep.toml -o out --cores 2 > first.log 2>&1 &
 leader=$!
+# While the sweep runs (once a run has written its log): the directory is held, nothing stopped.
+for _ in $(seq 1200); do
+  compgen -G "out/runs/*/run.log" > /dev/null && break
+  sleep 0.1
+done
+"$flocsim" sweep status out --json > status_running.json || fail "sweep status failed while running"
 half=""
 for _ in $(seq 1200); do
   finished=$(finished_runs)
@@ -43,7 +49,6 @@ for _ in $(seq 1200); do
   sleep 0.1
 done
 [ -n "$half" ] || fail "no run reached 30 % within 120 s"
-"$flocsim" sweep status out --json > status_running.json || fail "sweep status failed while running"
 kill -KILL -- "-$leader"
 wait "$leader" 2> /dev/null || true
 sleep 0.5
@@ -63,10 +68,9 @@ import json, sys
 half, finished = sys.argv[1], int(sys.argv[2])
 problems = []
 running = json.load(open("status_running.json"))
-seen = {r["run"]: r for r in running["runs"]}
-if not running["running"] or seen[half]["state"] not in ("running", "done") or \
-        running["counts"]["running"] < 1:
-    problems.append(f"while the sweep ran: running {running['running']}, {half} {seen[half]['state']}")
+if not running["running"] or running["counts"]["running"] + running["counts"]["done"] < 1 or \
+        running["counts"]["stopped"] != 0:
+    problems.append(f"while the sweep ran: running {running['running']}, counts {running['counts']}")
 stopped = json.load(open("status_stopped.json"))
 runs = {r["run"]: r for r in stopped["runs"]}
 if stopped["running"] or len(runs) != 8:
