@@ -2,6 +2,8 @@
 row of DIR/sweep.json with the scene values it was run with and, per point, <n_c> over the
 analysis window with an error from its runs.
 
+Runs the engine stopped (run.json "failed") are left out, as the point's analysis leaves them.
+
 Errors of <n_c>. Per run, the mean of contacts_per_fiber over the window (`analysis.from_strain`,
 else the last third of the strain reached, as `flocsim analyze` takes it) and its standard error
 by blocking (bench/compare_engines.py); per point the mean of its runs with the larger of two
@@ -44,7 +46,9 @@ def run_n_c(path, from_strain):
 
 def load(sweep_dir, sweep_file):
     """The rows of DIR/sweep.json, each with its resolved scene ("scene_values": the scene's
-    tables) and <n_c> ("n_c", "n_c_error") from its runs' trajectories."""
+    tables), the runs pooled ("runs_kept") and those the engine stopped ("runs_failed", with
+    their reasons, from the point's analysis: left out of its statistics), and <n_c> ("n_c",
+    "n_c_error") from the kept runs' trajectories (None where every run stopped)."""
     table = os.path.join(sweep_dir, "sweep.json")
     if not os.path.exists(table):
         raise SystemExit(f"{table}: missing; run the sweep first "
@@ -55,12 +59,14 @@ def load(sweep_dir, sweep_file):
     for row in sweep["rows"]:
         scene = tomllib.loads(row["scene"])
         from_strain = scene.get("analysis", {}).get("from_strain")
-        per_run = []
-        for run_id in row["runs"].split():
-            path = os.path.join(sweep_dir, "runs", run_id, "run.h5")
-            per_run.append(run_n_c(path, from_strain))
-        if per_run:
-            row["n_c"], row["n_c_error"] = point_mean([v for v, _ in per_run], [e for _, e in per_run])
+        with open(os.path.join(sweep_dir, "points", row["point"] + ".json")) as f:
+            row["runs_failed"] = json.load(f).get("runs_failed", [])
+        failed = {f["run"] for f in row["runs_failed"]}
+        row["runs_kept"] = [run for run in row["runs"].split() if run not in failed]
+        per_run = [run_n_c(os.path.join(sweep_dir, "runs", run, "run.h5"), from_strain)
+                   for run in row["runs_kept"]]
+        row["n_c"], row["n_c_error"] = (point_mean([v for v, _ in per_run], [e for _, e in per_run])
+                                        if per_run else (None, None))
         row["scene_values"] = scene
         rows.append(row)
     return sweep, rows
@@ -107,30 +113,19 @@ def scene_value(value):
 
 
 def study_points(sweep_dir, sweep_file, keys):
-    """Per row of DIR/sweep.json: the values of `keys` (scene_value), the pooled statistics of the
-    table, and <n_c> with its error over the runs the engine did not stop (run.json "failed":
-    left out of the point's analysis and listed under "runs_failed" with their reasons)."""
+    """Per row of DIR/sweep.json (load): the values of `keys` (scene_value) and the point's
+    statistics, over the runs the engine did not stop."""
     sweep, rows = load(sweep_dir, sweep_file)
     points = []
     for r in rows:
-        with open(os.path.join(sweep_dir, "points", r["point"] + ".json")) as f:
-            analysis = json.load(f)
-        failed = analysis.get("runs_failed", [])
-        failed_ids = {f["run"] for f in failed}
-        from_strain = r["scene_values"].get("analysis", {}).get("from_strain")
-        kept = [run for run in r["runs"].split() if run not in failed_ids]
-        n_c, n_c_error = None, None
-        if kept:
-            per_run = [run_n_c(os.path.join(sweep_dir, "runs", run, "run.h5"), from_strain) for run in kept]
-            n_c, n_c_error = point_mean([v for v, _ in per_run], [e for _, e in per_run])
         p = {"point": r["point"]}
         for k in keys:
             p[k] = scene_value(r.get(k))  # None: not varied in this table
         p.update({
-            "seeds": r["seeds"], "runs": kept, "runs_failed": failed,
+            "seeds": r["seeds"], "runs": r["runs_kept"], "runs_failed": r["runs_failed"],
             "g_001L": r["g_001L"], "g_001L_error": r["g_001L_error"], "flocculated": r["flocculated"],
             "g_002_02L": r["g_002_02L"], "g_002_02L_error": r["g_002_02L_error"],
-            "S_k_min": r["S_k_min"], "n_c": n_c, "n_c_error": n_c_error,
+            "S_k_min": r["S_k_min"], "n_c": r["n_c"], "n_c_error": r["n_c_error"],
             "n_c_fiber_pairs": r["n_c_fiber_pairs"], "eta_sp": r["eta_sp"], "flocs": r["flocs"],
             "g_r": r["g_r"], "wall_s": r["wall_s"], "flocsim_version": r["flocsim_version"],
         })

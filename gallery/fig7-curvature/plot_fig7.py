@@ -227,8 +227,9 @@ def main():
     three, sweep3 = [], None
     if a.segments:
         sweep3, rows3 = sweep_table.load(a.segments, "sweeps/fig7_segments.toml")
-        three = [p for p in describe(rows3) if abs(p["nL3"] - a.contacts_at) < 1e-9]
-    five = [p for p in points if abs(p["nL3"] - a.contacts_at) < 1e-9]
+        three = [p for p in describe(rows3) if abs(p["nL3"] - a.contacts_at) < 1e-9 and p["n_c"] is not None]
+    # A point whose runs the engine all stopped has no <n_c> (sweep_table.load): not in Fig. 7(b).
+    five = [p for p in points if abs(p["nL3"] - a.contacts_at) < 1e-9 and p["n_c"] is not None]
     segments_of_map = sorted({p["segments"] for p in points})
 
     plot_map(points, os.path.join(a.out, "curvature_map.png"))

@@ -718,7 +718,6 @@ int report(const SweepOptions& o) {
   return status == 0 ? kExitOk : status == 2 ? kExitBadInput : kExitRunFailure;
 }
 
-
 // ---- status ------------------------------------------------------------------------------------
 
 // Whether a `sweep run` (DirectoryLock) holds DIR now: its flock cannot be shared.
@@ -809,14 +808,9 @@ int status(const SweepOptions& o) {
       std::string state;
       if (fs::exists(run_dir / "run.json")) {
         const json done = read_json(run_dir / "run.json");
-        if (done.value("failed", false)) {
-          state = "failed";
-          r["reason"] = done.value("reason", std::string("?"));
-          if (done.contains("strain_reached")) r["strain"] = done.at("strain_reached");
-        } else {
-          state = "done";
-          if (done.contains("strain_reached")) r["strain"] = done.at("strain_reached");
-        }
+        state = done.value("failed", false) ? "failed" : "done";
+        if (state == "failed") r["reason"] = done.value("reason", std::string("?"));
+        if (done.contains("strain_reached")) r["strain"] = done.at("strain_reached");
       } else if (fs::exists(run_dir / "run.h5") || fs::exists(run_dir / "run.log")) {  // started
         state = running ? "running" : "stopped";
         if (progress && running) {
