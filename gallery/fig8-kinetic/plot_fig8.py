@@ -133,8 +133,9 @@ def claim_inhibits(points):
         why = "Eq. 7 as written: no run went through" + stopped(points, 20.0, 200.0)
         b = find(points, 20.0, 200.0, "no_reversal")
         if b is not None:
-            why += ("; with its stable form (contact.kinetic_law = \"no_reversal\": a released contact "
-                    "whose kinetic force exceeds the force that held it holds instead)")
+            why += ("; with its stable form (contact.kinetic_law = \"no_reversal\": a contact that "
+                    "its kinetic force would hold stays stuck, so contacts slide only above "
+                    "max(mu_stat, mu_kin) |F_N| = 200 |F_N|)")
     if a is None or b is None:
         return undecided(claim, PAPER["inhibits"], "(20, 0) or (20, 200) has no finished runs" +
                          (f" ({why})" if why else ""))

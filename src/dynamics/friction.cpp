@@ -49,10 +49,10 @@ double static_friction_limit(double mu_stat, double F_N) {
   return F_N == 0.0 ? 0.0 : mu_stat * std::abs(F_N);  // inf * 0 would be NaN, holding anything
 }
 
-Vec3 kinetic_friction_force(double mu_kin, double F_N, const Vec3& direction, double limit) {
+Vec3 kinetic_friction_force(double mu_kin, double F_N, const Vec3& direction) {
   const double norm = direction.norm();
   if (mu_kin == 0.0 || norm < 1e-14) return Vec3::Zero();
-  return (std::min(mu_kin * std::abs(F_N), limit) / norm) * direction;
+  return (mu_kin * std::abs(F_N) / norm) * direction;
 }
 
 Vec3 kinetic_friction_direction(const Vec3& impending, const Vec3& slip, const Vec3& current) {

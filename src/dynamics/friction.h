@@ -37,14 +37,19 @@
 //     reversed slips, ~1e3-1e4 b gammadot, close gaps to h = -1.7 b (axes 0.3 b apart) within
 //     strain 3, at gammadot dt = 1e-3 and 2e-4 alike; at (20, 0) and (20, 20) h stays > -0.06 b
 //     and speeds at the flow's. The only self-consistent inertialess alternative is to hold such
-//     a contact stuck (F = F_s, the set-valued Coulomb law), which does not carry mu_kin |F_N|:
-//     contact.kinetic_law = "no_reversal" (params.h) caps the force at S for that, and the
-//     contact then holds, creeping at the stuck rows' compliance.
+//     a contact stuck (F = F_s, the set-valued Coulomb law: at zero slip the force may be
+//     anything up to max(mu_stat, mu_kin) |F_N|), which does not carry mu_kin |F_N|. That is
+//     contact.kinetic_law = "no_reversal" (params.h): a contact is released only above
+//     max(mu_stat, mu_kin) |F_N|, and then slides with mu_kin |F_N| < S, so the regime above
+//     never arises. The contact stays a constraint (its rows kept) while it holds, so it keeps
+//     holding when the step's later passes release its neighbours. (Carrying S as a known force
+//     instead, the contact's slip would follow every later release in its cluster, unchecked:
+//     at (20, 200) a joint opened so at strain 4.5.) The law at (mu_stat, mu_kin) is then the
+//     default law at (max(mu_stat, mu_kin), mu_kin), step for step.
 // The direction depends only on the cluster's own solves, so results stay the same on any thread
 // count, and nothing of it outlives the step (a resumed run repeats it).
 #pragma once
 
-#include <limits>
 #include <vector>
 
 #include "dynamics/box.h"
@@ -78,10 +83,8 @@ Vec3 static_friction_force(const ConstraintRow& t1, const ConstraintRow& t2, dou
 // The Coulomb bound mu_stat |F_N| of a stuck contact; 0 where F_N = 0, also for mu_stat = inf.
 double static_friction_limit(double mu_stat, double F_N);
 
-// Sliding friction on a: mu_kin |F_N| along `direction` (zero when the direction vanishes), at
-// most `limit` (contact.kinetic_law = "no_reversal" passes the holding force S).
-Vec3 kinetic_friction_force(double mu_kin, double F_N, const Vec3& direction,
-                            double limit = std::numeric_limits<double>::infinity());
+// Sliding friction on a: mu_kin |F_N| along `direction` (zero when the direction vanishes).
+Vec3 kinetic_friction_force(double mu_kin, double F_N, const Vec3& direction);
 
 // Unit direction of the kinetic force for the next pass (see the top): along the solved slip
 // `slip` where it has a positive component along `impending` (the static force at release), else

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <numeric>
 #include <tuple>
 #include <random>
@@ -495,12 +494,12 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
     return std::tie(a.seg_a, a.seg_b, x) < std::tie(b.seg_a, b.seg_b, y);
   });
 
-  const double mu_stat = P_.spec.mu_stat, mu_kin = P_.spec.mu_kin;
-  // contact.kinetic_law: "no_reversal" caps the sliding force at the holding force (params.h).
-  const auto kinetic_limit = [&](int c) {
-    return P_.spec.kinetic_law == KineticLaw::no_reversal ? holding_force_[c].norm()
-                                                          : std::numeric_limits<double>::infinity();
-  };
+  const double mu_kin = P_.spec.mu_kin;
+  // contact.kinetic_law = "no_reversal": a stuck contact that mu_kin |F_N| would hold stays
+  // stuck, its rows kept, so its bound is max(mu_stat, mu_kin) |F_N| (friction.h).
+  const double mu_hold = P_.spec.kinetic_law == KineticLaw::no_reversal
+                             ? std::max(P_.spec.mu_stat, mu_kin)
+                             : P_.spec.mu_stat;
   std::vector<int> row_ids;
   Clock::time_point first_pass_end;  // re-solves are timed from here (StageTimes)
   // Whether the rows differ from the last solve's only by rows made dead since (the solver then
@@ -592,7 +591,7 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
       if (k.stuck) {
         const int r = contact_row_[c];
         k.friction = static_friction_force(rows_[r], rows_[r + 1], lambda_[r], lambda_[r + 1]);
-        if (k.friction.norm() > static_friction_limit(mu_stat, k.F_N)) {
+        if (k.friction.norm() > static_friction_limit(mu_hold, k.F_N)) {
           k.stuck = false;
           lambda_[r] = lambda_[r + 1] = 0.0;
           // Dead rows: unit diagonal, no coupling, zero right-hand side, so lambda = 0 and the
@@ -601,7 +600,7 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
           holding_force_[c] = k.friction;
           kinetic_direction_[c] = k.friction.normalized();
           release_F_N_[c] = k.F_N;
-          k.friction = kinetic_friction_force(mu_kin, k.F_N, k.friction, kinetic_limit(c));
+          k.friction = kinetic_friction_force(mu_kin, k.F_N, k.friction);
           released = true;
         }
       } else if (mu_kin > 0.0) {
@@ -610,8 +609,7 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
         if (direction_passes < kMaxDirectionPasses)
           kinetic_direction_[c] = kinetic_friction_direction(
               holding_force_[c], contact_slip_velocity(k), kinetic_direction_[c]);
-        const Vec3 F = kinetic_friction_force(mu_kin, release_F_N_[c], kinetic_direction_[c],
-                                              kinetic_limit(c));
+        const Vec3 F = kinetic_friction_force(mu_kin, release_F_N_[c], kinetic_direction_[c]);
         if ((F - k.friction).norm() > 1e-6 * (1e-12 + F.norm())) redirected = true;
         k.friction = F;
       }

@@ -982,7 +982,7 @@ std::vector<NamedValue> parameter_attributes(const Params& p) {
       {"mu_stat", s.mu_stat, "Coulomb static friction coefficient"},
       {"mu_kin", s.mu_kin, "Coulomb kinetic friction coefficient"},
       {"kinetic_law", std::string(to_string(s.kinetic_law)),
-       "sliding force above the holding force: eq7 or no_reversal"},
+       "kinetic force above the holding force: eq7 (carried) or no_reversal (the contact holds)"},
       {"repulsion", s.repulsion, "F/(6 pi eta0 l b gammadot)"},
       {"decay", s.decay, "a b"},
       {"range", s.range, "h_c / b"},

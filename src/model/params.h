@@ -16,11 +16,11 @@ enum class Integrator { euler, heun };
 // How the joint torques enter a step: explicitly (the paper), or linearly implicitly as compliant
 // rows of the solver, which removes the time-step limit that stiffness sets (DESIGN §4.7).
 enum class Bending { implicit, explicit_ };
-// The sliding force of a released contact whose mu_kin |F_N| exceeds the force that held it
-// (possible only for mu_kin > mu_stat; dynamics/friction.h): eq7 applies mu_kin |F_N| as Eq. 7
-// reads, so the slip reverses within the step; no_reversal caps it at the holding force, so the
-// contact holds (the Filippov solution of the discontinuous law: at zero slip the force may be
-// anything up to max(mu_stat, mu_kin) |F_N|).
+// A contact released by mu_stat whose mu_kin |F_N| exceeds the force that held it (possible
+// only for mu_kin > mu_stat; dynamics/friction.h): eq7 applies mu_kin |F_N| as Eq. 7 reads, so
+// the slip reverses within the step; no_reversal keeps it stuck, so contacts slide only above
+// max(mu_stat, mu_kin) |F_N| (the Filippov solution of the discontinuous law: at zero slip the
+// force may be anything up to max(mu_stat, mu_kin) |F_N|).
 enum class KineticLaw { eq7, no_reversal };
 
 // What a user chooses. Defaults are the paper's Fig. 3(a) values where it gives them.

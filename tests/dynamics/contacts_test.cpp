@@ -308,11 +308,12 @@ TEST(Friction, KineticForceAboveTheHoldingForceIsNotCappedAndActsAlongTheImpendi
   EXPECT_EQ(sim.diagnostics().kinetic_over_holding, 1);
 }
 
-TEST(Friction, NoReversalCapsTheKineticForceAtTheHoldingForceSoTheContactHolds) {
-  // The same pair and mu_kin |F_N| = 3 S with contact.kinetic_law = "no_reversal": the force is
-  // capped at S along the impending slip, which is the static force F_hold itself, so the contact
-  // point does not slip (du = du_free - W F_hold = 0 by the definition of F_hold). With
-  // mu_kin < S / |F_N| the two laws are the same.
+TEST(Friction, NoReversalKeepsAContactThatItsKineticForceWouldHoldStuck) {
+  // The same pair and mu_kin |F_N| = 3 S with contact.kinetic_law = "no_reversal": the contact
+  // is released only above max(mu_stat, mu_kin) |F_N|, so it stays stuck, holding by its own
+  // rows' static force F_hold, and its contact point does not slip (du = du_free - W F_hold = 0
+  // by the definition of F_hold). No released contact carries a kinetic force above the force
+  // that held it. With mu_kin < S / |F_N| the two laws are the same.
   ModelSpec spec = pair_spec();
   spec.mu_stat = 0.01;
   spec.kinetic_law = KineticLaw::no_reversal;
@@ -327,15 +328,14 @@ TEST(Friction, NoReversalCapsTheKineticForceAtTheHoldingForceSoTheContactHolds) 
   sim.evaluate();
   ASSERT_EQ(sim.contacts().size(), 1u);
   const Contact& c = sim.contacts()[0];
-  EXPECT_FALSE(c.stuck);
-  // The stuck solve that measured the holding force lets the contact slip at the stuck rows'
-  // relative compliance (kStuckContactCompliance = 1e-9), so the cap is 1e-9 short of F_hold and
-  // the contact creeps at 1e-9 du_free (seen 1.0e-9 both); 1e-8 allowed. Without the cap the
-  // force would be 3 S and the slip -2 du_free (the test above).
+  EXPECT_TRUE(c.stuck);
+  // The stuck rows let the contact slip at their relative compliance (kStuckContactCompliance =
+  // 1e-9), so the force is 1e-9 short of F_hold and the contact creeps at 1e-9 du_free; 1e-8
+  // allowed. Released, it would carry 3 S and slip at -2 du_free (the test above).
   EXPECT_LE((c.friction - x.F_hold).norm(), 1e-8 * S)
       << "friction " << c.friction.transpose() << ", holding force " << x.F_hold.transpose();
   EXPECT_LE(slip(sim).du.norm(), 1e-8 * x.du_free.norm()) << slip(sim).du.transpose();
-  EXPECT_EQ(sim.diagnostics().kinetic_over_holding, 1);
+  EXPECT_EQ(sim.diagnostics().kinetic_over_holding, 0);
   // Below the holding force the law does not matter: bit for bit the default law.
   spec.mu_kin = 0.5 * S / x.F_N;
   Simulation capped(make_params(spec), s);

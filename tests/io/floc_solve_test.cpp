@@ -66,5 +66,40 @@ TEST(FlocSolve, StepsRepeatBitForBitFromAnEpochBoundary) {
   }
 }
 
+TEST(FlocSolve, NoReversalIsTheDefaultLawAtTheLargerCoefficientStepForStep) {
+  // contact.kinetic_law = "no_reversal" at mu_kin > mu_stat keeps stuck every contact that
+  // mu_kin |F_N| would hold, so contacts slide only above mu_kin |F_N| and those that do carry
+  // mu_kin |F_N|, less than held them. On the floc, made at mu_stat 20, at (10, 20) (hundreds of
+  // contacts, about 200 of them held by more than 10 |F_N|) its steps are those of the default
+  // law at (mu_kin, mu_kin) = (20, 20), bit for bit, and no released contact ever carries more
+  // than held it. Held as a known force instead of by its rows, each of those contacts would
+  // slip whenever a later pass released a neighbour, and the trajectories would part.
+  const Floc floc = load_floc();
+  const auto law = [&](double mu_stat, double mu_kin, KineticLaw kinetic_law) {
+    Params P = floc.P;
+    P.spec.mu_stat = mu_stat;
+    P.spec.mu_kin = mu_kin;
+    P.spec.kinetic_law = kinetic_law;
+    return P;
+  };
+  Simulation held(law(10.0, 20.0, KineticLaw::no_reversal), floc.state, 1),
+      larger(law(20.0, 20.0, KineticLaw::eq7), floc.state, 1);
+  long released = 0, held_above_mu_stat = 0;
+  for (int k = 0; k < 20; ++k) {
+    held.step();
+    larger.step();
+    EXPECT_EQ(held.diagnostics().kinetic_over_holding, 0);
+    for (const Contact& c : held.contacts()) {
+      released += !c.stuck;
+      held_above_mu_stat += c.stuck && c.friction.norm() > 10.0 * std::abs(c.F_N);
+    }
+  }
+  EXPECT_GT(released, 0);             // the bound max(mu_stat, mu_kin) |F_N| acted
+  EXPECT_GT(held_above_mu_stat, 20);  // and mu_stat alone would have released these
+  EXPECT_EQ(held.state().r, larger.state().r);
+  for (int s = 0; s < held.state().segments(); ++s)
+    EXPECT_EQ(held.state().q[s].coeffs(), larger.state().q[s].coeffs());
+}
+
 }  // namespace
 }  // namespace flocsim
