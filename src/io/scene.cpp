@@ -445,11 +445,11 @@ const std::vector<KeyDef>& schema() {
         [](auto& s) -> auto& { return s.model.mu_kin; }));
     k.push_back(choice_key(
         "contact", "kinetic_law",
-        "What a contact released by mu_stat does when mu_kin |F_N| exceeds the force that held "
-        "it stuck (only where mu_kin > mu_stat): \"eq7\" (it carries mu_kin |F_N| along the "
-        "impending slip, as Eq. 7 reads; the slip reverses within the step and the friction does "
-        "work on the pair) or \"no_reversal\" (it stays stuck: contacts slide only above "
-        "max(mu_stat, mu_kin) |F_N|, as if mu_stat were mu_kin). The same for mu_kin <= mu_stat.",
+        "What a sliding contact carries when mu_kin |F_N| exceeds the force that held it stuck "
+        "(only where mu_kin > mu_stat): \"eq7\" (mu_kin |F_N| along the impending slip, as Eq. 7 "
+        "reads; the slip reverses within the step and the friction does work on the pair) or "
+        "\"no_reversal\" (capped at the holding force: the contact holds, as if mu_stat were "
+        "mu_kin). The same for mu_kin <= mu_stat.",
         [](auto& s) -> auto& { return s.model.kinetic_law; },
         Choices<KineticLaw>{{"eq7", KineticLaw::eq7}, {"no_reversal", KineticLaw::no_reversal}}));
     k.push_back(number_key(

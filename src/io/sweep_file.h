@@ -57,7 +57,9 @@ class SweepError : public std::runtime_error {
 
 // One realisation: the base scene with overrides, resolved.
 struct SweepRun {
-  std::string id;                      // run_id(scene_text)
+  // text_hash(scene_text). The text holds every key's description (io/scene.cpp), so editing a
+  // description gives every run a new id, and a sweep directory then starts all its runs again.
+  std::string id;
   std::int64_t seed = 0;               // run.seed
   int threads = 1;                     // run.threads
   std::vector<std::string> overrides;  // "section.key=value", as for `flocsim run --set`
