@@ -83,8 +83,8 @@ def stats(p):
     return sweep_table.point_stats(p, label(p))
 
 
-def stopped(points, mu_stat, mu_kin):
-    return sweep_table.stopped_runs(point_of(points, mu_stat, mu_kin))
+def stopped(points, mu_stat, mu_kin, law="eq7"):
+    return sweep_table.stopped_runs(point_of(points, mu_stat, mu_kin, law))
 
 
 undecided = sweep_table.undecided
@@ -132,7 +132,11 @@ def claim_inhibits(points):
     if b is None:
         why = "Eq. 7 as written: no run went through" + stopped(points, 20.0, 200.0)
         b = find(points, 20.0, 200.0, "no_reversal")
-        if b is not None:
+        if b is None:
+            why += ("; with contact.kinetic_law = \"no_reversal\" (contacts slide only above "
+                    "max(mu_stat, mu_kin) |F_N|): no run went through" +
+                    stopped(points, 20.0, 200.0, "no_reversal"))
+        else:
             why += ("; with its stable form (contact.kinetic_law = \"no_reversal\": a contact that "
                     "its kinetic force would hold stays stuck, so contacts slide only above "
                     "max(mu_stat, mu_kin) |F_N| = 200 |F_N|)")

@@ -145,6 +145,12 @@ for stable, verdict in ((pair(20, 200, False, 1.5, 3.0, law="no_reversal"), True
     expect(f"fig8 (20, 200) by no_reversal, {verdict}", claim, verdict)
     if "no_reversal" not in claim["flocsim"] or "a joint opened" not in claim["flocsim"]:
         problems.append(f"fig8 the stable form's use not said: {claim['flocsim']}")
+# Both laws stopped at (20, 200): undecided, and both stops named.
+both = stopped + [pair(20, 200, None, None, None, seeds=0, failed=("r3",), law="no_reversal")]
+claim = fig8.claim_inhibits(both)
+expect("fig8 (20, 200) stopped under both laws", claim, None)
+if "no_reversal" not in claim["flocsim"] or "r3" not in claim["flocsim"]:
+    problems.append(f"fig8 the stable form's stopped runs not reported: {claim['flocsim']}")
 # Where Eq. 7 went through, it is the one judged.
 expect("fig8 (20, 200) by eq7 before no_reversal",
        fig8.claim_inhibits([pair(20, 0, True, 4.0, 6.0), pair(20, 200, True, 4.0, 6.0),
