@@ -44,9 +44,10 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 import sweep_table  # noqa: E402
 
 # The paper's Fig. 8 pairs with the sliding law of each, and (20, 200) again with the law's stable
-# form (sweeps/fig8_kinetic.toml).
+# form, at the scenes' step and at half of it (sweeps/fig8_kinetic.toml).
 PAIRS = [(20.0, 0.0, "eq7"), (20.0, 20.0, "eq7"), (1.0, 0.0, "eq7"), (1.0, 1.0, "eq7"),
          (20.0, 200.0, "eq7"), (20.0, 200.0, "no_reversal")]
+SCENE_DT = 1e-3  # gammadot dt of scenes/fig3a.toml, where the sweep does not vary run.dt
 PAPER = {
     "floc": "the pair distribution function for a simulation with mu_stat = 20 and mu_kin = 0 "
             "exhibits a flocculated structure (g(r = 0.01L) ~ 9)",
@@ -64,19 +65,26 @@ MU_MIN_FACTOR = 1.5  # "~ 10": a bracket that meets [10 / 1.5, 10 x 1.5] agrees
 
 
 def find(points, mu_stat, mu_kin, law="eq7"):
-    """The point of (mu_stat, mu_kin, law) with statistics, or None (missing, or every run stopped)."""
-    p = point_of(points, mu_stat, mu_kin, law)
-    return p if p and p["seeds"] else None
+    """The point of (mu_stat, mu_kin, law) with statistics, at the largest step that has them, or
+    None (missing, or every run stopped)."""
+    return next((p for p in points_of(points, mu_stat, mu_kin, law) if p["seeds"]), None)
+
+
+def points_of(points, mu_stat, mu_kin, law="eq7"):
+    """Every point of (mu_stat, mu_kin, law), the largest step first."""
+    found = [p for p in points if p["mu_stat"] == mu_stat and p["mu_kin"] == mu_kin and p["law"] == law]
+    return sorted(found, key=lambda p: -p.get("dt", SCENE_DT))
 
 
 def point_of(points, mu_stat, mu_kin, law="eq7"):
-    return next((p for p in points if p["mu_stat"] == mu_stat and p["mu_kin"] == mu_kin and
-                 p["law"] == law), None)
+    found = points_of(points, mu_stat, mu_kin, law)
+    return found[0] if found else None
 
 
 def label(p):
     law = "" if p["law"] == "eq7" else f", {p['law']}"
-    return f"(mu_stat, mu_kin) = ({p['mu_stat']:g}, {p['mu_kin']:g}{law})"
+    dt = "" if p.get("dt", SCENE_DT) == SCENE_DT else f", gammadot dt {p['dt']:g}"
+    return f"(mu_stat, mu_kin) = ({p['mu_stat']:g}, {p['mu_kin']:g}{law}{dt})"
 
 
 def stats(p):
@@ -84,7 +92,7 @@ def stats(p):
 
 
 def stopped(points, mu_stat, mu_kin, law="eq7"):
-    return sweep_table.stopped_runs(point_of(points, mu_stat, mu_kin, law))
+    return "".join(sweep_table.stopped_runs(p) for p in points_of(points, mu_stat, mu_kin, law))
 
 
 undecided = sweep_table.undecided
@@ -140,6 +148,11 @@ def claim_inhibits(points):
             why += ("; with its stable form (contact.kinetic_law = \"no_reversal\": a contact that "
                     "its kinetic force would hold stays stuck, so contacts slide only above "
                     "max(mu_stat, mu_kin) |F_N| = 200 |F_N|)")
+            if b.get("dt", SCENE_DT) != SCENE_DT:
+                why += f" at gammadot dt {b['dt']:g}" + "".join(
+                    f", the scenes' step {p.get('dt', SCENE_DT):g} having stopped{sweep_table.stopped_runs(p)}"
+                    for p in points_of(points, 20.0, 200.0, "no_reversal")
+                    if p.get("dt", SCENE_DT) > b["dt"])
     if a is None or b is None:
         return undecided(claim, PAPER["inhibits"], "(20, 0) or (20, 200) has no finished runs" +
                          (f" ({why})" if why else ""))
@@ -157,12 +170,14 @@ def claim_mu_min(search):
 
 def load_points(sweep_dir):
     sweep, points = sweep_table.study_points(sweep_dir, "sweeps/fig8_kinetic.toml",
-                                             ["contact.mu_stat", "contact.mu_kin", "contact.kinetic_law"])
+                                             ["contact.mu_stat", "contact.mu_kin", "contact.kinetic_law",
+                                              "run.dt"])
     for p in points:
         p["mu_stat"], p["mu_kin"] = p.pop("contact.mu_stat"), p.pop("contact.mu_kin")
         p["law"] = p.pop("contact.kinetic_law") or "eq7"  # the default law where not varied
+        p["dt"] = p.pop("run.dt") or SCENE_DT
     order = {pair: k for k, pair in enumerate(PAIRS)}
-    points.sort(key=lambda p: order.get((p["mu_stat"], p["mu_kin"], p["law"]), len(PAIRS)))
+    points.sort(key=lambda p: (order.get((p["mu_stat"], p["mu_kin"], p["law"]), len(PAIRS)), -p["dt"]))
     return sweep, points
 
 

@@ -163,7 +163,7 @@ TEST_F(SweepCli, EverySweepOfTheProjectExpands) {
   const std::map<std::string, std::string> runs = {
       {"example", "4 points, 8 runs"},          {"fig5_star", "12 points, 12 runs"},
       {"mu_range", "7 points, 21 runs"},        {"mu_min", "2 points, 4 runs"},
-      {"fig8_kinetic", "6 points, 12 runs"},    {"fig8_mu_min", "2 points, 4 runs"},
+      {"fig8_kinetic", "7 points, 14 runs"},    {"fig8_mu_min", "2 points, 4 runs"},
       {"fig9_gr", "4 points, 8 runs"},          {"fig9_attraction", "4 points, 8 runs"},
       {"fig13_joints", "6 points, 12 runs"},    {"star_stiff", "8 points, 8 runs"},
       {"floc_strength", "4 points, 4 runs"},    {"flow_cessation", "6 points, 6 runs"},

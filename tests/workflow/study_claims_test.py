@@ -151,6 +151,13 @@ claim = fig8.claim_inhibits(both)
 expect("fig8 (20, 200) stopped under both laws", claim, None)
 if "no_reversal" not in claim["flocsim"] or "r3" not in claim["flocsim"]:
     problems.append(f"fig8 the stable form's stopped runs not reported: {claim['flocsim']}")
+# The stable form stopped at the scenes' step and went through at half of it: judged there, and
+# said so with the stops.
+half = dict(pair(20, 200, False, 1.5, 3.0, law="no_reversal"), dt=5e-4)
+claim = fig8.claim_inhibits(both + [half])
+expect("fig8 (20, 200) by no_reversal at half the step", claim, True)
+if "gammadot dt 0.0005" not in claim["flocsim"] or "r3" not in claim["flocsim"]:
+    problems.append(f"fig8 the smaller step or the stops at the larger not said: {claim['flocsim']}")
 # Where Eq. 7 went through, it is the one judged.
 expect("fig8 (20, 200) by eq7 before no_reversal",
        fig8.claim_inhibits([pair(20, 0, True, 4.0, 6.0), pair(20, 200, True, 4.0, 6.0),
