@@ -730,6 +730,16 @@ bool sweep_running(const fs::path& dir) {
   return held;
 }
 
+// Whether a writer has `trajectory` open now: flocsim's writer holds an exclusive flock on it
+// while the file is open (io/journaled_file.h), and a reader's shared lock does not conflict.
+bool trajectory_being_written(const fs::path& trajectory) {
+  const int fd = ::open(trajectory.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool held = ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  ::close(fd);
+  return held;
+}
+
 // The last progress line of a run's log (`flocsim run`: "strain X / Y (P%), R steps/s, ETA T"),
 // lines ended by '\n' or, on a terminal, '\r'.
 struct RunProgress {
@@ -772,8 +782,8 @@ std::string describe_age(double seconds) {
 
 // `flocsim sweep status DIR`: each run of DIR/plan.json as done (run.json), failed (run.json
 // "failed"), running or stopped half-way (started: a log or a trajectory, no run.json; running
-// while a `sweep run` holds DIR), or waiting (nothing written yet); the points analysed; a
-// search's bracket so far.
+// while its trajectory is being written), or waiting (nothing written yet); the points analysed;
+// a search's bracket so far.
 int status(const SweepOptions& o) {
   const fs::path dir = o.dir;
   const fs::path plan_path = dir / kPlanFile;
@@ -812,8 +822,13 @@ int status(const SweepOptions& o) {
         if (state == "failed") r["reason"] = done.value("reason", std::string("?"));
         if (done.contains("strain_reached")) r["strain"] = done.at("strain_reached");
       } else if (fs::exists(run_dir / "run.h5") || fs::exists(run_dir / "run.log")) {  // started
-        state = running ? "running" : "stopped";
-        if (progress && running) {
+        // Running: its trajectory is being written, or, while a sweep holds DIR, it is about to
+        // be (a log, no trajectory yet). A half-way run that the sweep has not come back to yet
+        // is stopped.
+        const bool live = trajectory_being_written(run_dir / "run.h5") ||
+                          (running && !fs::exists(run_dir / "run.h5"));
+        state = live ? "running" : "stopped";
+        if (progress && live) {
           r["steps_per_s"] = progress->steps_per_s;
           r["eta"] = progress->eta;
         }

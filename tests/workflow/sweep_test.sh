@@ -63,6 +63,10 @@ done
 [ -n "$half" ] || fail "no half-way run with a checkpoint after the kill"
 echo "sweep_test: killed after $(finished_runs) finished runs; $half at its $checkpoint"
 "$flocsim" sweep status out --json > status_stopped.json || fail "sweep status failed after the kill"
+# With the directory held again (as a resumed sweep holds it before it comes back to the run), the
+# half-way run, whose trajectory no one writes, is still stopped.
+flock out/.sweep.lock "$flocsim" sweep status out --json > status_held.json ||
+  fail "sweep status failed with the directory held"
 /usr/bin/python3 - "$(basename "$half")" "$(finished_runs)" <<'PY' || fail "sweep status: see above"
 import json, sys
 half, finished = sys.argv[1], int(sys.argv[2])
@@ -75,6 +79,9 @@ stopped = json.load(open("status_stopped.json"))
 runs = {r["run"]: r for r in stopped["runs"]}
 if stopped["running"] or len(runs) != 8:
     problems.append(f"after the kill: running {stopped['running']}, {len(runs)} runs")
+held = {r["run"]: r for r in json.load(open("status_held.json"))["runs"]}
+if held[half]["state"] != "stopped":
+    problems.append(f"with the directory held, the half-way run reads {held[half]['state']}")
 if runs[half]["state"] != "stopped" or not runs[half].get("strain", 0) > 0 or runs[half].get("strain_target") != 0.4:
     problems.append(f"the half-way run after the kill: {runs[half]}")
 if stopped["counts"]["done"] != finished or sum(stopped["counts"].values()) != 8:
