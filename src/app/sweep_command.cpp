@@ -720,9 +720,9 @@ int report(const SweepOptions& o) {
 
 // ---- status ------------------------------------------------------------------------------------
 
-// Whether a `sweep run` (DirectoryLock) holds DIR now: its flock cannot be shared.
-bool sweep_running(const fs::path& dir) {
-  const fs::path path = dir / ".sweep.lock";
+// Whether another process holds an exclusive flock on `path` now (a shared one does not
+// conflict with the shared lock tried here); false if the file does not exist.
+bool exclusively_locked(const fs::path& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return false;
   const bool held = ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
@@ -730,15 +730,12 @@ bool sweep_running(const fs::path& dir) {
   return held;
 }
 
+// Whether a `sweep run` (DirectoryLock) holds DIR now.
+bool sweep_running(const fs::path& dir) { return exclusively_locked(dir / ".sweep.lock"); }
+
 // Whether a writer has `trajectory` open now: flocsim's writer holds an exclusive flock on it
-// while the file is open (io/journaled_file.h), and a reader's shared lock does not conflict.
-bool trajectory_being_written(const fs::path& trajectory) {
-  const int fd = ::open(trajectory.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return false;
-  const bool held = ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
-  ::close(fd);
-  return held;
-}
+// while the file is open (io/journaled_file.h).
+bool trajectory_being_written(const fs::path& trajectory) { return exclusively_locked(trajectory); }
 
 // The last progress line of a run's log (`flocsim run`: "strain X / Y (P%), R steps/s, ETA T"),
 // lines ended by '\n' or, on a terminal, '\r'.
