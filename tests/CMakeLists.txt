@@ -69,11 +69,11 @@ add_test(NAME study_claims_test
 set_tests_properties(study_claims_test PROPERTIES LABELS workflow TIMEOUT 120)
 
 # Sweeps through Snakemake (workflow/): the CI sweep on 2 local cores, killed half-way and
-# resumed; a threshold search; the same sweep through a one-node Slurm cluster (skipped, saying
+# resumed; a sweep stopped by SIGTERM, whose runs checkpoint; a threshold search; the same sweep through a one-node Slurm cluster (skipped, saying
 # why, where Slurm cannot start); CI-sized Fig. 6 and Fig. 7(a) studies through their gallery plots. One at a
 # time: each keeps 2 cores busy.
 if(TARGET flocsim)
-  foreach(case sweep search slurm_sweep failed_sweep study_plots)
+  foreach(case sweep stop_sweep search slurm_sweep failed_sweep study_plots)
     add_test(NAME ${case}_test
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/${case}_test.sh
                      $<TARGET_FILE:flocsim> ${PROJECT_BINARY_DIR}/${case}_test)

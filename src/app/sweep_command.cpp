@@ -143,34 +143,59 @@ class DirectoryLock {
   int fd_ = -1;
 };
 
-pid_t g_child = 0;
+pid_t g_child = 0;           // the child's process group (its pid)
+volatile sig_atomic_t g_forwarded = 0;  // a signal was forwarded to it
 extern "C" void forward_signal(int sig) {
-  if (g_child > 0) ::kill(g_child, sig);
+  // A hangup (the terminal closed) stops the runs as SIGTERM does: they checkpoint.
+  if (g_child > 0) ::kill(-g_child, sig == SIGHUP ? SIGTERM : sig);
+  g_forwarded = 1;
 }
 
-// Runs argv, forwarding SIGINT/SIGTERM to it (snakemake stops its jobs, which checkpoint).
+// Runs argv in a process group of its own and forwards SIGINT/SIGTERM/SIGHUP to the whole group: to
+// snakemake, which on a signal only waits for its jobs, and to the runs themselves, which
+// checkpoint and stop (`flocsim run`, README.md). After a forwarded signal it returns only once
+// every process of the group has ended (at most kDrainSeconds), so that a run still writing its
+// checkpoint is not left behind by a sweep that a user restarts at once.
 int spawn(const std::vector<std::string>& argv) {
+  constexpr double kDrainSeconds = 60.0;  // longer than a run's 20 s wait for a step to end
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error(fmt::format("fork: {}", std::strerror(errno)));
   if (pid == 0) {
+    ::setpgid(0, 0);
     ::execvp(args[0], args.data());
     fmt::print(stderr, "flocsim sweep: cannot run {}: {}\n", argv[0], std::strerror(errno));
     ::_exit(127);
   }
+  ::setpgid(pid, pid);  // also here: a signal may come before the child has run
+  g_forwarded = 0;
   g_child = pid;
-  struct sigaction forward {}, old_int {}, old_term {};
+  struct sigaction forward {}, old_int {}, old_term {}, old_hup {};
   forward.sa_handler = forward_signal;
   sigemptyset(&forward.sa_mask);
   sigaction(SIGINT, &forward, &old_int);
   sigaction(SIGTERM, &forward, &old_term);
+  sigaction(SIGHUP, &forward, &old_hup);
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
+  if (g_forwarded) {
+    const auto start = std::chrono::steady_clock::now();
+    bool announced = false;
+    while (::kill(-pid, 0) == 0 &&
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() <
+               kDrainSeconds) {
+      if (!announced)
+        fmt::print(stderr, "flocsim sweep: waiting for the runs to write their checkpoints\n");
+      announced = true;
+      ::usleep(100000);
+    }
+  }
   sigaction(SIGINT, &old_int, nullptr);
   sigaction(SIGTERM, &old_term, nullptr);
+  sigaction(SIGHUP, &old_hup, nullptr);
   g_child = 0;
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   return 128 + WTERMSIG(status);

@@ -49,7 +49,9 @@ for _ in $(seq 1200); do
   sleep 0.1
 done
 [ -n "$half" ] || fail "no run reached 30 % within 120 s"
-kill -KILL -- "-$leader"
+# Every process of the sweep's session (setsid): the sweep runs snakemake in a process group of
+# its own, as a lost node loses them all.
+pkill -KILL -s "$leader"
 wait "$leader" 2> /dev/null || true
 sleep 0.5
 # The half-way run: one left without run.json whose trajectory holds a checkpoint past strain 0

@@ -20,7 +20,10 @@ else
   rm -f run.h5 run.h5.journal
 fi
 set +e
-"$flocsim" run scene.toml -o run.h5 "${resume[@]+"${resume[@]}"}" 2>&1 | tee run.out
+# A signal to the sweep reaches every process of its group: `flocsim run` then checkpoints and
+# stops, and tee, ignoring it, stays to pass on what the run writes until then.
+"$flocsim" run scene.toml -o run.h5 "${resume[@]+"${resume[@]}"}" 2>&1 |
+  (trap '' INT TERM HUP; exec tee run.out)
 status=${PIPESTATUS[0]}
 set -e
 if [ "$status" -eq 3 ]; then
