@@ -25,6 +25,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "dynamics/friction.h"
 #include "dynamics/initial_configuration.h"
 #include "dynamics/neighbor_search.h"
 #include "dynamics/simulation.h"
@@ -43,6 +44,7 @@ double peak_rss_mib() {
 
 struct Totals {
   double contacts = 0, stuck = 0, coulomb = 0, factorizations = 0, cg = 0, floor_binds = 0;
+  double release_passes = 0, normal_passes = 0, direction_passes = 0;  // what called the re-solves
   double new_pattern = 0, new_epoch = 0, stale = 0;  // why the factorisations were made
   double relinearized = 0;  // contacts whose repulsion was linearised again (Newton)
   double kinetic_over_holding = 0;  // sliding contacts with mu_kin |F_N| > holding force
@@ -56,6 +58,9 @@ struct Totals {
     contacts += d.contacts;
     stuck += d.stuck;
     coulomb += d.coulomb_iterations;
+    release_passes += d.coulomb_release_passes;
+    normal_passes += d.coulomb_normal_passes;
+    direction_passes += d.coulomb_direction_passes;
     factorizations += d.factorizations;
     new_pattern += d.factorizations_new_pattern;
     new_epoch += d.factorizations_new_epoch;
@@ -246,6 +251,11 @@ int main(int argc, char** argv) {
              totals.contacts / n, totals.stuck / n, totals.coulomb / n, totals.factorizations / n,
              totals.cg / n, totals.floor_binds / n, totals.relinearized / n,
              totals.kinetic_over_holding / n, totals.largest_cluster);
+  fmt::print("  re-solves     {:.2f} a step after a stuck contact was released, {:.2f} after only "
+             "normal rows changed (floor, Newton), {:.2f} to re-aim kinetic forces (at most {} a "
+             "solve)\n",
+             totals.release_passes / n, totals.normal_passes / n, totals.direction_passes / n,
+             flocsim::kMaxDirectionPasses);
   fmt::print("  factorised    {:.3f} a step because the rows' pattern had none (a contact came or "
              "went), {:.3f} at a new epoch (every {} steps), {:.3f} because the kept factor no "
              "longer served\n",

@@ -386,7 +386,8 @@ void Simulation::solve_constraints() {
     }
   std::erase_if(factorization_of_cluster_,
                 [&](const auto& entry) { return entry.second.last_evaluation != evaluations_; });
-  std::vector<int> iterations(nc, 0), failures(nc, 0);
+  std::vector<CoulombPasses> passes(nc);
+  std::vector<int> failures(nc, 0);
   // Work items: each cluster of several fibers alone, lone fibers (the last of `order`, in fiber
   // order) in runs of kLoneFibersPerItem, so that neighbouring fibers share a thread and fewer
   // cache lines of the per-segment arrays go back and forth between the cores (fig3c on 2
@@ -427,7 +428,7 @@ void Simulation::solve_constraints() {
         chain_segments = s_.segments_of(f);
         continue;
       }
-      if (!solve_cluster(clusters[cluster], thread, cache[cluster], iterations[cluster]))
+      if (!solve_cluster(clusters[cluster], thread, cache[cluster], passes[cluster]))
         failures[cluster] = 1;
     }
     if (chain_count == 0) return;
@@ -441,7 +442,10 @@ void Simulation::solve_constraints() {
   if (interrupt_requested())
     throw StepInterrupted(fmt::format("interrupted during step {}", s_.step + 1));
   for (int k = 0; k < nc; ++k) {
-    diag_.coulomb_iterations += iterations[k];
+    diag_.coulomb_iterations += passes[k].total();
+    diag_.coulomb_release_passes += passes[k].release;
+    diag_.coulomb_normal_passes += passes[k].normal;
+    diag_.coulomb_direction_passes += passes[k].direction;
     diag_.solver_failures += failures[k];
     if (cache[k]) {
       diag_.factorizations += static_cast<int>(cache[k]->factorizations);
@@ -480,7 +484,7 @@ void Simulation::solve_constraints() {
 }
 
 bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
-                               ClusterFactorization* cache, int& iterations) {
+                               ClusterFactorization* cache, CoulombPasses& passes) {
   RowSystemSolver& solver = *solvers_[thread];
   const int rpj = rows_per_joint(P_);
   std::vector<int> cluster_contacts;  // contacts whose friction this cluster decides
@@ -535,7 +539,8 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
     // the solve that released it), first along its static force (the direction of impending
     // slip), then along its solved slip while that keeps a positive component along the
     // impending slip (friction.h).
-    bool released = false, redirected = false;
+    // released: a row changed (friction_released: a stuck contact's, by the Coulomb law).
+    bool released = false, friction_released = false, redirected = false;
     for (int c : cluster_contacts) {
       Contact& k = contacts_[c];
       const int normal = normal_row_[c];
@@ -601,7 +606,7 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
           kinetic_direction_[c] = k.friction.normalized();
           release_F_N_[c] = k.F_N;
           k.friction = kinetic_friction_force(mu_kin, k.F_N, k.friction);
-          released = true;
+          released = friction_released = true;
         }
       } else if (mu_kin > 0.0) {
         // |F_N| of the releasing solve, or the floor once it binds (friction.h).
@@ -615,11 +620,16 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
       }
     }
     if (!released && !redirected) {
-      if (iterations > 0) resolve_seconds_[thread] += seconds_since(first_pass_end);
+      if (passes.total() > 0) resolve_seconds_[thread] += seconds_since(first_pass_end);
       return true;
     }
-    if (!released) ++direction_passes;
-    if (iterations++ == 0) first_pass_end = Clock::now();
+    if (passes.total() == 0) first_pass_end = Clock::now();
+    if (friction_released)
+      ++passes.release;
+    else if (released)
+      ++passes.normal;
+    else
+      ++passes.direction, ++direction_passes;
 
     // Solve again from the free velocities with the new kinetic loads.
     for (int f : fibers)

@@ -44,7 +44,10 @@ struct StepDiagnostics {
   // Sliding contacts whose kinetic force mu_kin |F_N| exceeds the force that held them stuck:
   // no self-consistent sliding exists there and the slip reverses within the step (friction.h).
   int kinetic_over_holding = 0;
-  int coulomb_iterations = 0;   // re-solves of the active set, summed over clusters
+  int coulomb_iterations = 0;   // re-solves of the active set, summed over clusters; of them
+  int coulomb_release_passes = 0;    // ... after the Coulomb law released a stuck contact,
+  int coulomb_normal_passes = 0;     // ... after only normal rows changed (floor, Newton pass),
+  int coulomb_direction_passes = 0;  // ... that only re-aimed sliding contacts' kinetic force
   int clusters = 0;             // clusters with stuck contacts (>= 2 fibers or self-contact)
   int largest_cluster = 0;      // fibers in the largest such cluster
   int solver_failures = 0;      // singular cluster systems (should stay 0)
@@ -160,8 +163,13 @@ class Simulation {
   static constexpr double kUnpredictedClosure = 0.1;
   void wrap();
 
+  // Re-solves of one cluster's active set, by what called for each (StepDiagnostics).
+  struct CoulombPasses {
+    int release = 0, normal = 0, direction = 0;
+    int total() const { return release + normal + direction; }
+  };
   bool solve_cluster(const std::vector<int>& fibers, int thread, ClusterFactorization* cache,
-                     int& iterations);
+                     CoulombPasses& passes);
   bool couples(int contact) const;
   void set_free_velocity(int seg);
   // Velocity of b's contact point relative to a's, with b's image velocity in `box` [b gammadot].

@@ -269,6 +269,12 @@ TEST(Friction, SlidingContactMovesAsTheMobilitiesGiveWhenTheKineticForceIsBelowT
   EXPECT_LE((c.friction - F_kin).norm(), 1e-12 * f)
       << "friction " << c.friction.transpose() << ", by hand " << F_kin.transpose();
   EXPECT_EQ(sim.diagnostics().kinetic_over_holding, 0);
+  // One re-solve, after the release; its slip is along the impending slip (W diagonal), so no
+  // pass re-aims the force, and the normal row holds (the pair is pressed).
+  EXPECT_EQ(sim.diagnostics().coulomb_release_passes, 1);
+  EXPECT_EQ(sim.diagnostics().coulomb_direction_passes, 0);
+  EXPECT_EQ(sim.diagnostics().coulomb_normal_passes, 0);
+  EXPECT_EQ(sim.diagnostics().coulomb_iterations, 1);
 }
 
 TEST(Friction, KineticForceAboveTheHoldingForceIsNotCappedAndActsAlongTheImpendingSlip) {

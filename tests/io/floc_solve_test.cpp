@@ -84,11 +84,19 @@ TEST(FlocSolve, NoReversalIsTheDefaultLawAtTheLargerCoefficientStepForStep) {
   };
   Simulation held(law(10.0, 20.0, KineticLaw::no_reversal), floc.state, 1),
       larger(law(20.0, 20.0, KineticLaw::eq7), floc.state, 1);
-  long released = 0, held_above_mu_stat = 0;
+  long released = 0, held_above_mu_stat = 0, direction_passes = 0;
   for (int k = 0; k < 20; ++k) {
     held.step();
     larger.step();
-    EXPECT_EQ(held.diagnostics().kinetic_over_holding, 0);
+    const StepDiagnostics &a = held.diagnostics(), &b = larger.diagnostics();
+    EXPECT_EQ(a.kinetic_over_holding, 0);
+    // The same re-solves, for the same reasons.
+    EXPECT_EQ(a.coulomb_release_passes, b.coulomb_release_passes) << "step " << k;
+    EXPECT_EQ(a.coulomb_normal_passes, b.coulomb_normal_passes) << "step " << k;
+    EXPECT_EQ(a.coulomb_direction_passes, b.coulomb_direction_passes) << "step " << k;
+    EXPECT_EQ(a.coulomb_iterations, a.coulomb_release_passes + a.coulomb_normal_passes +
+                                        a.coulomb_direction_passes);
+    direction_passes += a.coulomb_direction_passes;
     for (const Contact& c : held.contacts()) {
       released += !c.stuck;
       held_above_mu_stat += c.stuck && c.friction.norm() > 10.0 * std::abs(c.F_N);
@@ -96,6 +104,7 @@ TEST(FlocSolve, NoReversalIsTheDefaultLawAtTheLargerCoefficientStepForStep) {
   }
   EXPECT_GT(released, 0);             // the bound max(mu_stat, mu_kin) |F_N| acted
   EXPECT_GT(held_above_mu_stat, 20);  // and mu_stat alone would have released these
+  EXPECT_GT(direction_passes, 0);     // the sliding contacts' forces were re-aimed
   EXPECT_EQ(held.state().r, larger.state().r);
   for (int s = 0; s < held.state().segments(); ++s)
     EXPECT_EQ(held.state().q[s].coeffs(), larger.state().q[s].coeffs());
