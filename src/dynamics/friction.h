@@ -48,8 +48,8 @@
 //     default law at (max(mu_stat, mu_kin), mu_kin), step for step. It does nothing for the
 //     contacts that do slide: where their gain (above) passes 1, F_N grows from step to step
 //     through the friction's torque (the 160-fiber (20, 200) run stops so at strain 10 at
-//     gammadot dt = 1e-3, and goes on at 5e-4, where the gain's 1/(k dt) is twice as large;
-//     README.md, Friction).
+//     gammadot dt = 1e-3, and goes on at 5e-4, where the gain's 1/(k dt) is twice as large,
+//     to strain 1382.8; README.md, Friction).
 // The direction depends only on the cluster's own solves, so results stay the same on any thread
 // count, and nothing of it outlives the step (a resumed run repeats it).
 #pragma once
