@@ -650,6 +650,18 @@ int search(const Sweep& sweep, const RunSettings& s) {
                  q.key, fmt::join(values, ", "));
     }
     if (const int status = call_snakemake(s); status != 0) return status;
+    // Snakemake may stop short of the round's analyses where --snakemake-arg gave it targets
+    // (one run first) or --dry-run: the round is judged on the next call.
+    int missing = 0;
+    for (const auto& a : asked)
+      for (const auto& [v, id] : a) missing += !fs::exists(s.dir / "points" / (id + ".json"));
+    if (missing > 0) {
+      fmt::print(stderr, "flocsim sweep: search round {}: {} of its points not analysed yet (the "
+                         "--snakemake-arg targets or options stopped short of them); the same "
+                         "command without them goes on with the search\n", round, missing);
+      write_result();
+      return kExitOk;
+    }
     const std::map<std::string, const SweepPoint*> point_of_id = [&] {
       std::map<std::string, const SweepPoint*> m;
       for (const SweepPoint& p : points) m[p.id] = &p;

@@ -13,6 +13,12 @@ rm -rf "$work"
 mkdir -p "$work"
 cp "$here/tiny_scene.toml" "$here/search_sweep.toml" "$here/search_grid_sweep.toml" "$work/"
 cd "$work"
+# Snakemake told to stop short of the round (here --dry-run; so too targets of one run): the
+# search says so and ends without an error, judging nothing.
+"$flocsim" sweep run search_sweep.toml -o out --cores 2 --snakemake-arg=--dry-run > dry.log 2>&1 ||
+  { echo "search_test: FAIL: a dry run of the search failed: $(tail -5 dry.log)" >&2; exit 1; }
+grep -q "not analysed yet" dry.log ||
+  { echo "search_test: FAIL: a dry run did not say that the round waits: $(tail -5 dry.log)" >&2; exit 1; }
 "$flocsim" sweep run search_sweep.toml -o out --cores 2 > search.log 2>&1 ||
   { echo "search_test: FAIL: the search failed: $(tail -20 search.log)" >&2; exit 1; }
 grep "the verdict changes" search.log
