@@ -509,7 +509,7 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
   // Whether the rows differ from the last solve's only by rows made dead since (the solver then
   // patches the matrix it assembled; a Newton pass changes a live row, so it assembles anew).
   bool rows_only_released = false;
-  for (int direction_passes = 0;;) {
+  for (;;) {
     if (interrupt_requested()) return true;  // solve_constraints throws once all have stopped
     row_ids.clear();
     for (int f : fibers) {
@@ -611,7 +611,7 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
       } else if (mu_kin > 0.0) {
         // |F_N| of the releasing solve, or the floor once it binds (friction.h).
         if (normal_released_[c]) release_F_N_[c] = normal_floor_;
-        if (direction_passes < kMaxDirectionPasses)
+        if (passes.direction < kMaxDirectionPasses)
           kinetic_direction_[c] = kinetic_friction_direction(
               holding_force_[c], contact_slip_velocity(k), kinetic_direction_[c]);
         const Vec3 F = kinetic_friction_force(mu_kin, release_F_N_[c], kinetic_direction_[c]);
@@ -629,7 +629,7 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
     else if (released)
       ++passes.normal;
     else
-      ++passes.direction, ++direction_passes;
+      ++passes.direction;
 
     // Solve again from the free velocities with the new kinetic loads.
     for (int f : fibers)
