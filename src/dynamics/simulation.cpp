@@ -480,7 +480,8 @@ void Simulation::solve_constraints() {
         std::max(diag_.max_approach_per_step, -dt * c.n.dot(contact_relative_velocity(c, b)));
   }
   for (char held : normal_released_) diag_.normal_floor_binds += held;
-  for (char passes : relinearized_) diag_.normal_relinearized += passes > 0 ? 1 : 0;
+  for (char relinearizations : relinearized_)
+    diag_.normal_relinearized += relinearizations > 0 ? 1 : 0;
 }
 
 bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
