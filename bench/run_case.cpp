@@ -6,6 +6,7 @@
 //   ./build/bench/run_case scenes/fig3a.toml --state tests/data/fig3a_floc_state.h5 --strain 2
 //   ./build/bench/run_case SCENE --strain 4 --stick-slip      # also the contacts' slip episodes
 //   ./build/bench/run_case SCENE --state STATE.h5 --strain 0.5 --direct  # every solve exact
+//   ./build/bench/run_case SCENE --state STATE.h5 --strain 0.01 --per-step  # a line per step
 //
 // --state starts from the last frame of a trajectory (its own scene, with the --set overrides,
 // then sets the model) and shears a further --strain; otherwise the scene's fibers are placed from run.seed and sheared
@@ -159,6 +160,7 @@ int main(int argc, char** argv) {
   int threads = 1;
   bool stick_slip = false;
   bool direct = false;
+  bool per_step = false;
   app.add_option("scene", scene_path, "scene file (TOML)")->required()->check(CLI::ExistingFile);
   app.add_option("--strain", strain, "strain to shear (default: the scene's run.strain)")
       ->check(CLI::PositiveNumber);
@@ -169,6 +171,9 @@ int main(int argc, char** argv) {
   app.add_flag("--direct", direct,
                "refactorise every cluster solve instead of iterating on a kept factor (the exact "
                "solve the iterative one is measured against)");
+  app.add_flag("--per-step", per_step,
+               "print each step: its wall time, re-solves by cause, factorisations, CG iterations, "
+               "substeps");
   app.add_flag("--stick-slip", stick_slip,
                "also follow the contacts' slip episodes (their lengths, and how near the bound a "
                "contact sticks again)");
@@ -215,9 +220,22 @@ int main(int argc, char** argv) {
   StickSlip episodes(P.spec.mu_stat);
   const long rebuilds_before = sim.candidate_list_rebuilds();
   const auto t0 = std::chrono::steady_clock::now();
+  auto t_step = t0;
   for (std::int64_t k = 1; k <= steps; ++k) {
     sim.step();
     totals.add(sim.diagnostics());
+    if (per_step) {
+      const auto now = std::chrono::steady_clock::now();
+      const flocsim::StepDiagnostics& d = sim.diagnostics();
+      fmt::print("  step {:6d}  {:8.1f} ms  contacts {:4d} ({:4d} stuck)  re-solves {:2d} "
+                 "(release {:2d}, normal {:2d}, direction {:2d})  relinearised {:2d}  "
+                 "factorisations {:2d}  CG {:4d}  substeps {:2d}\n",
+                 k, 1e3 * std::chrono::duration<double>(now - t_step).count(), d.contacts,
+                 d.stuck, d.coulomb_iterations, d.coulomb_release_passes,
+                 d.coulomb_normal_passes, d.coulomb_direction_passes, d.normal_relinearized,
+                 d.factorizations, d.cg_iterations, d.substeps);
+      t_step = now;
+    }
     for (const flocsim::Contact& c : sim.contacts()) totals.least_gap = std::min(totals.least_gap, c.h);
     if (stick_slip) episodes.add(sim.contacts(), sim.state().strain);
     if (k % std::max<std::int64_t>(1, steps / 10) == 0 && k < steps) {

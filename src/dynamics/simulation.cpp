@@ -446,6 +446,7 @@ void Simulation::solve_constraints() {
     diag_.coulomb_release_passes += passes[k].release;
     diag_.coulomb_normal_passes += passes[k].normal;
     diag_.coulomb_direction_passes += passes[k].direction;
+    diag_.kinetic_reaiming_passes = std::max(diag_.kinetic_reaiming_passes, passes[k].reaiming);
     diag_.solver_failures += failures[k];
     if (cache[k]) {
       diag_.factorizations += static_cast<int>(cache[k]->factorizations);
@@ -542,6 +543,14 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
     // impending slip (friction.h).
     // released: a row changed (friction_released: a stuck contact's, by the Coulomb law).
     bool released = false, friction_released = false, redirected = false;
+    // The kinetic directions are re-aimed in at most kMaxDirectionPasses evaluations of the
+    // solve, whatever those passes were called for: Newton and release passes go on re-aiming
+    // otherwise, and in a jammed floc at mu_kin = mu_stat = 20 each re-aim of forces of
+    // 20 |F_N| moves the contacts that Newton is converging, so that it gives up on them
+    // (kMaxRelinearizations), they drop to the floor while they overlap, the pairs close by
+    // several h_c a step and the steps are split (bench/README.md, "Kinetic friction: re-aims").
+    const bool reaim = passes.reaiming < kMaxDirectionPasses;
+    bool reaimed = false;
     for (int c : cluster_contacts) {
       Contact& k = contacts_[c];
       const int normal = normal_row_[c];
@@ -612,14 +621,17 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
       } else if (mu_kin > 0.0) {
         // |F_N| of the releasing solve, or the floor once it binds (friction.h).
         if (normal_released_[c]) release_F_N_[c] = normal_floor_;
-        if (passes.direction < kMaxDirectionPasses)
+        if (reaim) {
           kinetic_direction_[c] = kinetic_friction_direction(
               holding_force_[c], contact_slip_velocity(k), kinetic_direction_[c]);
+          reaimed = true;
+        }
         const Vec3 F = kinetic_friction_force(mu_kin, release_F_N_[c], kinetic_direction_[c]);
         if ((F - k.friction).norm() > 1e-6 * (1e-12 + F.norm())) redirected = true;
         k.friction = F;
       }
     }
+    if (reaimed) ++passes.reaiming;
     if (!released && !redirected) {
       if (passes.total() > 0) resolve_seconds_[thread] += seconds_since(first_pass_end);
       return true;

@@ -5,6 +5,9 @@
 // running one's steps bit for bit, on one thread or two.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
+#include "dynamics/friction.h"
 #include "dynamics/simulation.h"
 #include "io/h5md.h"
 #include "io/scene.h"
@@ -108,6 +111,28 @@ TEST(FlocSolve, NoReversalIsTheDefaultLawAtTheLargerCoefficientStepForStep) {
   EXPECT_EQ(held.state().r, larger.state().r);
   for (int s = 0; s < held.state().segments(); ++s)
     EXPECT_EQ(held.state().q[s].coeffs(), larger.state().q[s].coeffs());
+}
+
+TEST(FlocSolve, KineticForcesAreReaimedInAtMostTheBoundedPasses) {
+  // At (mu_stat, mu_kin) = (20, 20) the floc's solves release contacts after the first re-aims
+  // of the sliding ones have begun, so a solve makes more passes than re-aim; the re-aims stop
+  // at kMaxDirectionPasses evaluations whatever the later passes were for (friction.h). Re-aiming
+  // on every release and Newton pass instead (the rule before) re-aimed in 5 of step 4's 6.
+  Floc floc = load_floc();
+  floc.P.spec.mu_kin = 20.0;
+  Simulation sim(floc.P, floc.state, 1);
+  int most_reaims = 0, steps_over_the_bound = 0;
+  for (int k = 0; k < 20; ++k) {
+    sim.step();
+    const StepDiagnostics& d = sim.diagnostics();
+    EXPECT_LE(d.kinetic_reaiming_passes, kMaxDirectionPasses) << "step " << k;
+    EXPECT_LE(d.kinetic_reaiming_passes, d.coulomb_iterations) << "step " << k;
+    most_reaims = std::max(most_reaims, d.kinetic_reaiming_passes);
+    // One cluster solved here (the floc): more passes than the bound on re-aims.
+    steps_over_the_bound += d.coulomb_iterations > kMaxDirectionPasses;
+  }
+  EXPECT_EQ(most_reaims, kMaxDirectionPasses);  // the bound was reached
+  EXPECT_GT(steps_over_the_bound, 0);           // and the solve went on past it
 }
 
 }  // namespace
