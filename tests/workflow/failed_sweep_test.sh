@@ -7,14 +7,9 @@
 # and that a point with one stopped run of two is pooled over the other (analyze_point.py).
 # Usage: failed_sweep_test.sh FLOCSIM WORK_DIR
 set -euo pipefail
-flocsim=$1
-work=$2
 here=$(cd "$(dirname "$0")" && pwd)
-rm -rf "$work"
-mkdir -p "$work"
-cp "$here/tiny_scene.toml" "$here/failed_sweep.toml" "$work/"
-cd "$work"
-fail() { echo "failed_sweep_test: FAIL: $*" >&2; exit 1; }
+source "$here/common.sh"
+start_test failed_sweep_test "$1" "$2" tiny_scene.toml failed_sweep.toml
 
 "$flocsim" sweep run failed_sweep.toml -o out --cores 2 > first.log 2>&1 ||
   fail "the sweep stopped at the failed runs: $(tail -20 first.log)"

@@ -6,21 +6,17 @@
 # (search_grid_sweep.toml): one bisection per first-bin width, each holding its own g.
 # Usage: search_test.sh FLOCSIM WORK_DIR
 set -euo pipefail
-flocsim=$1
-work=$2
 here=$(cd "$(dirname "$0")" && pwd)
-rm -rf "$work"
-mkdir -p "$work"
-cp "$here/tiny_scene.toml" "$here/search_sweep.toml" "$here/search_grid_sweep.toml" "$work/"
-cd "$work"
+source "$here/common.sh"
+start_test search_test "$1" "$2" tiny_scene.toml search_sweep.toml search_grid_sweep.toml
 # Snakemake told to stop short of the round (here --dry-run; so too targets of one run): the
 # search says so and ends without an error, judging nothing.
 "$flocsim" sweep run search_sweep.toml -o out --cores 2 --snakemake-arg=--dry-run > dry.log 2>&1 ||
-  { echo "search_test: FAIL: a dry run of the search failed: $(tail -5 dry.log)" >&2; exit 1; }
+  fail "a dry run of the search failed: $(tail -5 dry.log)"
 grep -q "not analysed yet" dry.log ||
-  { echo "search_test: FAIL: a dry run did not say that the round waits: $(tail -5 dry.log)" >&2; exit 1; }
+  fail "a dry run did not say that the round waits: $(tail -5 dry.log)"
 "$flocsim" sweep run search_sweep.toml -o out --cores 2 > search.log 2>&1 ||
-  { echo "search_test: FAIL: the search failed: $(tail -20 search.log)" >&2; exit 1; }
+  fail "the search failed: $(tail -20 search.log)"
 grep "the verdict changes" search.log
 /usr/bin/python3 - "$flocsim" <<'PY'
 import json, math, subprocess, sys
@@ -58,7 +54,7 @@ print(f"search_test: passed; g(first bin) = {g:.4f} in ({s['low']}, {s['high']}]
 PY
 
 "$flocsim" sweep run search_grid_sweep.toml -o grid --cores 2 > search_grid.log 2>&1 ||
-  { echo "search_test: FAIL: the grid search failed: $(tail -20 search_grid.log)" >&2; exit 1; }
+  fail "the grid search failed: $(tail -20 search_grid.log)"
 /usr/bin/python3 - "$flocsim" <<'PY'
 import json, math, subprocess, sys
 flocsim = sys.argv[1]

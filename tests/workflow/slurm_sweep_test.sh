@@ -6,15 +6,10 @@
 # Exit 77 (skipped, reason printed) where Slurm cannot start here, e.g. not root or no slurm-wlm.
 # Usage: slurm_sweep_test.sh FLOCSIM WORK_DIR
 set -euo pipefail
-flocsim=$1
-work=$2
 here=$(cd "$(dirname "$0")" && pwd)
 cluster_script="$here/../../scripts/slurm-one-node.sh"
-rm -rf "$work"
-mkdir -p "$work"
-cp "$here/tiny_scene.toml" "$here/tiny_sweep.toml" "$work/"
-cd "$work"
-fail() { echo "slurm_sweep_test: FAIL: $*" >&2; exit 1; }
+source "$here/common.sh"
+start_test slurm_sweep_test "$1" "$2" tiny_scene.toml tiny_sweep.toml
 
 status=0
 bash "$cluster_script" start "$work/slurm" || status=$?

@@ -8,14 +8,9 @@
 # does (a run stopped by a signal stops at an epoch boundary, so bit for bit).
 # Usage: stop_sweep_test.sh FLOCSIM WORK_DIR
 set -euo pipefail
-flocsim=$1
-work=$2
 here=$(cd "$(dirname "$0")" && pwd)
-rm -rf "$work"
-mkdir -p "$work"
-cp "$here/tiny_scene.toml" "$here/stop_sweep.toml" "$work/"
-cd "$work"
-fail() { echo "stop_sweep_test: FAIL: $*" >&2; exit 1; }
+source "$here/common.sh"
+start_test stop_sweep_test "$1" "$2" tiny_scene.toml stop_sweep.toml
 
 "$flocsim" sweep run stop_sweep.toml -o out --cores 2 > first.log 2>&1 &
 sweep=$!

@@ -17,20 +17,15 @@
 # every Fig. 13 point named as its case, the claims decided or null.
 # Usage: study_plots_test.sh FLOCSIM WORK_DIR
 set -euo pipefail
-flocsim=$1
-work=$2
 here=$(cd "$(dirname "$0")" && pwd)
 source_dir=$(cd "$here/../.." && pwd)
-rm -rf "$work"
-mkdir -p "$work"
-cp "$here/tiny_scene.toml" "$here/fig7_map_sweep.toml" "$here/fig6_search_sweep.toml" \
-  "$here/fig8_kinetic_sweep.toml" "$here/mu_range_sweep.toml" "$here/fig9_gr_sweep.toml" \
-  "$here/fig13_joints_sweep.toml" "$work/"
-cd "$work"
+source "$here/common.sh"
+start_test study_plots_test "$1" "$2" tiny_scene.toml fig7_map_sweep.toml fig6_search_sweep.toml \
+  fig8_kinetic_sweep.toml mu_range_sweep.toml fig9_gr_sweep.toml fig13_joints_sweep.toml
 "$flocsim" sweep run fig7_map_sweep.toml -o map --cores 2 > sweep.log 2>&1 ||
-  { echo "study_plots_test: FAIL: the sweep failed: $(tail -20 sweep.log)" >&2; exit 1; }
+  fail "the sweep failed: $(tail -20 sweep.log)"
 /usr/bin/python3 "$source_dir/gallery/fig7-curvature/plot_fig7.py" map --contacts-at 10 --out out \
-  > plot.log 2>&1 || { echo "study_plots_test: FAIL: plot_fig7.py failed: $(cat plot.log)" >&2; exit 1; }
+  > plot.log 2>&1 || fail "plot_fig7.py failed: $(cat plot.log)"
 /usr/bin/python3 - "$flocsim" <<'PY'
 import json, math, os, subprocess, sys
 flocsim = sys.argv[1]
@@ -74,12 +69,12 @@ cp -r map interim
 missing=$(ls interim/points | head -1)
 rm "interim/points/$missing"
 "$flocsim" sweep collect interim > /dev/null 2>&1 &&
-  { echo "study_plots_test: FAIL: collect took a sweep with a point missing" >&2; exit 1; }
+  fail "collect took a sweep with a point missing"
 "$flocsim" sweep collect interim --partial > collect.log 2>&1 ||
-  { echo "study_plots_test: FAIL: collect --partial failed: $(cat collect.log)" >&2; exit 1; }
+  fail "collect --partial failed: $(cat collect.log)"
 /usr/bin/python3 "$source_dir/gallery/fig7-curvature/plot_fig7.py" interim --contacts-at 10 \
   --out out_interim > plot_interim.log 2>&1 ||
-  { echo "study_plots_test: FAIL: plot_fig7.py on the interim table: $(cat plot_interim.log)" >&2; exit 1; }
+  fail "plot_fig7.py on the interim table: $(cat plot_interim.log)"
 /usr/bin/python3 - "${missing%.json}" <<'PY'
 import json, sys
 s = json.load(open("out_interim/summary.json"))
@@ -92,9 +87,9 @@ print("study_plots_test: interim table passed")
 PY
 
 "$flocsim" sweep run fig6_search_sweep.toml -o search --cores 2 > search.log 2>&1 ||
-  { echo "study_plots_test: FAIL: the Fig. 6 sweep failed: $(tail -20 search.log)" >&2; exit 1; }
+  fail "the Fig. 6 sweep failed: $(tail -20 search.log)"
 /usr/bin/python3 "$source_dir/gallery/fig6-stiffness/plot_fig6.py" search --out out6 > plot6.log 2>&1 ||
-  { echo "study_plots_test: FAIL: plot_fig6.py failed: $(cat plot6.log)" >&2; exit 1; }
+  fail "plot_fig6.py failed: $(cat plot6.log)"
 /usr/bin/python3 - <<'PY'
 import json, os, sys
 problems = []
@@ -126,9 +121,9 @@ print("study_plots_test: Fig. 6 passed; " + "; ".join(f"{t['stiffness']}: {t['ki
 PY
 
 "$flocsim" sweep run fig8_kinetic_sweep.toml -o kinetic --cores 2 > kinetic.log 2>&1 ||
-  { echo "study_plots_test: FAIL: the Fig. 8 sweep failed: $(tail -20 kinetic.log)" >&2; exit 1; }
+  fail "the Fig. 8 sweep failed: $(tail -20 kinetic.log)"
 /usr/bin/python3 "$source_dir/gallery/fig8-kinetic/plot_fig8.py" kinetic --out out8 > plot8.log 2>&1 ||
-  { echo "study_plots_test: FAIL: plot_fig8.py failed: $(cat plot8.log)" >&2; exit 1; }
+  fail "plot_fig8.py failed: $(cat plot8.log)"
 /usr/bin/python3 - "$flocsim" <<'PY'
 import json, os, subprocess, sys
 flocsim = sys.argv[1]
@@ -169,9 +164,9 @@ for study in "mu_range_sweep.toml mu-range/plot_mu_range.py mu_range.png 4" \
   read -r sweep script picture claims <<< "$study"
   dir=${sweep%_sweep.toml}
   "$flocsim" sweep run "$sweep" -o "$dir" --cores 2 > "$dir.log" 2>&1 ||
-    { echo "study_plots_test: FAIL: the sweep $sweep failed: $(tail -20 "$dir.log")" >&2; exit 1; }
+    fail "the sweep $sweep failed: $(tail -20 "$dir.log")"
   /usr/bin/python3 "$source_dir/gallery/$script" "$dir" --out "out_$dir" > "plot_$dir.log" 2>&1 ||
-    { echo "study_plots_test: FAIL: $script failed: $(cat "plot_$dir.log")" >&2; exit 1; }
+    fail "$script failed: $(cat "plot_$dir.log")"
   /usr/bin/python3 - "$dir" "$picture" "$claims" <<'PY'
 import json, os, sys
 dir, picture, claims = sys.argv[1], sys.argv[2], int(sys.argv[3])

@@ -9,14 +9,9 @@
 # run "stopped" at its strain after the kill, every run "done" at the end.
 # Usage: sweep_test.sh FLOCSIM WORK_DIR
 set -euo pipefail
-flocsim=$1
-work=$2
 here=$(cd "$(dirname "$0")" && pwd)
-rm -rf "$work"
-mkdir -p "$work"
-cp "$here/tiny_scene.toml" "$here/tiny_sweep.toml" "$work/"
-cd "$work"
-fail() { echo "sweep_test: FAIL: $*" >&2; exit 1; }
+source "$here/common.sh"
+start_test sweep_test "$1" "$2" tiny_scene.toml tiny_sweep.toml
 finished_runs() {
   local n=0 f
   for f in out/runs/*/run.json; do [ -f "$f" ] && n=$((n + 1)); done
