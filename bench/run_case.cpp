@@ -228,11 +228,12 @@ int main(int argc, char** argv) {
       const auto now = std::chrono::steady_clock::now();
       const flocsim::StepDiagnostics& d = sim.diagnostics();
       fmt::print("  step {:6d}  {:8.1f} ms  contacts {:4d} ({:4d} stuck)  re-solves {:2d} "
-                 "(release {:2d}, normal {:2d}, direction {:2d})  relinearised {:2d}  "
-                 "factorisations {:2d}  CG {:4d}  substeps {:2d}\n",
+                 "(release {:2d}, normal {:2d}, re-aim only {:2d}; re-aiming {})  "
+                 "relinearised {:2d}  factorisations {:2d}  CG {:4d}  substeps {:2d}\n",
                  k, 1e3 * std::chrono::duration<double>(now - t_step).count(), d.contacts,
                  d.stuck, d.coulomb_iterations, d.coulomb_release_passes,
-                 d.coulomb_normal_passes, d.coulomb_direction_passes, d.normal_relinearized,
+                 d.coulomb_normal_passes, d.coulomb_direction_passes, d.kinetic_reaiming_passes,
+                 d.normal_relinearized,
                  d.factorizations, d.cg_iterations, d.substeps);
       t_step = now;
     }

@@ -23,7 +23,8 @@
 // move relative to a's without friction). The first re-solve takes e = d0. Each later pass (in
 // at most kMaxDirectionPasses evaluations of the cluster's solve, counted over all its passes:
 // releases and Newton passes of the normal rows included) re-aims e along the solved slip du
-// while du . d0 > 0, and keeps e otherwise; a contact released after those keeps e = d0. With a scalar contact mobility W (du = du_free - W F) the two regimes are:
+// while du . d0 > 0, and keeps e otherwise; a contact released after those keeps e = d0.
+// With a scalar contact mobility W (du = du_free - W F) the two regimes are:
 //   mu_kin |F_N| < S: the self-consistent sliding solution du = W (S - mu_kin |F_N|) d0 exists,
 //     du stays along d0, and the passes converge to e = du/|du| (to round-off where the
 //     mobility is anisotropic and several contacts interact, within the bound on passes).

@@ -548,7 +548,8 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
     // otherwise, and in a jammed floc at mu_kin = mu_stat = 20 each re-aim of forces of
     // 20 |F_N| moves the contacts that Newton is converging, so that it gives up on them
     // (kMaxRelinearizations), they drop to the floor while they overlap, the pairs close by
-    // several h_c a step and the steps are split (bench/README.md, "Kinetic friction: re-aims").
+    // several h_c a step and the steps are split (bench/README.md, "Kinetic forces re-aimed in
+    // at most four passes").
     const bool reaim = passes.reaiming < kMaxDirectionPasses;
     bool reaimed = false;
     for (int c : cluster_contacts) {
