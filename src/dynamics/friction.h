@@ -20,10 +20,10 @@
 // diverge. The contact's normal row still ends the step at the force the friction leaves it.
 // The static force at release, F_s, is the force that held the contact stuck: |F_s| = S, the
 // holding force, and d0 = F_s / S the direction of impending slip (where b's contact point would
-// move relative to a's without friction). The first re-solve takes e = d0. Each later pass (in
-// at most kMaxDirectionPasses evaluations of the cluster's solve, counted over all its passes:
-// releases and Newton passes of the normal rows included) re-aims e along the solved slip du
-// while du . d0 > 0, and keeps e otherwise; a contact released after those keeps e = d0.
+// move relative to a's without friction). The first re-solve takes e = d0. A solve that changed
+// no row (no release, no Newton pass on a normal row, no floor) re-aims e along its solved slip du
+// while du . d0 > 0, and keeps e otherwise, in at most kMaxDirectionPasses such passes; so the
+// rows settle at fixed directions before each re-aim.
 // With a scalar contact mobility W (du = du_free - W F) the two regimes are:
 //   mu_kin |F_N| < S: the self-consistent sliding solution du = W (S - mu_kin |F_N|) d0 exists,
 //     du stays along d0, and the passes converge to e = du/|du| (to round-off where the
@@ -64,9 +64,9 @@
 
 namespace flocsim {
 
-// Bound on the evaluations of a cluster's solve that re-aim the kinetic-friction direction of
-// its sliding contacts, whatever else called for their re-solves (the stuck -> sliding changes
-// always terminate: a released contact stays released for the step).
+// Bound on the passes of a cluster's solve that re-aim the kinetic-friction direction of its
+// sliding contacts, each after a solve that changed no row (the stuck -> sliding changes always
+// terminate: a released contact stays released for the step).
 inline constexpr int kMaxDirectionPasses = 4;
 
 // Relative compliance of the stuck-contact rows (see ConstraintRow): a stuck contact slips at

@@ -543,15 +543,6 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
     // impending slip (friction.h).
     // released: a row changed (friction_released: a stuck contact's, by the Coulomb law).
     bool released = false, friction_released = false, redirected = false;
-    // The kinetic directions are re-aimed in at most kMaxDirectionPasses evaluations of the
-    // solve, whatever those passes were called for: Newton and release passes go on re-aiming
-    // otherwise, and in a jammed floc at mu_kin = mu_stat = 20 each re-aim of forces of
-    // 20 |F_N| moves the contacts that Newton is converging, so that it gives up on them
-    // (kMaxRelinearizations), they drop to the floor while they overlap, the pairs close by
-    // several h_c a step and the steps are split (bench/README.md, "Kinetic forces re-aimed in
-    // at most four passes").
-    const bool reaim = passes.reaiming < kMaxDirectionPasses;
-    bool reaimed = false;
     for (int c : cluster_contacts) {
       Contact& k = contacts_[c];
       const int normal = normal_row_[c];
@@ -622,17 +613,33 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
       } else if (mu_kin > 0.0) {
         // |F_N| of the releasing solve, or the floor once it binds (friction.h).
         if (normal_released_[c]) release_F_N_[c] = normal_floor_;
-        if (reaim) {
-          kinetic_direction_[c] = kinetic_friction_direction(
-              holding_force_[c], contact_slip_velocity(k), kinetic_direction_[c]);
-          reaimed = true;
-        }
         const Vec3 F = kinetic_friction_force(mu_kin, release_F_N_[c], kinetic_direction_[c]);
         if ((F - k.friction).norm() > 1e-6 * (1e-12 + F.norm())) redirected = true;
         k.friction = F;
       }
     }
-    if (reaimed) ++passes.reaiming;
+    // The sliding contacts' kinetic forces are re-aimed only by a solve that changed no row: the
+    // releases and the Newton passes of the normal rows converge first, at fixed directions, and
+    // then at most kMaxDirectionPasses passes re-aim them. Re-aimed on every pass instead, forces
+    // of mu_kin |F_N| ~ 1e5 kept turning in a jammed floc at (mu_stat, mu_kin) = (20, 20) and
+    // moving the contacts Newton was converging, so that it gave up on them, they dropped to the
+    // floor while they overlapped, and their pairs closed by several h_c a step (bench/README.md,
+    // "Kinetic forces re-aimed after the rows settle").
+    if (mu_kin > 0.0 && !released && passes.direction < kMaxDirectionPasses) {
+      bool reaimed = false;
+      for (int c : cluster_contacts) {
+        Contact& k = contacts_[c];
+        if (k.stuck) continue;
+        kinetic_direction_[c] = kinetic_friction_direction(holding_force_[c],
+                                                           contact_slip_velocity(k),
+                                                           kinetic_direction_[c]);
+        const Vec3 F = kinetic_friction_force(mu_kin, release_F_N_[c], kinetic_direction_[c]);
+        if ((F - k.friction).norm() > 1e-6 * (1e-12 + F.norm())) redirected = true;
+        k.friction = F;
+        reaimed = true;
+      }
+      if (reaimed) ++passes.reaiming;
+    }
     if (!released && !redirected) {
       if (passes.total() > 0) resolve_seconds_[thread] += seconds_since(first_pass_end);
       return true;

@@ -48,8 +48,8 @@ struct StepDiagnostics {
   int coulomb_release_passes = 0;    // ... after the Coulomb law released a stuck contact,
   int coulomb_normal_passes = 0;     // ... after only normal rows changed (floor, Newton pass),
   int coulomb_direction_passes = 0;  // ... that only re-aimed sliding contacts' kinetic force
-  // Most passes of one cluster's solve whose evaluation re-aimed sliding contacts' kinetic force,
-  // whatever else they changed (at most kMaxDirectionPasses, friction.h).
+  // Most evaluations of one cluster's solve that re-aimed sliding contacts' kinetic force: only
+  // those that changed no row do (at most kMaxDirectionPasses, friction.h).
   int kinetic_reaiming_passes = 0;
   int clusters = 0;             // clusters with stuck contacts (>= 2 fibers or self-contact)
   int largest_cluster = 0;      // fibers in the largest such cluster
@@ -169,7 +169,7 @@ class Simulation {
   // Re-solves of one cluster's active set, by what called for each (StepDiagnostics).
   struct CoulombPasses {
     int release = 0, normal = 0, direction = 0;
-    int reaiming = 0;  // evaluations that re-aimed kinetic forces (of any of the three kinds)
+    int reaiming = 0;  // evaluations that re-aimed kinetic forces (none that changed a row)
     int total() const { return release + normal + direction; }
   };
   bool solve_cluster(const std::vector<int>& fibers, int thread, ClusterFactorization* cache,

@@ -115,9 +115,10 @@ TEST(FlocSolve, NoReversalIsTheDefaultLawAtTheLargerCoefficientStepForStep) {
 
 TEST(FlocSolve, KineticForcesAreReaimedInAtMostTheBoundedPasses) {
   // At (mu_stat, mu_kin) = (20, 20) the floc's solves release contacts after the first re-aims
-  // of the sliding ones have begun, so a solve makes more passes than re-aim; the re-aims stop
-  // at kMaxDirectionPasses evaluations whatever the later passes were for (friction.h). Re-aiming
-  // on every release and Newton pass instead (the rule before) re-aimed in 5 of step 4's 6.
+  // of the sliding ones, so a solve makes more passes than it re-aims in. Only a solve that
+  // changed no row re-aims, each re-aim then calls for a pass of its own (or ends the solve),
+  // and at most kMaxDirectionPasses do (friction.h). Re-aiming on every release and Newton pass
+  // instead (an earlier rule) re-aimed in up to 39 passes of a step here.
   Floc floc = load_floc();
   floc.P.spec.mu_kin = 20.0;
   Simulation sim(floc.P, floc.state, 1);
@@ -126,7 +127,7 @@ TEST(FlocSolve, KineticForcesAreReaimedInAtMostTheBoundedPasses) {
     sim.step();
     const StepDiagnostics& d = sim.diagnostics();
     EXPECT_LE(d.kinetic_reaiming_passes, kMaxDirectionPasses) << "step " << k;
-    EXPECT_LE(d.kinetic_reaiming_passes, d.coulomb_iterations) << "step " << k;
+    EXPECT_LE(d.kinetic_reaiming_passes, d.coulomb_direction_passes + 1) << "step " << k;
     most_reaims = std::max(most_reaims, d.kinetic_reaiming_passes);
     // One cluster solved here (the floc): more passes than the bound on re-aims.
     steps_over_the_bound += d.coulomb_iterations > kMaxDirectionPasses;
