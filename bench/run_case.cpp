@@ -233,8 +233,7 @@ int main(int argc, char** argv) {
                  k, 1e3 * std::chrono::duration<double>(now - t_step).count(), d.contacts,
                  d.stuck, d.coulomb_iterations, d.coulomb_release_passes,
                  d.coulomb_normal_passes, d.coulomb_direction_passes, d.kinetic_reaiming_passes,
-                 d.normal_relinearized,
-                 d.factorizations, d.cg_iterations, d.substeps);
+                 d.normal_relinearized, d.factorizations, d.cg_iterations, d.substeps);
       t_step = now;
     }
     for (const flocsim::Contact& c : sim.contacts()) totals.least_gap = std::min(totals.least_gap, c.h);

@@ -511,6 +511,13 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
   // Whether the rows differ from the last solve's only by rows made dead since (the solver then
   // patches the matrix it assembled; a Newton pass changes a live row, so it assembles anew).
   bool rows_only_released = false;
+  // A sliding contact's kinetic force of Eq. 7 along its current direction; whether it changed.
+  const auto set_kinetic_force = [&](int c) {
+    const Vec3 F = kinetic_friction_force(mu_kin, release_F_N_[c], kinetic_direction_[c]);
+    const bool changed = (F - contacts_[c].friction).norm() > 1e-6 * (1e-12 + F.norm());
+    contacts_[c].friction = F;
+    return changed;
+  };
   for (;;) {
     if (interrupt_requested()) return true;  // solve_constraints throws once all have stopped
     row_ids.clear();
@@ -613,9 +620,7 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
       } else if (mu_kin > 0.0) {
         // |F_N| of the releasing solve, or the floor once it binds (friction.h).
         if (normal_released_[c]) release_F_N_[c] = normal_floor_;
-        const Vec3 F = kinetic_friction_force(mu_kin, release_F_N_[c], kinetic_direction_[c]);
-        if ((F - k.friction).norm() > 1e-6 * (1e-12 + F.norm())) redirected = true;
-        k.friction = F;
+        if (set_kinetic_force(c)) redirected = true;
       }
     }
     // The sliding contacts' kinetic forces are re-aimed only by a solve that changed no row: the
@@ -628,14 +633,10 @@ bool Simulation::solve_cluster(const std::vector<int>& fibers, int thread,
     if (mu_kin > 0.0 && !released && passes.direction < kMaxDirectionPasses) {
       bool reaimed = false;
       for (int c : cluster_contacts) {
-        Contact& k = contacts_[c];
-        if (k.stuck) continue;
-        kinetic_direction_[c] = kinetic_friction_direction(holding_force_[c],
-                                                           contact_slip_velocity(k),
-                                                           kinetic_direction_[c]);
-        const Vec3 F = kinetic_friction_force(mu_kin, release_F_N_[c], kinetic_direction_[c]);
-        if ((F - k.friction).norm() > 1e-6 * (1e-12 + F.norm())) redirected = true;
-        k.friction = F;
+        if (contacts_[c].stuck) continue;
+        kinetic_direction_[c] = kinetic_friction_direction(
+            holding_force_[c], contact_slip_velocity(contacts_[c]), kinetic_direction_[c]);
+        if (set_kinetic_force(c)) redirected = true;
         reaimed = true;
       }
       if (reaimed) ++passes.reaiming;
