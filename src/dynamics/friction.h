@@ -26,8 +26,10 @@
 // rows settle at fixed directions before each re-aim.
 // With a scalar contact mobility W (du = du_free - W F) the two regimes are:
 //   mu_kin |F_N| < S: the self-consistent sliding solution du = W (S - mu_kin |F_N|) d0 exists,
-//     du stays along d0, and the passes converge to e = du/|du| (to round-off where the
-//     mobility is anisotropic and several contacts interact, within the bound on passes).
+//     du stays along d0, and the passes converge to e = du/|du| where the mobility is
+//     anisotropic too, for a lone sliding contact; several coupled sliding contacts of a
+//     forming network can still turn by 40-150 deg in the last pass the bound allows, and keep
+//     that direction (bench/README.md, "Kinetic forces re-aimed after the rows settle").
 //   mu_kin |F_N| > S: there is none in inertialess dynamics. The full force along d0 reverses
 //     the slip within the step, du = -W (mu_kin |F_N| - S) d0, and re-aiming along the reversed
 //     slip would flip it back on every pass; the rule keeps e = d0 (Eq. 7 with du the impending
