@@ -83,8 +83,10 @@ int analyze_command(const AnalyzeOptions& o) {
     add_floc_tracking(flocs[i], record);
     // The run's wall time is no analysis result: keep what `run` recorded.
     if (const auto before = TrajectoryReader::open(o.files[i]).read_analysis()) {
-      const auto wall = before->attributes.find("run_wall_seconds");
-      if (wall != before->attributes.end()) record.attributes.insert(*wall);
+      for (const char* name : {"run_wall_seconds", kRunWallSecondsTotal}) {
+        const auto wall = before->attributes.find(name);
+        if (wall != before->attributes.end()) record.attributes.insert(*wall);
+      }
     }
     write_analysis(o.files[i], record);
   }
@@ -124,9 +126,14 @@ int info_command(const std::string& file) {
     const Frame last = reader.read_frame(n - 1);
     fmt::print("strain reached  {:.6g} (step {})\n", last.strain, last.step);
   }
-  if (const auto cp = reader.read_checkpoint())
-    fmt::print("checkpoint      strain {:.6g} (step {}), {} frames\n", cp->state.strain,
-               cp->state.step, cp->frames);
+  if (const auto cp = reader.read_checkpoint()) {
+    const auto wall = cp->extras.doubles.find(kCheckpointWallSeconds);
+    fmt::print("checkpoint      strain {:.6g} (step {}), {} frames{}\n", cp->state.strain,
+               cp->state.step, cp->frames,
+               wall != cp->extras.doubles.end() && wall->second.size() == 1
+                   ? fmt::format(", {:.1f} s of wall time to it", wall->second.front())
+                   : std::string());
+  }
   if (const auto analysis = reader.read_analysis()) {
     fmt::print("analysis\n");
     for (const auto& [name, value] : analysis->attributes)

@@ -125,6 +125,10 @@ int run_command(const RunOptions& o) {
   std::optional<TrajectoryWriter> writer;
   State initial;
   double extended_from = 0.0;  // with --resume: run.strain the file was started with
+  // Wall time of the steps the file holds, summed over the processes that took them (each
+  // checkpoint carries it; the steps since the last checkpoint of a killed process are lost,
+  // and so is their time) [s].
+  double wall_before = 0.0;
   if (o.resume) {
     if (!std::filesystem::exists(out)) {
       fmt::print(stderr, "flocsim: --resume: {} does not exist\n", out);
@@ -168,6 +172,9 @@ int run_command(const RunOptions& o) {
       return kExitBadInput;
     }
     initial = cp->state;
+    if (const auto w = cp->extras.doubles.find(kCheckpointWallSeconds);
+        w != cp->extras.doubles.end() && w->second.size() == 1)
+      wall_before = w->second.front();
     const std::int64_t steps_asked = steps_for(scene.model.strain, scene.model.dt);
     if (scene.model.strain != extended_from && initial.step >= steps_asked) {
       fmt::print(stderr,
@@ -229,6 +236,12 @@ int run_command(const RunOptions& o) {
   auto t_print = t_start;
   const std::int64_t first_step = sim.state().step;
   double seconds_writing = 0.0;
+  auto wall_extras = [&] {
+    CheckpointExtras extras;
+    extras.doubles[kCheckpointWallSeconds] = {
+        wall_before + std::chrono::duration<double>(clock::now() - t_start).count()};
+    return extras;
+  };
   // A resumed run logs from the next 5 % on: a line at the resume point would show the rate of
   // its first step and no <n_c> yet.
   int last_logged_percent = static_cast<int>(100 * first_step / total_steps);
@@ -283,7 +296,7 @@ int run_command(const RunOptions& o) {
           writer->append_frame(sim.state(), sim.box(), obs);
         }
         if (checkpoint) {
-          writer->write_checkpoint(sim.state());
+          writer->write_checkpoint(sim.state(), wall_extras());
           sim.forget_factorizations();
         }
         seconds_writing += std::chrono::duration<double>(clock::now() - t0).count();
@@ -292,7 +305,7 @@ int run_command(const RunOptions& o) {
       // where the cluster solves restart as a resumed run's do.
       const int sig = g_signal.load();
       if (sig && step % ClusterFactorization::kEpochSteps == 0) {
-        writer->write_checkpoint(sim.state());
+        writer->write_checkpoint(sim.state(), wall_extras());
         if (tty) fmt::print(stderr, "\n");
         fmt::print(stderr, "flocsim: interrupted at strain {:.6g}; checkpoint written to {}. "
                            "Continue with: {}\n",
@@ -339,6 +352,7 @@ int run_command(const RunOptions& o) {
   const TrajectoryAnalysis a = analyze_trajectory(TrajectoryReader::open(out), ao);
   AnalysisRecord record = to_record(a);
   record.attributes["run_wall_seconds"] = elapsed;  // of this process (a resumed run: since resuming)
+  record.attributes[kRunWallSecondsTotal] = wall_before + elapsed;  // of every attempt
   add_floc_tracking(track_trajectory_flocs(TrajectoryReader::open(out)), record);
   write_analysis(out, record);
 
@@ -349,6 +363,9 @@ int run_command(const RunOptions& o) {
              steps_done, elapsed, steps_done / std::max(elapsed, 1e-9),
              steps_done * sim.state().segments() / std::max(elapsed, 1e-9), threads,
              threads > 1 ? "s" : "", 100.0 * seconds_writing / std::max(elapsed, 1e-9));
+  if (wall_before > 0.0)
+    fmt::print("  wall          {:.1f} s in all: {:.1f} s before this resume, {:.1f} s since\n",
+               wall_before + elapsed, wall_before, elapsed);
   fmt::print("{}", summary_text(a));
 
   if (scene.render.snapshots != SnapshotPolicy::none) {

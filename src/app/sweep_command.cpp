@@ -39,6 +39,7 @@
 
 #include "app/commands.h"
 #include "flocsim_version.h"
+#include "io/h5md.h"
 #include "io/sweep_file.h"
 
 #ifndef FLOCSIM_SOURCE_DIR
@@ -96,32 +97,57 @@ std::string self_executable() {
   return ec ? std::string("flocsim") : p.string();
 }
 
-// /h5md/creator@version of a trajectory: the engine that made it; nullopt if it cannot be read.
-std::optional<std::string> creator_version(const fs::path& file) {
+// `read(file id)` of a trajectory opened read-only, HDF5's error printing off (a missing group
+// or attribute is an answer here, not an error); nullopt if the file cannot be opened.
+template <class Read>
+auto read_trajectory_quietly(const fs::path& file, Read read) -> decltype(read(hid_t{})) {
   H5E_auto2_t handler;
   void* data;
   H5Eget_auto2(H5E_DEFAULT, &handler, &data);
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  std::optional<std::string> version;
+  decltype(read(hid_t{})) value;
   const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f >= 0) {
-    if (H5Aexists_by_name(f, "/h5md/creator", "version", H5P_DEFAULT) > 0) {
-      const hid_t a = H5Aopen_by_name(f, "/h5md/creator", "version", H5P_DEFAULT, H5P_DEFAULT);
-      const hid_t t = H5Tcopy(H5T_C_S1);
-      H5Tset_size(t, H5T_VARIABLE);
-      H5Tset_cset(t, H5T_CSET_UTF8);  // as written (io/h5md.cpp): no conversion between sets
-      char* text = nullptr;
-      if (a >= 0 && H5Aread(a, t, &text) >= 0 && text) {
-        version = text;
-        H5free_memory(text);
-      }
-      H5Tclose(t);
-      if (a >= 0) H5Aclose(a);
-    }
+    value = read(f);
     H5Fclose(f);
   }
   H5Eset_auto2(H5E_DEFAULT, handler, data);
-  return version;
+  return value;
+}
+
+// /h5md/creator@version of a trajectory: the engine that made it; nullopt if it cannot be read.
+std::optional<std::string> creator_version(const fs::path& file) {
+  return read_trajectory_quietly(file, [](hid_t f) {
+    std::optional<std::string> version;
+    if (H5Aexists_by_name(f, "/h5md/creator", "version", H5P_DEFAULT) <= 0) return version;
+    const hid_t a = H5Aopen_by_name(f, "/h5md/creator", "version", H5P_DEFAULT, H5P_DEFAULT);
+    const hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, H5T_VARIABLE);
+    H5Tset_cset(t, H5T_CSET_UTF8);  // as written (io/h5md.cpp): no conversion between sets
+    char* text = nullptr;
+    if (a >= 0 && H5Aread(a, t, &text) >= 0 && text) {
+      version = text;
+      H5free_memory(text);
+    }
+    H5Tclose(t);
+    if (a >= 0) H5Aclose(a);
+    return version;
+  });
+}
+
+// /analysis@run_wall_seconds_total: the wall time of a finished run's steps over all the
+// processes that took them (`flocsim run`, a resumed run included); nullopt where the run was
+// made by an engine that did not record it.
+std::optional<double> recorded_wall_seconds(const fs::path& file) {
+  return read_trajectory_quietly(file, [](hid_t f) {
+    std::optional<double> seconds;
+    if (H5Aexists_by_name(f, "/analysis", kRunWallSecondsTotal, H5P_DEFAULT) <= 0) return seconds;
+    const hid_t a = H5Aopen_by_name(f, "/analysis", kRunWallSecondsTotal, H5P_DEFAULT, H5P_DEFAULT);
+    double value = 0.0;
+    if (a >= 0 && H5Aread(a, H5T_NATIVE_DOUBLE, &value) >= 0) seconds = value;
+    if (a >= 0) H5Aclose(a);
+    return seconds;
+  });
 }
 
 // Holds an exclusive flock on DIR/.sweep.lock for the life of the process: one `sweep run` per
@@ -392,7 +418,9 @@ int collect(const fs::path& dir, bool partial = false) {
     double wall = 0.0;
     for (const json& r : point.at("runs")) {
       const fs::path run_dir = dir / "runs" / r.at("id").get<std::string>();
-      wall += wall_seconds(run_dir / "benchmark.tsv");
+      // A run resumed by a later job: Snakemake's benchmark holds that job's time only.
+      const auto recorded = recorded_wall_seconds(run_dir / "run.h5");
+      wall += recorded ? *recorded : wall_seconds(run_dir / "benchmark.tsv");
       const std::string v = creator_version(run_dir / "run.h5").value_or("unknown");
       if (std::find(run_versions.begin(), run_versions.end(), v) == run_versions.end())
         run_versions.push_back(v);

@@ -106,6 +106,12 @@ struct CheckpointExtras {
   std::map<std::string, std::vector<std::int64_t>> integers;
 };
 
+// The extra of `flocsim run`'s checkpoints (one double): the wall time of the steps up to the
+// checkpoint, summed over the processes that took them [s]. `run` ends by recording it, with its
+// own process's part, in /analysis as kRunWallSecondsTotal.
+inline constexpr const char* kCheckpointWallSeconds = "wall_seconds";
+inline constexpr const char* kRunWallSecondsTotal = "run_wall_seconds_total";
+
 struct Checkpoint {
   State state;
   CheckpointExtras extras;

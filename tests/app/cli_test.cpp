@@ -306,12 +306,26 @@ TEST_F(Cli, InterruptWritesACheckpointAndResumeFinishes) {
   const Result stopped = run({"run", "small.toml", "-o", "cut.h5"}, "(30%)", SIGINT);
   EXPECT_EQ(stopped.status, 128 + SIGINT) << stopped.err;
   EXPECT_NE(stopped.err.find("--resume"), std::string::npos) << stopped.err;
+  // The checkpoint carries the wall time of the steps before it, and the resumed run adds its
+  // own: the run's total is both parts, not the last process's alone.
+  const auto cut = TrajectoryReader::open(path("cut.h5")).read_checkpoint();
+  ASSERT_TRUE(cut.has_value());
+  ASSERT_EQ(cut->extras.doubles.count(kCheckpointWallSeconds), 1u);
+  const double before = cut->extras.doubles.at(kCheckpointWallSeconds).at(0);
+  EXPECT_GT(before, 0.0);
   // What is drawn at the end is not part of the run: the resumed part may ask for snapshots.
   const Result resumed = run({"run", "small.toml", "-o", "cut.h5", "-q", "--resume", "--set",
                               "render.snapshots=last", "--set", "render.width=32", "--set",
                               "render.height=32"});
   ASSERT_EQ(resumed.status, 0) << resumed.err;
   EXPECT_EQ(last_frame_bits(path("cut.h5")), last_frame_bits(path("whole.h5")));
+  const auto wall_of = [&](const std::string& file, const char* name) {
+    return std::get<double>(TrajectoryReader::open(path(file)).read_analysis()->attributes.at(name));
+  };
+  const double since = wall_of("cut.h5", "run_wall_seconds");
+  EXPECT_NEAR(wall_of("cut.h5", kRunWallSecondsTotal), before + since, 1e-9 * (before + since));
+  // A run in one process: its total is its own time.
+  EXPECT_EQ(wall_of("whole.h5", kRunWallSecondsTotal), wall_of("whole.h5", "run_wall_seconds"));
 #ifdef FLOCSIM_HAVE_RENDER
   int pngs = 0;
   for (const auto& e : fs::directory_iterator(path("cut_snapshots")))

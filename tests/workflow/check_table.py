@@ -5,8 +5,9 @@ For every row: the runs' own `flocsim analyze A.h5 B.h5 --json` (run here, indep
 workflow) gives the same g_001L, g_001L_error, flocculated, n_c, eta_sp, g_002_02L_error and
 n_c_fiber_pairs; pp_xz and flocs are the means of the runs'; g_002_02L is recomputed from the
 pooled g(r) and S_k_min from the three lowest modes' S; the varied values are those
-in each run's resolved scene; the seeds are the ones the sweep asked for; every run's trajectory
-was made by this flocsim. Numbers must agree exactly: the same program reads the same files.
+in each run's resolved scene; the seeds are the ones the sweep asked for; wall_s is the sum of
+the wall times the runs recorded (over all their attempts); every run's trajectory was made by
+this flocsim. Numbers must agree exactly: the same program reads the same files.
 
 Usage: check_table.py FLOCSIM DIR EXPECTED_POINTS EXPECTED_SEEDS
 Exit 0 if all agree; 1 with every disagreement listed.
@@ -15,6 +16,7 @@ import csv
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 import tomllib
@@ -86,6 +88,7 @@ for row, csv_row in zip(rows, csv_rows):
     check(row["g_r"] == inside, f"{name}: g_r rows differ from analyze's bins in 0.02-0.2 L")
     check(row["flocsim_version"] == version, f"{name}: version {row['flocsim_version']}, this flocsim is {version}")
     seeds = []
+    wall = 0.0
     for r in run_ids:
         with open(os.path.join(out, "runs", r, "scene.toml"), "rb") as f:
             scene = tomllib.load(f)
@@ -93,13 +96,26 @@ for row, csv_row in zip(rows, csv_rows):
         for key in varied:
             section, k = key.split(".")
             check(scene[section][k] == row[key], f"{name}: {key} = {row[key]} in the table, {scene[section][k]} in run {r}'s scene")
-        with open(os.path.join(out, "runs", r, "benchmark.tsv")) as f:
-            check(float(f.readlines()[1].split("\t")[0]) > 0, f"{name}: run {r} has no wall time")
+        # The run's wall time as `flocsim run` recorded it over all its attempts; a run the engine
+        # stopped has no analysis, and its last job's benchmark counts.
+        with open(os.path.join(out, "runs", r, "run.json")) as f:
+            failed = json.load(f).get("failed", False)
+        if failed:
+            with open(os.path.join(out, "runs", r, "benchmark.tsv")) as f:
+                recorded_s = float(f.readlines()[1].split("\t")[0])
+        else:
+            info = subprocess.run([flocsim, "info", os.path.join(out, "runs", r, "run.h5")],
+                                  capture_output=True, text=True, check=True).stdout
+            recorded = re.search(r"^\s+run_wall_seconds_total\s+(\S+)$", info, re.M)
+            recorded_s = float(recorded.group(1)) if recorded else math.nan
+        check(recorded_s > 0, f"{name}: run {r} has no wall time")
+        wall += recorded_s
     check(row["seed_values"] == " ".join(str(s) for s in seeds), f"{name}: seeds {row['seed_values']} vs scenes' {seeds}")
     check(len(set(seeds)) == len(seeds), f"{name}: a seed repeats: {seeds}")
     with open(os.path.join(out, "runs", run_ids[0], "scene.toml")) as f:
         check(row["scene"] == f.read(), f"{name}: the table's scene is not run {run_ids[0]}'s")
     check(row["wall_s"] > 0, f"{name}: wall_s = {row['wall_s']}")
+    check(abs(row["wall_s"] - wall) <= 1e-4, f"{name}: wall_s = {row['wall_s']}, its runs recorded {wall} s")
 check(len(points) == expected_points, f"{len(points)} distinct points, expected {expected_points}")
 
 if problems:

@@ -115,6 +115,8 @@ for j in "${!kept[@]}"; do
 done
 grep -q "resuming run.h5 from its checkpoint" "$half/run.log" || fail "$half did not resume from its checkpoint"
 grep -q "(resuming at strain" "$half/run.log" || fail "flocsim run did not resume $half"
+# Its wall time counts the attempt before the kill (to its checkpoint), not the last job alone.
+grep -q "s before this resume" "$half/run.log" || fail "$half: the resumed run lost the wall time before the kill"
 [ "$(finished_runs)" -eq 8 ] || fail "$(finished_runs) of 8 runs finished"
 
 # The resumed run ends as an uninterrupted run of the same scene does (analysis of both equal).
