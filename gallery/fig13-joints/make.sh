@@ -5,7 +5,8 @@
 #      sweep resumes where it was),
 #   2. plots g(r) per case (g_r.png, Fig. 13),
 #   3. writes summary.json: every case with its verdict, g(0.01L), g over 0.02-0.2 L, <n_c> and
-#      wall time, then the claims beside the paper's statements.
+#      wall time, then the claims beside the paper's statements,
+#   4. draws the last frame of each case's first run in three views (last_frame_<case>.png).
 # Runs go to runs/fig13_joints (not in git). Usage: bash gallery/fig13-joints/make.sh
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -16,4 +17,4 @@ DIR=${DIR:-runs/fig13_joints}
 start=$(date +%s)
 "$FLOCSIM" sweep run sweeps/fig13_joints.toml -o "$DIR" --cores "${CORES:-2}"
 echo "fig13-joints: sweep done in $(( $(date +%s) - start )) s (a resumed sweep counts this part only)"
-/usr/bin/python3 gallery/fig13-joints/plot_fig13.py "$DIR" --out "$OUT"
+/usr/bin/python3 gallery/fig13-joints/plot_fig13.py "$DIR" --out "$OUT" --render "$FLOCSIM"

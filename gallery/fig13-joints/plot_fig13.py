@@ -8,7 +8,8 @@ anisotropic ball joints with S_hard = 5 S_easy = 0.25 and S_hard = 2 S_easy = 0.
   /usr/bin/python3 gallery/fig13-joints/plot_fig13.py runs/fig13_joints --out gallery/fig13-joints
 
 Writes g_r.png (Fig. 13: g(r) of the fiber centres per case) and summary.json (every case, then
-the claims). An interim table (`flocsim sweep collect DIR --partial`) is drawn as far as it goes;
+the claims); with --render FLOCSIM also last_frame_<case>.png, the last frame of each case's first
+run in three views, coloured by floc (`flocsim render --view panel --color floc`). An interim table (`flocsim sweep collect DIR --partial`) is drawn as far as it goes;
 the claims of its missing cases are left undecided.
 
 The claims' rules, fixed before the runs were made:
@@ -18,9 +19,14 @@ The claims' rules, fixed before the runs were made:
   case's by more than twice the combined error.
 """
 import argparse
+import glob
 import math
 import os
+import re
+import shutil
+import subprocess
 import sys
+import tempfile
 
 import matplotlib
 
@@ -106,10 +112,26 @@ def claims_of(points):
     ]
 
 
+def render_last_frames(flocsim, sweep_dir, points, out):
+    """last_frame_<case>.png: the last frame of each case's first kept run, in three views."""
+    for p in points:
+        runs = p["runs"]  # the point's kept runs (sweep_table.study_points)
+        if not runs or p["case"] is None:
+            continue
+        slug = re.sub(r"[^a-z0-9]+", "_", p["case"].lower()).strip("_")
+        with tempfile.TemporaryDirectory(dir=out) as frames:
+            subprocess.run([flocsim, "render", os.path.join(sweep_dir, "runs", runs[0], "run.h5"),
+                            "--frames", "last", "--view", "panel", "--color", "floc", "--size", "400x400",
+                            "--out", frames], check=True, stdout=subprocess.DEVNULL)
+            (png,) = glob.glob(os.path.join(frames, "*.png"))
+            shutil.move(png, os.path.join(out, f"last_frame_{slug}.png"))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("sweep_dir", help="the sweep of sweeps/fig13_joints.toml")
     ap.add_argument("--out", required=True)
+    ap.add_argument("--render", metavar="FLOCSIM", help="also draw each case's last frame with this flocsim")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     sweep, points = sweep_table.study_points(
@@ -122,6 +144,8 @@ def main():
     sweep_table.plot_g_r(points, os.path.join(a.out, "g_r.png"),
                          "Fig. 13: (N_seg, r_p, nL^3, theta_eq, phi_eq, mu_kin) = (5, 75, 20, 0.6, 0, 0)",
                          lambda p: p["case"], dashed=lambda p: p["fiber.joint"] != "pin")
+    if a.render:
+        render_last_frames(a.render, a.sweep_dir, points, a.out)
     claims = claims_of(points)
     sweep_table.write_summary(
         a.out, "fig13", "Fig. 13: anisotropic bending", sweep, points,

@@ -14,7 +14,8 @@
 # bisection. The Sec. 3.2, Fig. 9 and Fig. 13 studies likewise (mu_range_sweep.toml,
 # fig9_gr_sweep.toml, fig13_joints_sweep.toml: two points each, Fig. 13's with a joint kind and
 # mu_stat = inf as sweep values): picture drawn, one summary point per table row with its verdict,
-# every Fig. 13 point named as its case, the claims decided or null.
+# every Fig. 13 point named as its case, the claims decided or null, and (where flocsim renders)
+# the last frame of each Fig. 13 case drawn.
 # Usage: study_plots_test.sh FLOCSIM WORK_DIR
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -165,8 +166,16 @@ for study in "mu_range_sweep.toml mu-range/plot_mu_range.py mu_range.png 4" \
   dir=${sweep%_sweep.toml}
   "$flocsim" sweep run "$sweep" -o "$dir" --cores 2 > "$dir.log" 2>&1 ||
     fail "the sweep $sweep failed: $(tail -20 "$dir.log")"
-  /usr/bin/python3 "$source_dir/gallery/$script" "$dir" --out "out_$dir" > "plot_$dir.log" 2>&1 ||
-    fail "$script failed: $(cat "plot_$dir.log")"
+  render=()
+  [ "$dir" = fig13_joints ] && "$flocsim" render --help > /dev/null 2>&1 && render=(--render "$flocsim")
+  /usr/bin/python3 "$source_dir/gallery/$script" "$dir" --out "out_$dir" "${render[@]+"${render[@]}"}" \
+    > "plot_$dir.log" 2>&1 || fail "$script failed: $(cat "plot_$dir.log")"
+  if [ ${#render[@]} -gt 0 ]; then  # Fig. 13's last frames, one per case, three views each
+    for case in isotropic pin_b_mu_stat_inf; do
+      [ "$(head -c 8 "out_$dir/last_frame_$case.png" | od -An -tx1 | tr -d ' ')" = 89504e470d0a1a0a ] ||
+        fail "out_$dir/last_frame_$case.png is not a PNG"
+    done
+  fi
   /usr/bin/python3 - "$dir" "$picture" "$claims" <<'PY'
 import json, os, sys
 dir, picture, claims = sys.argv[1], sys.argv[2], int(sys.argv[3])
