@@ -193,8 +193,10 @@ def load_search(sweep_dir):
 
 
 def plot_g_r(points, path, title, label, dashed=lambda p: False):
-    """g(r) of the fiber centres of every point with finished runs, one line each, the floc
-    threshold g(0.01L) = 3 marked (the caller has chosen matplotlib's backend)."""
+    """g(r) of the fiber centres of every point with finished runs, one line each over the table's
+    bins (0.02-0.2 L), with the verdict's own bin, g(0.01L), as an open circle of the same colour
+    with its error, and the floc threshold g(0.01L) = 3 marked (the caller has chosen
+    matplotlib's backend)."""
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(6.0, 4.4))
@@ -203,7 +205,11 @@ def plot_g_r(points, path, title, label, dashed=lambda p: False):
             continue
         r = [b[0] for b in p["g_r"] if b[1] is not None]
         g = [b[1] for b in p["g_r"] if b[1] is not None]
-        ax.plot(r, g, marker=".", ls="--" if dashed(p) else "-", label=f"{label(p)}, {p['seeds']} run(s)")
+        (line,) = ax.plot(r, g, marker=".", ls="--" if dashed(p) else "-",
+                          label=f"{label(p)}, {p['seeds']} run(s)")
+        if p.get("g_001L") is not None:
+            ax.errorbar([0.01], [p["g_001L"]], yerr=[p.get("g_001L_error") or 0.0], marker="o",
+                        mfc="none", color=line.get_color(), ls="none", capsize=2)
     ax.axhline(1.0, color="grey", lw=0.8)
     ax.plot([0.01], [3.0], marker="_", ms=14, color="k", ls="none", label="floc threshold g(0.01L) = 3")
     ax.set_xlim(0, 0.5)
