@@ -9,8 +9,9 @@ anisotropic ball joints with S_hard = 5 S_easy = 0.25 and S_hard = 2 S_easy = 0.
 
 Writes g_r.png (Fig. 13: g(r) of the fiber centres per case) and summary.json (every case, then
 the claims); with --render FLOCSIM also last_frame_<case>.png, the last frame of each case's first
-run in three views, coloured by floc (`flocsim render --view panel --color floc`). An interim table (`flocsim sweep collect DIR --partial`) is drawn as far as it goes;
-the claims of its missing cases are left undecided.
+run in three views, coloured by floc (`flocsim render --view panel --color floc`). An interim
+table (`flocsim sweep collect DIR --partial`) is drawn as far as it goes; the claims of its
+missing cases are left undecided.
 
 The claims' rules, fixed before the runs were made:
 - "flocculates" / "homogeneous" (also "relatively homogeneous", "no longer flocculates"): the
