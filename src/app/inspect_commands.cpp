@@ -83,7 +83,7 @@ int analyze_command(const AnalyzeOptions& o) {
     add_floc_tracking(flocs[i], record);
     // The run's wall time is no analysis result: keep what `run` recorded.
     if (const auto before = TrajectoryReader::open(o.files[i]).read_analysis()) {
-      for (const char* name : {"run_wall_seconds", kRunWallSecondsTotal}) {
+      for (const char* name : {kRunWallSeconds, kRunWallSecondsTotal}) {
         const auto wall = before->attributes.find(name);
         if (wall != before->attributes.end()) record.attributes.insert(*wall);
       }

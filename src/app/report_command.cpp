@@ -149,7 +149,8 @@ struct RunReport {
   std::string file, scene_name, description, scene_text;
   std::map<std::string, AttributeValue> parameters;
   TrajectoryAnalysis analysis;
-  std::optional<double> wall_seconds;
+  std::optional<double> wall_seconds;       // every attempt of the run [s]
+  std::optional<double> last_wall_seconds;  // its last process alone, where it was resumed [s]
   Series n_c;                       // <n_c>(strain); empty when not recorded
   TrajectoryFlocs flocs;
   std::vector<double> floc_count, largest_floc, mean_floc;  // per tracked entry
@@ -171,9 +172,16 @@ RunReport read_run(const std::string& file, const std::optional<double>& from_st
                            scene.analysis.bin_width, scene.analysis.g_threshold};
   r.analysis = analyze_trajectory(reader, ao);
   if (const auto stored = reader.read_analysis()) {
-    const auto it = stored->attributes.find("run_wall_seconds");
-    if (it != stored->attributes.end())
-      if (const auto* s = std::get_if<double>(&it->second)) r.wall_seconds = *s;
+    const auto seconds = [&](const char* name) -> std::optional<double> {
+      const auto it = stored->attributes.find(name);
+      if (it == stored->attributes.end()) return std::nullopt;
+      if (const auto* s = std::get_if<double>(&it->second)) return *s;
+      return std::nullopt;
+    };
+    // Runs of engines before the total was recorded have only the last process's time.
+    const std::optional<double> last = seconds(kRunWallSeconds), total = seconds(kRunWallSecondsTotal);
+    r.wall_seconds = total ? total : last;
+    if (total && last && *last != *total) r.last_wall_seconds = last;
   }
   const auto names = reader.observable_names();
   if (std::find(names.begin(), names.end(), "contacts_per_fiber") != names.end())
@@ -251,6 +259,13 @@ std::string spans_text(const std::array<bool, 3>& s) {
   for (int a = 0; a < 3; ++a)
     if (s[std::size_t(a)]) axes += std::string(axes.empty() ? "" : ", ") + "xyz"[a];
   return axes.empty() ? "no" : "yes, along " + axes;
+}
+
+std::string wall_text(const RunReport& r) {
+  if (!r.wall_seconds) return "not recorded";
+  if (!r.last_wall_seconds) return fmt::format("{:.1f} s", *r.wall_seconds);
+  return fmt::format("{:.1f} s in all ({:.1f} s since the last resume)", *r.wall_seconds,
+                     *r.last_wall_seconds);
 }
 
 std::string player(const RunReport& r, int index) {
@@ -338,7 +353,7 @@ flocculated when it is at least the threshold (3).</p>
         a.n_c_plateau.steady ? "steady" : "not steady yet", a.eta_sp ? number(*a.eta_sp) : "—",
         a.floc_sizes.size(), sizes.empty() ? "none" : sizes, spans_text(a.largest_floc_spans),
         a.from_strain, a.to_strain, a.frames,
-        r.wall_seconds ? fmt::format("{:.1f} s", *r.wall_seconds) : "not recorded");
+        wall_text(r));
   }
   if (pooled)
     h += fmt::format("<tr><th>pooled ({} realisations)</th><td>{}</td><td>{} ± {}</td><td>{} ({})</td>"

@@ -351,7 +351,7 @@ int run_command(const RunOptions& o) {
   writer->close();
   const TrajectoryAnalysis a = analyze_trajectory(TrajectoryReader::open(out), ao);
   AnalysisRecord record = to_record(a);
-  record.attributes["run_wall_seconds"] = elapsed;  // of this process (a resumed run: since resuming)
+  record.attributes[kRunWallSeconds] = elapsed;  // of this process (a resumed run: since resuming)
   record.attributes[kRunWallSecondsTotal] = wall_before + elapsed;  // of every attempt
   add_floc_tracking(track_trajectory_flocs(TrajectoryReader::open(out)), record);
   write_analysis(out, record);

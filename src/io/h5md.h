@@ -108,8 +108,10 @@ struct CheckpointExtras {
 
 // The extra of `flocsim run`'s checkpoints (one double): the wall time of the steps up to the
 // checkpoint, summed over the processes that took them [s]. `run` ends by recording it, with its
-// own process's part, in /analysis as kRunWallSecondsTotal.
+// own process's part, in /analysis as kRunWallSecondsTotal; kRunWallSeconds is that last
+// process's part alone (since its resume) [s].
 inline constexpr const char* kCheckpointWallSeconds = "wall_seconds";
+inline constexpr const char* kRunWallSeconds = "run_wall_seconds";
 inline constexpr const char* kRunWallSecondsTotal = "run_wall_seconds_total";
 
 struct Checkpoint {

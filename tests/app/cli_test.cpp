@@ -10,6 +10,7 @@
 #include <fstream>
 #include <limits>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -322,11 +323,18 @@ TEST_F(Cli, InterruptWritesACheckpointAndResumeFinishes) {
   const auto wall_of = [&](const std::string& file, const char* name) {
     return std::get<double>(TrajectoryReader::open(path(file)).read_analysis()->attributes.at(name));
   };
-  const double since = wall_of("cut.h5", "run_wall_seconds");
+  const double since = wall_of("cut.h5", kRunWallSeconds);
   EXPECT_NEAR(wall_of("cut.h5", kRunWallSecondsTotal), before + since, 1e-9 * (before + since));
   // A run in one process: its total is its own time.
-  EXPECT_EQ(wall_of("whole.h5", kRunWallSecondsTotal), wall_of("whole.h5", "run_wall_seconds"));
+  EXPECT_EQ(wall_of("whole.h5", kRunWallSecondsTotal), wall_of("whole.h5", kRunWallSeconds));
 #ifdef FLOCSIM_HAVE_RENDER
+  // The report's wall time is the run's, every attempt, not its last process's.
+  ASSERT_EQ(run({"report", "cut.h5", "-o", "rep", "--size", "32x32", "--max-frames", "2"}).status, 0);
+  std::stringstream page;
+  page << std::ifstream(path("rep/index.html")).rdbuf();
+  char wall[96];
+  std::snprintf(wall, sizeof wall, "%.1f s in all (%.1f s since the last resume)", before + since, since);
+  EXPECT_NE(page.str().find(wall), std::string::npos) << wall;
   int pngs = 0;
   for (const auto& e : fs::directory_iterator(path("cut_snapshots")))
     pngs += e.path().extension() == ".png" ? 1 : 0;

@@ -72,7 +72,7 @@ TEST_F(FlocViewsCli, TrackedEventsInJsonAndInTheFile) {
   ASSERT_EQ(flocsim("run small.toml -o a.h5 -q"), 0);
   const auto stored = TrajectoryReader::open(path("a.h5")).read_analysis();
   ASSERT_TRUE(stored.has_value());
-  EXPECT_GT(std::get<double>(stored->attributes.at("run_wall_seconds")), 0.0);
+  EXPECT_GT(std::get<double>(stored->attributes.at(kRunWallSeconds)), 0.0);
   ASSERT_TRUE(stored->attributes.count("floc_events_count"));
   const auto events = std::get<std::int64_t>(stored->attributes.at("floc_events_count"));
   std::string json;
@@ -84,7 +84,7 @@ TEST_F(FlocViewsCli, TrackedEventsInJsonAndInTheFile) {
   for (std::size_t at = 0; (at = json.find("\"kind\": ", at)) != std::string::npos; ++at) ++kinds;
   EXPECT_EQ(kinds, static_cast<std::size_t>(events));
   const auto again = TrajectoryReader::open(path("a.h5")).read_analysis();
-  EXPECT_TRUE(again->attributes.count("run_wall_seconds"));
+  EXPECT_TRUE(again->attributes.count(kRunWallSeconds));
   EXPECT_EQ(std::get<std::int64_t>(again->attributes.at("floc_events_count")), events);
 }
 
