@@ -165,10 +165,11 @@ TEST_F(SweepCli, EverySweepOfTheProjectExpands) {
       {"mu_range", "7 points, 21 runs"},        {"mu_min", "2 points, 4 runs"},
       {"fig8_kinetic", "7 points, 14 runs"},    {"fig8_mu_min", "2 points, 4 runs"},
       {"fig9_gr", "4 points, 8 runs"},          {"fig9_attraction", "4 points, 8 runs"},
-      {"fig13_joints", "6 points, 12 runs"},    {"star_stiff", "8 points, 8 runs"},
-      {"floc_strength", "4 points, 4 runs"},    {"flow_cessation", "6 points, 6 runs"},
-      {"fig10_12_short", "18 points, 36 runs"}, {"fig6_stiffness", "10 points, 20 runs"},
-      {"fig7_curvature", "18 points, 36 runs"}, {"fig7_segments", "6 points, 12 runs"}};
+      {"fig13_joints", "6 points, 12 runs"},    {"fig13_box3", "3 points, 3 runs"},
+      {"star_stiff", "8 points, 8 runs"},       {"floc_strength", "4 points, 4 runs"},
+      {"flow_cessation", "6 points, 6 runs"},   {"fig10_12_short", "18 points, 36 runs"},
+      {"fig6_stiffness", "10 points, 20 runs"}, {"fig7_curvature", "18 points, 36 runs"},
+      {"fig7_segments", "6 points, 12 runs"}};
   std::set<std::string> found;
   for (const auto& entry : fs::directory_iterator(fs::path(FLOCSIM_SOURCE_DIR) / "sweeps")) {
     if (entry.path().extension() != ".toml") continue;
