@@ -91,6 +91,7 @@ struct SweepOptions {
   std::string workflow;  // Snakefile; empty = workflow/Snakefile of the source tree
   bool allow_mixed_versions = false;
   bool partial = false;  // collect: leave out the points not analysed yet
+  bool interim = false;  // status: analyse the half-way runs' trajectories so far
   std::vector<std::string> snakemake_args;  // passed on to snakemake
   bool json = false;
   std::string map, curve, report_json;  // report: "X,Y", "X,METRIC"

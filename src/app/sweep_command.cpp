@@ -8,7 +8,8 @@
 //                            (the workflow's last rule)
 //   report  DIR              plots from the table alone (workflow/scripts/sweep_report.py)
 //   status  DIR              where each run stands: done, failed, half-way (with its strain,
-//                            speed and ETA), or waiting; whether a `sweep run` holds DIR
+//                            speed and ETA), or waiting; whether a `sweep run` holds DIR;
+//                            --interim: the half-way runs' g(0.01L), <n_c>, flocs so far
 //
 // Layout of DIR: runs/<run id>/{scene.toml, run.h5, run.json (its own `flocsim analyze --json`),
 // run.log, benchmark.tsv}, points/<point id>.json (`flocsim analyze` of the point's runs, pooled
@@ -39,7 +40,10 @@
 
 #include "app/commands.h"
 #include "flocsim_version.h"
+#include "analysis/trajectory_analysis.h"
 #include "io/h5md.h"
+#include "io/journaled_file.h"
+#include "io/scene.h"
 #include "io/sweep_file.h"
 
 #ifndef FLOCSIM_SOURCE_DIR
@@ -842,6 +846,82 @@ std::string describe_age(double seconds) {
   return fmt::format("{:.1f} h ago", seconds / 3600);
 }
 
+// A half-way run's results so far (`sweep status --interim`): its trajectory and journal copied
+// into a scratch folder, the trajectory first (a page the writer overwrites meanwhile has its
+// committed bytes in the journal before it is overwritten), the copy rolled back to its last
+// commit as after a crash (journaled_file.h), and analysed over the scene's window start or,
+// while the run is short of it, over the last third of the strain reached, so that the numbers
+// become the final ones as the run ends. A commit between the two copies can leave them
+// inconsistent; the copy is then taken again. {"error": why} where no copy could be read.
+json interim_results(const fs::path& trajectory) {
+  std::string why = "no trajectory";
+  for (int attempt = 0; attempt < 3 && fs::exists(trajectory); ++attempt) {
+    const fs::path scratch = fs::temp_directory_path() /
+                             fmt::format("flocsim-interim-{}-{}", ::getpid(), attempt);
+    struct Remove {
+      fs::path path;
+      ~Remove() {
+        std::error_code ec;
+        fs::remove_all(path, ec);
+      }
+    } remove{scratch};
+    H5E_auto2_t handler;
+    void* data;
+    H5Eget_auto2(H5E_DEFAULT, &handler, &data);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // a torn copy is retried, not printed
+    try {
+      fs::create_directories(scratch);
+      const fs::path copy = scratch / "run.h5";
+      fs::copy_file(trajectory, copy);
+      const fs::path journal = journaled_file::journal_path(trajectory.string());
+      std::error_code ec;
+      fs::copy_file(journal, journaled_file::journal_path(copy.string()), ec);  // none: no writer
+      journaled_file::recover(copy.string());
+      const TrajectoryReader reader = TrajectoryReader::open(copy.string());
+      if (reader.frames() < 2) throw TrajectoryError("fewer than two frames written yet");
+      const Scene scene = parse_scene(reader.scene_text(), trajectory.string() + ":/parameters/scene");
+      const double reached = reader.read_frame(reader.frames() - 1).strain;
+      std::optional<double> from = scene.analysis.from_strain;
+      if (from && *from > reached * 2.0 / 3.0) from.reset();  // the last third of what it reached
+      const TrajectoryAnalysis a = analyze_trajectory(
+          reader, AnalysisOptions{from, scene.analysis.bin_width, scene.analysis.g_threshold});
+      H5Eset_auto2(H5E_DEFAULT, handler, data);
+      std::string spans;
+      for (int axis = 0; axis < 3; ++axis)
+        if (a.largest_floc_spans[std::size_t(axis)]) spans += "xyz"[axis];
+      return json{{"from_strain", a.from_strain},
+                  {"to_strain", a.to_strain},
+                  {"frames", a.frames},
+                  {"g_001L", a.g_001L},
+                  {"g_001L_pairs", a.g.pairs.front()},
+                  {"g_001L_ideal_pairs", a.g.ideal_pairs.front()},
+                  {"flocculated", a.flocculated},
+                  {"n_c", a.n_c},
+                  {"steady", a.n_c_plateau.steady},
+                  {"largest_floc", a.floc_sizes.empty() ? 0 : a.floc_sizes.front()},
+                  {"largest_floc_spans", spans}};
+    } catch (const std::exception& e) {
+      why = e.what();
+    }
+    H5Eset_auto2(H5E_DEFAULT, handler, data);
+  }
+  return json{{"error", why}};
+}
+
+std::string describe_interim(const json& i) {
+  if (i.contains("error")) return "not readable now: " + i.at("error").get<std::string>();
+  const std::string spans = i.at("largest_floc_spans").get<std::string>();
+  return fmt::format("strain {:g}-{:g}: g(0.01L) {:.3g} ({} pairs, ideal gas {:.3g}): {} so far; "
+                     "<n_c> {:.3g} ({}); largest floc {} fibers{}",
+                     i.at("from_strain").get<double>(), i.at("to_strain").get<double>(),
+                     i.at("g_001L").get<double>(), i.at("g_001L_pairs").get<long long>(),
+                     i.at("g_001L_ideal_pairs").get<double>(),
+                     i.at("flocculated").get<bool>() ? "flocculated" : "homogeneous",
+                     i.at("n_c").get<double>(), i.at("steady").get<bool>() ? "steady" : "not steady",
+                     i.at("largest_floc").get<int>(),
+                     spans.empty() ? "" : ", joined to its own image along " + spans);
+}
+
 // `flocsim sweep status DIR`: each run of DIR/plan.json as done (run.json), failed (run.json
 // "failed"), running or stopped half-way (started: a log or a trajectory, no run.json; running
 // while its trajectory is being written), or waiting (nothing written yet); the points analysed;
@@ -894,6 +974,7 @@ int status(const SweepOptions& o) {
           r["steps_per_s"] = progress->steps_per_s;
           r["eta"] = progress->eta;
         }
+        if (o.interim) r["interim"] = interim_results(run_dir / "run.h5");
       } else {
         state = "waiting";
       }
@@ -942,6 +1023,16 @@ int status(const SweepOptions& o) {
     fmt::print("{:<16}  {:>4}  {:<8}  {:>15}  {:<24}  {}\n", r.at("run").get<std::string>(),
                r.at("seed").dump(), r.at("state").get<std::string>(), strain, progress,
                r.at("values").get<std::string>());
+  }
+  bool interim_header = false;
+  for (const json& r : runs) {
+    if (!r.contains("interim")) continue;
+    if (!interim_header)
+      fmt::print("so far (the half-way runs' trajectories, over the scene's window or the last "
+                 "third of the strain reached):\n");
+    interim_header = true;
+    fmt::print("  {}  seed {}: {}\n", r.at("run").get<std::string>(), r.at("seed").dump(),
+               describe_interim(r.at("interim")));
   }
   if (!search.is_null()) {
     const auto bracket = [](const json& s) {
@@ -1025,6 +1116,10 @@ CLI::App* add_sweep_command(CLI::App& cli, SweepOptions& o) {
                 "half-way (its strain, speed and ETA), or waiting; and a search's bracket so far");
   status_cmd->add_option("dir", o.dir, "Sweep directory")->required()->check(CLI::ExistingDirectory);
   status_cmd->add_flag("--json", o.json, "Print it as JSON");
+  status_cmd->add_flag("--interim", o.interim,
+                       "Also analyse each half-way run's trajectory so far: g(0.01L), the verdict, "
+                       "<n_c> and the largest floc over the scene's window, or the last third of "
+                       "the strain reached while the run is short of it");
   status_cmd->callback([&o] { o.action = "status"; });
   return sweep;
 }

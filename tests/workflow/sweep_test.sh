@@ -64,6 +64,30 @@ echo "sweep_test: killed after $(finished_runs) finished runs; $half at its $che
 # half-way run, whose trajectory no one writes, is still stopped.
 flock out/.sweep.lock "$flocsim" sweep status out --json > status_held.json ||
   fail "sweep status failed with the directory held"
+# --interim analyses the half-way run's trajectory so far: the same numbers as `flocsim analyze`
+# of a copy over the window it names (the copy, so that the run's own file stays as the kill left it).
+"$flocsim" sweep status out --interim --json > status_interim.json || fail "sweep status --interim failed"
+"$flocsim" sweep status out --interim | grep -q "^  $(basename "$half")  seed [0-9]*: strain .* g(0.01L) " ||
+  fail "sweep status --interim: no line for $half"
+cp "$half/run.h5" interim_copy.h5
+[ -f "$half/run.h5.journal" ] && cp "$half/run.h5.journal" interim_copy.h5.journal
+interim_from=$(/usr/bin/python3 -c 'import json, sys; r = {r["run"]: r for r in json.load(open("status_interim.json"))["runs"]}[sys.argv[1]]; print(repr(r["interim"]["from_strain"]))' "$(basename "$half")")
+"$flocsim" analyze interim_copy.h5 --from "$interim_from" --json > interim_analyze.json ||
+  fail "flocsim analyze of the half-way run's copy failed"
+/usr/bin/python3 - "$(basename "$half")" <<'PY' || fail "sweep status --interim: see above"
+import json, sys
+runs = {r["run"]: r for r in json.load(open("status_interim.json"))["runs"]}
+i, a = runs[sys.argv[1]]["interim"], json.load(open("interim_analyze.json"))
+problems = [f"{k}: interim {i[k]}, analyze {a[k]}" for k in ("g_001L", "n_c", "flocculated", "to_strain")
+            if i[k] != a[k]]
+problems += [f"done run {r['run']} has interim results" for r in runs.values()
+             if r["state"] == "done" and "interim" in r]
+if not 0 < i["to_strain"] <= 0.4:
+    problems.append(f"interim window ends at strain {i['to_strain']}")
+if problems:
+    print("sweep_test: FAIL: " + "; ".join(problems), file=sys.stderr)
+    sys.exit(1)
+PY
 /usr/bin/python3 - "$(basename "$half")" "$(finished_runs)" <<'PY' || fail "sweep status: see above"
 import json, sys
 half, finished = sys.argv[1], int(sys.argv[2])
