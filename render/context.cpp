@@ -24,7 +24,7 @@ GlContext::GlContext(int threads) : threads_(threads) {
   {
     const std::lock_guard lock(process_threads_mutex);
     if (process_threads == 0) {
-      setenv("LP_NUM_THREADS", std::to_string(threads).c_str(), 1);
+      setenv("LP_NUM_THREADS", std::to_string(threads == 1 ? 0 : threads).c_str(), 1);
       process_threads = threads;
     } else if (process_threads != threads) {
       throw std::invalid_argument(fmt::format(

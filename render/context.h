@@ -12,7 +12,9 @@ namespace flocsim::render {
 
 class GlContext {
  public:
-  // llvmpipe rasterises with `threads` threads (LP_NUM_THREADS). Mesa reads that variable once
+  // llvmpipe rasterises with `threads` threads (LP_NUM_THREADS); with one, on the drawing thread
+  // itself (LP_NUM_THREADS=0), which spares a hand-over to a rasteriser thread and back at
+  // every flush (costly when several processes share the cores). Mesa reads that variable once
   // per process, when the first context is created, so every context of a process must ask for
   // the same count: a different one throws std::invalid_argument. Throws std::runtime_error if
   // OSMesa cannot provide a 4.5 core context.

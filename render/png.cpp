@@ -9,7 +9,7 @@ namespace flocsim::render {
 
 // libpng's simplified API: no setjmp/longjmp through C++ frames, errors in png_image::message.
 
-void write_png(const std::string& path, const Image& image) {
+void write_png(const std::string& path, const Image& image, PngEncoding encoding) {
   if (image.width <= 0 || image.height <= 0 ||
       image.rgba.size() != std::size_t(image.width) * std::size_t(image.height) * 4)
     throw std::runtime_error(fmt::format("write_png {}: image {}x{} with {} bytes is malformed",
@@ -19,6 +19,7 @@ void write_png(const std::string& path, const Image& image) {
   png.width = png_uint_32(image.width);
   png.height = png_uint_32(image.height);
   png.format = PNG_FORMAT_RGBA;
+  if (encoding == PngEncoding::fast) png.flags |= PNG_IMAGE_FLAG_FAST;
   if (!png_image_write_to_file(&png, path.c_str(), 0, image.rgba.data(), 0, nullptr))
     throw std::runtime_error(fmt::format("write_png {}: {}", path, png.message));
 }

@@ -39,6 +39,9 @@ Affine3 cross(const Affine3& p, const Eigen::Vector3d& c) {
 Affine3 operator+(const Affine3& p, const Affine3& q) {
   return {p.v0 + q.v0, p.vx + q.vx, p.vy + q.vy};
 }
+Affine3 constant(const Eigen::Vector3d& c) {
+  return {c, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+}
 Affine<1> dot(const Affine3& p, const Eigen::Vector3d& c) {
   return {Eigen::Matrix<double, 1, 1>(p.v0.dot(c)), Eigen::Matrix<double, 1, 1>(p.vx.dot(c)),
           Eigen::Matrix<double, 1, 1>(p.vy.dot(c))};
@@ -116,6 +119,40 @@ CoverageQuadratics coverage_quadratics(const Capsule& capsule, const Camera& cam
   for (const Quadratic& q : silhouette_quadratics(capsule, camera, rays, origin))
     for (const double c : {q.c0, q.cx, q.cy, q.cxx, q.cxy, q.cyy})
       result.coefficients[k++] = float(c);
+  return result;
+}
+
+RayHitForms ray_hit_forms(const Capsule& capsule, const Camera& camera, const WindowRays& rays,
+                          const Eigen::Vector2d& origin) {
+  const Eigen::Vector3d a = capsule.a.cast<double>(), b = capsule.b.cast<double>();
+  const Eigen::Vector3d ba = b - a;
+  const Eigen::Vector3d far_at_origin =
+      rays.far_origin + origin.x() * rays.far_dx + origin.y() * rays.far_dy;
+  Affine3 direction, origin_from_a;  // D, O - a
+  if (camera.orthographic) {
+    const Eigen::Vector3d n = camera.forward.cast<double>().normalized();
+    direction = constant(n);
+    origin_from_a = {far_at_origin - a, rays.far_dx, rays.far_dy};
+  } else {
+    const Eigen::Vector3d eye = camera.eye.cast<double>();
+    direction = {far_at_origin - eye, rays.far_dx, rays.far_dy};
+    origin_from_a = constant(eye - a);
+  }
+  // One factor of each product below is constant, so each is at most quadratic.
+  const Affine3 v = cross(ba, direction);
+  const Quadratic axis_k2 = dot(v, v);
+  const Quadratic axis_k1 = dot(cross(ba, origin_from_a), v);
+  const Quadratic axial_at_origin = dot(origin_from_a, constant(ba));
+  RayHitForms result;
+  std::size_t k = 0;
+  auto put = [&](const Quadratic& q, bool quadratic) {
+    for (const double c : {q.c0, q.cx, q.cy}) result.coefficients[k++] = float(c);
+    if (quadratic)
+      for (const double c : {q.cxx, q.cxy, q.cyy}) result.coefficients[k++] = float(c);
+  };
+  put(axis_k2, true);
+  put(axis_k1, false);
+  put(axial_at_origin, false);
   return result;
 }
 

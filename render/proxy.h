@@ -36,6 +36,24 @@ struct CoverageQuadratics {
 CoverageQuadratics coverage_quadratics(const Capsule& capsule, const Camera& camera,
                                        const WindowRays& rays, const Eigen::Vector2d& origin);
 
+// The first hit of the ray O + t D through window position q [px] (D unnormalised: far-plane point
+// minus eye for perspective cameras, the unit view direction for orthographic ones) needs the
+// infinite cylinder's equation axis_k2 t^2 + 2 axis_k1 t + k0 = 0 and the hit's axial
+// coordinate. With ba = b - a and V = ba x D, as forms in (x, y) = q - origin that the renderer
+// computes per capsule in double precision, so that capsule.frag solves for t without the
+// cancellation of a float ray cast from the eye:
+//   axis_k2 = |V|^2 (quadratic), axis_k1 = (ba x (O - a)) . V (affine), and
+//   axial_at_origin = ba . (O - a) (affine): the hit's axial coordinate times |ba| is
+//   axial_at_origin + t ba . D.
+// The cylinder's discriminant is |ba|^2 times CoverageQuadratics' cylinder and an end sphere's is
+// its end_a or end_b. Coefficients c0, cx, cy, cxx, cxy, cyy of axis_k2, then c0, cx, cy of
+// axis_k1 and of axial_at_origin.
+struct RayHitForms {
+  std::array<float, 12> coefficients{};
+};
+RayHitForms ray_hit_forms(const Capsule& capsule, const Camera& camera, const WindowRays& rays,
+                          const Eigen::Vector2d& origin);
+
 // The rectangle of `width` [px] centred on the segment start -> end [window px, y up], so that
 // the ends are its short sides. Contains every window point whose ray meets the capsule.
 struct ProxyLine {

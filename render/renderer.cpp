@@ -28,7 +28,7 @@ constexpr int max_samples_in_shader = 8;  // size of capsule.frag's sample_offse
 // The proxy quad of capsule.vert as a triangle strip: (along the axis, across) in {-1, 1}^2. Its
 // first two vertices are the ends of a proxy line.
 constexpr float quad_strip[8] = {-1, -1, 1, -1, -1, 1, 1, 1};
-constexpr int floats_per_instance = 48;
+constexpr int floats_per_instance = 60;
 
 #ifndef GL_PACK_INVERT_MESA
 #define GL_PACK_INVERT_MESA 0x8758  // GL_MESA_pack_invert: glReadPixels writes the top row first
@@ -193,8 +193,9 @@ struct Renderer::Gl {
     width = w, height = h, requested_samples = sample_count;
   }
 
-  // With `quadratics` (multisampled pictures), each whole capsule's CoverageQuadratics about the
-  // middle of its proxy line, or about its centre's window position where it has none.
+  // With `quadratics` (multisampled pictures), each whole capsule's CoverageQuadratics and
+  // RayHitForms about the middle of its proxy line, or about its centre's window position where it
+  // has none.
   void upload(const std::vector<Capsule>& capsules, const std::vector<ProxyLine>& line_ends,
               const Camera& camera, bool quadratics) {
     std::vector<float> instances;
@@ -206,6 +207,7 @@ struct Renderer::Gl {
       const Capsule& c = capsules[i];
       const ProxyLine& l = line_ends[i];
       CoverageQuadratics coverage;
+      RayHitForms hit;
       if (quadratics && !c.clip_to_box) {
         Eigen::Vector2d origin = 0.5 * (l.start + l.end).cast<double>();
         if (l.width == 0.0f) {
@@ -216,6 +218,7 @@ struct Renderer::Gl {
                                   : Eigen::Vector2d::Zero();
         }
         coverage = coverage_quadratics(c, camera, rays, origin);
+        hit = ray_hit_forms(c, camera, rays, origin);
       }
       const float data[16] = {c.a.x(),     c.a.y(),     c.a.z(),     c.radius,
                               c.b.x(),     c.b.y(),     c.b.z(),     0.0f,
@@ -225,6 +228,7 @@ struct Renderer::Gl {
       instances.push_back(coverage.origin.x());
       instances.push_back(coverage.origin.y());
       instances.insert(instances.end(), coverage.coefficients.begin(), coverage.coefficients.end());
+      instances.insert(instances.end(), hit.coefficients.begin(), hit.coefficients.end());
     }
     glBindBuffer(GL_ARRAY_BUFFER, instance_buffer);
     glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(instances.size() * sizeof(float)), instances.data(),
@@ -260,6 +264,16 @@ struct Renderer::Gl {
     glUseProgram(p);
     glUniformMatrix4fv(glGetUniformLocation(p, "view_projection"), 1, GL_FALSE,
                        view_projection.data());
+    // Perspective: the clip (z, w) of eye + t (far point - eye) is depth_at_eye + t depth_along_ray
+    // for every window position, as all far points have the same clip (z, w).
+    const Eigen::Matrix4d view_projection_d =
+        camera.projection.cast<double>() * camera.view.cast<double>();
+    const Eigen::Vector4d clip_eye = view_projection_d * camera.eye.cast<double>().homogeneous();
+    const Eigen::Vector4d clip_far = view_projection_d * rays.far_origin.homogeneous();
+    const Eigen::Vector4f depth_from_t(float(clip_eye.z()), float(clip_eye.w()),
+                                       float(clip_far.z() - clip_eye.z()),
+                                       float(clip_far.w() - clip_eye.w()));
+    glUniform4fv(glGetUniformLocation(p, "depth_from_t"), 1, depth_from_t.data());
     glUniform3fv(glGetUniformLocation(p, "far_origin"), 1, far_origin.data());
     glUniform3fv(glGetUniformLocation(p, "far_dx"), 1, far_dx.data());
     glUniform3fv(glGetUniformLocation(p, "far_dy"), 1, far_dy.data());
@@ -330,12 +344,12 @@ Renderer::Renderer(int threads) : context_(threads), gl_(std::make_unique<Gl>())
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
 
-  // Per capsule, 48 floats: (a, radius), (b, unused), (rgb, unused), proxy line ends [window px],
-  // CoverageQuadratics (origin, then the 30 coefficients).
+  // Per capsule, 60 floats: (a, radius), (b, unused), (rgb, unused), proxy line ends [window px],
+  // CoverageQuadratics (origin, then the 30 coefficients), RayHitForms (12 coefficients).
   glGenBuffers(1, &gl_->instance_buffer);
   glBindBuffer(GL_ARRAY_BUFFER, gl_->instance_buffer);
   constexpr GLsizei stride = floats_per_instance * sizeof(float);
-  for (GLuint attribute = 1; attribute <= 12; ++attribute) {
+  for (GLuint attribute = 1; attribute <= 15; ++attribute) {
     glEnableVertexAttribArray(attribute);
     glVertexAttribPointer(
         attribute, attribute == 2 || attribute == 3 ? 3 : 4, GL_FLOAT, GL_FALSE, stride,

@@ -26,6 +26,7 @@ flat in vec3 capsule_b;
 flat in float capsule_radius;
 flat in vec3 capsule_color;
 flat in vec4 coverage[8];  // CoverageQuadratics: origin, then 5 x (c0, cx, cy, cxx, cxy, cyy)
+flat in vec4 hit_forms[3];  // RayHitForms, about the same origin
 
 uniform mat4 view_projection;
 // The far-plane point under window position q [px] is far_origin + q.x far_dx + q.y far_dy.
@@ -34,6 +35,8 @@ uniform vec3 far_origin;
 uniform vec3 far_dx;
 uniform vec3 far_dy;
 uniform vec3 eye;               // [b], perspective cameras
+// Perspective cameras: clip (z, w) of window_ray's origin + t direction is xy + t zw.
+uniform vec4 depth_from_t;
 uniform vec3 view_direction;    // unit, orthographic cameras
 uniform vec3 box_max;           // the box is [0, box_max) [b]
 uniform vec3 light_direction;   // unit, towards the light
@@ -121,6 +124,41 @@ bool covers_quadratic(vec2 pixel) {
          (coverage_quadratic(2, d) >= 0.0 && coverage_quadratic(3, d) >= 0.0 &&
           coverage_quadratic(4, d) >= 0.0);
 }
+
+#if !CLIP_TO_BOX && SAMPLE_COUNT > 1
+// RayHitForms' quadratic (i = 0) or affine form starting at coefficient i, at window offset d
+// [px].
+float hit_form(int i, vec2 d) {
+  float c[12] = float[12](hit_forms[0].x, hit_forms[0].y, hit_forms[0].z, hit_forms[0].w,
+                          hit_forms[1].x, hit_forms[1].y, hit_forms[1].z, hit_forms[1].w,
+                          hit_forms[2].x, hit_forms[2].y, hit_forms[2].z, hit_forms[2].w);
+  float value = c[i] + d.x * c[i + 1] + d.y * c[i + 2];
+  return i == 0 ? value + d.x * (d.x * c[3] + d.y * c[4]) + d.y * d.y * c[5] : value;
+}
+
+// cast_ray's first hit on the ray origin + t direction of window_ray through `pixel`: the
+// cylinder's near root if the hit lies between the caps, else the near root of the end sphere on
+// that side. The discriminants are coverage quadratics, and the cylinder's equation comes from
+// the capsule's RayHitForms. A ray that misses the capsule (a pixel centre outside its
+// silhouette, with covered samples) gets the point of the silhouette nearest to it: each
+// negative discriminant counts as zero.
+float first_hit_from_forms(vec2 pixel, vec3 origin, vec3 direction) {
+  vec2 d = pixel - coverage[0].xy;
+  vec3 ba = capsule_b - capsule_a;
+  float baba = dot(ba, ba);
+  float axis_k2 = hit_form(0, d), axis_k1 = hit_form(6, d);
+  float axial_along_ray = dot(ba, direction), ray_k2 = dot(direction, direction);
+  bool tube = axis_k2 > 1.0e-7 * baba * ray_k2;  // else the axis lies along the ray
+  float t_tube = (-axis_k1 - sqrt(max(baba * coverage_quadratic(2, d), 0.0))) / axis_k2;
+  float axial = hit_form(9, d) + t_tube * axial_along_ray;  // times |ba|
+  // Which cap: the side of the cylinder hit or, along the axis, the end the ray meets first.
+  bool cap_a = tube ? axial <= 0.0 : axial_along_ray > 0.0;
+  float end = cap_a ? coverage_quadratic(0, d) : coverage_quadratic(1, d);
+  float end_k1 = dot(origin - (cap_a ? capsule_a : capsule_b), direction);
+  float t_end = (-end_k1 - sqrt(max(end, 0.0))) / ray_k2;
+  return tube && axial > 0.0 && axial < baba ? t_tube : t_end;
+}
+#endif
 
 vec2 sphere_interval(Ray ray, vec3 centre) {
   vec3 oc = ray.origin - centre;
@@ -240,16 +278,23 @@ void main() {
   }
 #else
   vec2 shading_pixel = pixel_corner + 0.5;
-  bool centre_covered = SAMPLE_COUNT == 1 || covers_quadratic(shading_pixel);
   for (int s = 0; s < SAMPLE_COUNT; ++s) {
     vec2 sample_pixel = pixel_corner + sample_offsets[s];
     bool covered = SAMPLE_COUNT == 1 ? covers(sample_pixel) : covers_quadratic(sample_pixel);
-    if (covered && mask == 0 && !centre_covered) shading_pixel = sample_pixel;
     mask |= covered ? 1 << s : 0;
   }
   if (mask == 0) discard;
+#if SAMPLE_COUNT > 1
+  // Shaded at the pixel centre, as multisampling does, even where only samples are covered.
+  Hit shading = Hit(true, vec3(0.0), -1);
+  window_ray(shading_pixel, shading_ray.origin, shading_ray.direction);
+  float t = first_hit_from_forms(shading_pixel, shading_ray.origin, shading_ray.direction);
+  shading.position = shading_ray.origin + t * shading_ray.direction;
+  shading_ray.direction = normalize(shading_ray.direction);
+#else
   shading_ray = pixel_ray(shading_pixel);
   Hit shading = cast_ray(shading_ray);
+#endif
 #endif
   mask &= gl_SampleMaskIn[0];
   if (mask == 0 || !shading.found) discard;  // !found: a grazing ray the two tests round apart
@@ -274,6 +319,11 @@ void main() {
   vec3 shaded = capsule_color * (0.28 + 0.72 * diffuse) + vec3(0.25 * specular);
   frag_color = vec4(min(shaded, vec3(1.0)), 1.0);
 
+#if !CLIP_TO_BOX && SAMPLE_COUNT > 1 && !ORTHOGRAPHIC
+  vec2 clip = depth_from_t.xy + t * depth_from_t.zw;
+  gl_FragDepth = 0.5 * (clip.x / clip.y) + 0.5;
+#else
   vec4 clip = view_projection * vec4(shading.position, 1.0);
   gl_FragDepth = 0.5 * (clip.z / clip.w) + 0.5;
+#endif
 }

@@ -13,6 +13,8 @@ layout(location = 3) in vec3 color;         // linear RGB
 layout(location = 4) in vec4 line_ends;     // PROXY_LINE: the line's ends [window px]
 // QUADRATIC_COVERAGE: render/proxy.h's CoverageQuadratics, origin (xy) then 30 coefficients.
 layout(location = 5) in vec4 quadratics[8];
+// QUADRATIC_COVERAGE: render/proxy.h's RayHitForms, 12 coefficients.
+layout(location = 13) in vec4 hit_form_coefficients[3];
 
 uniform mat4 view_projection;
 uniform vec3 eye;             // [b], perspective cameras
@@ -27,6 +29,7 @@ flat out vec3 capsule_b;
 flat out float capsule_radius;
 flat out vec3 capsule_color;
 flat out vec4 coverage[8];
+flat out vec4 hit_forms[3];
 
 void main() {
   vec3 a = end_a_radius.xyz, b = end_b;
@@ -36,6 +39,7 @@ void main() {
   capsule_radius = r;
   capsule_color = color;
   for (int i = 0; i < 8; ++i) coverage[i] = quadratics[i];
+  for (int i = 0; i < 3; ++i) hit_forms[i] = hit_form_coefficients[i];
 #if PROXY_LINE
   vec2 end = corner.x < 0.0 ? line_ends.xy : line_ends.zw;
   gl_Position = vec4(end * window_to_ndc.xy + window_to_ndc.zw, 0.0, 1.0);

@@ -59,6 +59,7 @@ struct RenderCommandOptions {
   bool whole_flocs = false;  // each floc drawn contiguous, moved by box images
   bool mp4 = false;
   int threads = 1;
+  int processes = 0;      // frames drawn side by side in this many processes; 0: one per core
   double g_window = 0.0;  // > 0: captions give g over the trailing window of this strain
 };
 int render_command(const RenderCommandOptions& options);

@@ -126,8 +126,13 @@ int main(int argc, char** argv) {
                          "Caption every frame with g(0.01L) and g(0.02-0.2L) of the frames within this "
                          "strain before it (0: only the last frame, with the run's analysed g(0.01L))")
       ->check(CLI::NonNegativeNumber);
-  render_cmd->add_option("--threads", render.threads, "llvmpipe rasteriser threads")
+  render_cmd->add_option("--threads", render.threads, "llvmpipe rasteriser threads per process")
       ->check(CLI::Range(1, 64))->capture_default_str();
+  render_cmd->add_option("--processes", render.processes,
+                         "Draw the frames of a sequence side by side in this many processes, each "
+                         "with --threads rasteriser threads (default: the cores over --threads; "
+                         "the fastest for sequences)")
+      ->check(CLI::Range(1, 64));
 
   SheetOptions sheet;
   auto* sheet_cmd = cli.add_subcommand(

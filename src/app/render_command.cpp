@@ -1,11 +1,18 @@
 // `flocsim render` and the end-of-run snapshots: trajectory frames -> PNG (and MP4).
+#include <signal.h>
+#include <sys/mman.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <future>
+#include <new>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -272,49 +279,135 @@ render::RenderOptions options_of(int width, int height, const std::string& view,
   return ro;
 }
 
-// Renders the frames of `file` selected by `frames` into `out_dir`/frame_NNNNN.png.
+// A count of frames drawn, shared by the processes of one `flocsim render` (an anonymous shared
+// mapping made before they fork).
+class SharedCount {
+ public:
+  SharedCount() {
+    void* p = mmap(nullptr, sizeof(std::atomic<std::int64_t>), PROT_READ | PROT_WRITE,
+                   MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+    if (p == MAP_FAILED) throw std::runtime_error("mmap of the shared frame count failed");
+    count_ = new (p) std::atomic<std::int64_t>(0);
+  }
+  ~SharedCount() { munmap(count_, sizeof(std::atomic<std::int64_t>)); }
+  SharedCount(const SharedCount&) = delete;
+  SharedCount& operator=(const SharedCount&) = delete;
+  void add() { count_->fetch_add(1, std::memory_order_relaxed); }
+  std::int64_t get() const { return count_->load(std::memory_order_relaxed); }
+
+ private:
+  std::atomic<std::int64_t>* count_;
+};
+
+// The worker processes of one render; those still running when it is destroyed (the first
+// process failed) are stopped and reaped.
+class WorkerProcesses {
+ public:
+  ~WorkerProcesses() {
+    for (const pid_t pid : pids_) kill(pid, SIGTERM);
+    for (const pid_t pid : pids_) waitpid(pid, nullptr, 0);
+  }
+  void add(pid_t pid) { pids_.push_back(pid); }
+  // Waits for every worker; the number of them that failed.
+  int wait_all() {
+    int failed = 0;
+    for (const pid_t pid : pids_) {
+      int status = 0;
+      if (waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+        ++failed;
+    }
+    pids_.clear();
+    return failed;
+  }
+
+ private:
+  std::vector<pid_t> pids_;
+};
+
+// Renders the frames of `file` selected by `frames` into `out_dir`/frame_NNNNN.png. With
+// `processes` > 1 the frames are drawn side by side: the i-th frame of the range by process
+// i mod `processes`, each with its own renderer of `threads` llvmpipe threads. llvmpipe has one
+// rasteriser per process, and on two cores two processes drawing alternate frames on one thread
+// each beat one process drawing each frame on two (bench/README.md). The processes fork after the
+// trajectory is read and its flocs tracked, before any OpenGL context or thread exists; each
+// reads its frames through the inherited read-only file (HDF5's sec2 driver reads with pread).
 std::vector<std::string> render_frames(const std::string& file, const std::string& frames,
                                        const std::string& out_dir, int width, int height,
                                        const std::string& view, const std::string& color,
-                                       bool periodic_images, int threads, bool whole_flocs = false,
-                                       double g_window = 0.0) {
+                                       bool periodic_images, int threads, int processes,
+                                       bool whole_flocs = false, double g_window = 0.0) {
   const DrawStyle style{view == "panel", whole_flocs};
   const DrawableTrajectory t(file, color == "floc" || whole_flocs, g_window);
   const FrameRange range = parse_frames(frames, t.reader.frames());
   std::filesystem::create_directories(out_dir);
-  render::Renderer renderer(threads);
   const render::RenderOptions ro = options_of(width, height, view, color, periodic_images);
-  std::vector<std::string> written;
-  // A pipeline: while frame k is drawn here (the GL context lives on this thread), frame k + S
-  // is read (and unwrapped) on one worker and frame k - S encoded to PNG on another. HDF5 is
-  // only ever called from one thread at a time: the reader's worker, or this thread before and
-  // after it.
   const std::int64_t count = (range.last - range.first) / range.stride + 1;
+  std::vector<std::string> written;
+  for (std::int64_t i = 0; i < count; ++i)
+    written.push_back(fmt::format("{}/frame_{:05}.png", out_dir, range.first + i * range.stride));
+  const int process_count = int(std::clamp<std::int64_t>(processes, 1, count));
+  const render::PngEncoding png = count > 1 ? render::PngEncoding::fast : render::PngEncoding::small;
   const bool tty = isatty(fileno(stderr)) != 0 && count > 1;
   using clock = std::chrono::steady_clock;
   const auto t_start = clock::now();
-  auto prepare = [&](std::int64_t k) { return t.prepare(ro, k, style); };
-  std::future<DrawableTrajectory::Prepared> next = std::async(std::launch::async, prepare, range.first);
-  std::future<void> encoding;
-  for (std::int64_t i = 0; i < count; ++i) {
-    const std::int64_t k = range.first + i * range.stride;
-    DrawableTrajectory::Prepared current = next.get();
-    if (i + 1 < count) next = std::async(std::launch::async, prepare, k + range.stride);
-    render::Image image = DrawableTrajectory::draw(renderer, current, style);
-    if (encoding.valid()) encoding.get();  // rethrows a failed write
-    const std::string path = fmt::format("{}/frame_{:05}.png", out_dir, k);
-    encoding = std::async(std::launch::async,
-                          [path, image = std::move(image)] { render::write_png(path, image); });
-    written.push_back(path);
-    if (tty) {
-      const double elapsed = std::chrono::duration<double>(clock::now() - t_start).count();
-      const double fps = double(i + 1) / std::max(elapsed, 1e-9);
-      fmt::print(stderr, "\r  frame {} / {}  ({:.1f} frames/s, ETA {:.0f} s)   ", i + 1, count, fps,
-                 double(count - i - 1) / fps);
+  SharedCount drawn;
+
+  // Draws frames shard, shard + process_count, ...: while frame k is drawn here (the GL context
+  // lives on this thread), the next is read (and unwrapped) on one worker thread and the
+  // previous encoded to PNG on another. HDF5 is only ever called from one thread at a time: the
+  // reader's worker, or this thread before and after it.
+  auto draw_shard = [&](int shard) {
+    render::Renderer renderer(threads);
+    auto prepare = [&](std::int64_t i) { return t.prepare(ro, range.first + i * range.stride, style); };
+    std::future<DrawableTrajectory::Prepared> next = std::async(std::launch::async, prepare, shard);
+    std::future<void> encoding;
+    for (std::int64_t i = shard; i < count; i += process_count) {
+      DrawableTrajectory::Prepared current = next.get();
+      if (i + process_count < count) next = std::async(std::launch::async, prepare, i + process_count);
+      render::Image image = DrawableTrajectory::draw(renderer, current, style);
+      if (encoding.valid()) encoding.get();  // rethrows a failed write
+      encoding = std::async(std::launch::async, [&drawn, png, path = written[std::size_t(i)],
+                                                 image = std::move(image)] {
+        render::write_png(path, image, png);
+        drawn.add();
+      });
+      if (tty && shard == 0) {
+        const std::int64_t done = drawn.get();
+        const double elapsed = std::chrono::duration<double>(clock::now() - t_start).count();
+        const double fps = double(done) / std::max(elapsed, 1e-9);
+        fmt::print(stderr, "\r  frame {} / {}  ({:.1f} frames/s, ETA {:.0f} s)   ", done, count,
+                   fps, fps > 0.0 ? double(count - done) / fps : 0.0);
+      }
     }
+    if (encoding.valid()) encoding.get();
+  };
+
+  WorkerProcesses workers;
+  std::fflush(stdout);
+  std::fflush(stderr);
+  for (int shard = 1; shard < process_count; ++shard) {
+    const pid_t pid = fork();
+    if (pid < 0) throw std::runtime_error("fork of a renderer process failed");
+    if (pid == 0) {
+      int status = 0;
+      try {
+        draw_shard(shard);
+      } catch (const std::exception& e) {
+        fmt::print(stderr, "flocsim render: renderer process {} of {}: {}\n", shard + 1,
+                   process_count, e.what());
+        status = 1;
+      }
+      std::fflush(stderr);
+      _exit(status);  // no destructors or exit handlers of the parent's state
+    }
+    workers.add(pid);
   }
-  if (encoding.valid()) encoding.get();
+  draw_shard(0);
+  const int failed = workers.wait_all();
   if (tty) fmt::print(stderr, "\n");
+  if (failed > 0)
+    throw std::runtime_error(fmt::format("{} of {} renderer processes failed (their messages above)",
+                                         failed, process_count));
   return written;
 }
 
@@ -347,8 +440,10 @@ int render_command(const RenderCommandOptions& o) {
                               : o.out_dir;
   std::vector<std::string> written;
   try {
+    const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
+    const int processes = o.processes > 0 ? o.processes : std::max(1, cores / o.threads);
     written = render_frames(o.file, o.frames, dir, w, h, o.view, o.color, o.periodic_images,
-                            o.threads, o.whole_flocs, o.g_window);
+                            o.threads, processes, o.whole_flocs, o.g_window);
   } catch (const std::invalid_argument& e) {
     fmt::print(stderr, "flocsim render: {}\n", e.what());
     return kExitBadInput;
@@ -419,7 +514,8 @@ int sheet_command(const SheetOptions& o) {
 
 int render_snapshots(const std::string& file, const std::string& frames, const std::string& out_dir,
                      int width, int height, const std::string& view, const std::string& color) {
-  const auto written = render_frames(file, frames, out_dir, width, height, view, color, false, 1);
+  const auto written =
+      render_frames(file, frames, out_dir, width, height, view, color, false, 1, 1);
   fmt::print("  snapshots     {} in {}/\n", written.size(), out_dir);
   return kExitOk;
 }

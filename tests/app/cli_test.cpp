@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <regex>
 #include <sstream>
@@ -559,6 +560,41 @@ TEST_F(Cli, RenderAndSheetWritePngs) {
                         "--out", "png_g"});
   ASSERT_EQ(g.status, 0) << g.err;
   EXPECT_TRUE(fs::exists(path("png_g/frame_00020.png")));
+}
+
+// A sequence drawn side by side: three processes write the same pictures, byte for byte, as one
+// (each frame is drawn alone, and llvmpipe's pictures do not depend on its thread count), with
+// floc colours tracked over the whole run; a frame that cannot be written fails the command
+// whichever process drew it.
+TEST_F(Cli, RenderSideBySideWritesTheSameFrames) {
+  ASSERT_EQ(run({"run", "small.toml", "-o", "a.h5", "-q"}).status, 0);
+  for (const char* processes : {"1", "3"}) {
+    const Result r = run({"render", "a.h5", "--frames", "0:20:2", "--size", "64x48", "--color",
+                          "floc", "--processes", processes, "--out",
+                          std::string("side_") + processes});
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("11 frames"), std::string::npos) << r.out;
+  }
+  auto bytes = [&](const std::string& name) {
+    std::ifstream in(path(name), std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  for (int k = 0; k <= 20; k += 2) {
+    char name_buffer[32];
+    std::snprintf(name_buffer, sizeof name_buffer, "frame_%05d.png", k);
+    const std::string name = name_buffer;
+    const std::string one = bytes("side_1/" + name);
+    EXPECT_FALSE(one.empty()) << name;
+    EXPECT_EQ(one, bytes("side_3/" + name)) << name;
+  }
+  // Frame 10 is the sixth of the range, so the third process draws it.
+  fs::create_directories(path("blocked/frame_00010.png"));
+  const Result blocked = run({"render", "a.h5", "--frames", "0:20:2", "--size", "64x48",
+                              "--processes", "3", "--out", "blocked"});
+  EXPECT_NE(blocked.status, 0);
+  EXPECT_NE(blocked.err.find("renderer process 3 of 3"), std::string::npos) << blocked.err;
+  EXPECT_NE(blocked.err.find("frame_00010.png"), std::string::npos) << blocked.err;
+  EXPECT_NE(blocked.err.find("1 of 3 renderer processes failed"), std::string::npos) << blocked.err;
 }
 
 }  // namespace

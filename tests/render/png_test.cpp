@@ -26,12 +26,14 @@ TEST(Png, RoundTripKeepsEveryByteAndTheRowOrder) {
       p[0] = std::uint8_t(50 * x), p[1] = std::uint8_t(100 * y), p[2] = 7,
       p[3] = std::uint8_t(255 - x);
     }
-  const std::string path = scratch_path("round_trip.png");
-  write_png(path, image);
-  const Image back = read_png(path);
-  EXPECT_EQ(back, image);
-  EXPECT_EQ(back.pixel(0, 0)[1], 0);  // first row stays first
-  EXPECT_EQ(back.pixel(0, 2)[1], 200);
+  for (const PngEncoding encoding : {PngEncoding::small, PngEncoding::fast}) {
+    const std::string path = scratch_path("round_trip.png");
+    write_png(path, image, encoding);
+    const Image back = read_png(path);
+    EXPECT_EQ(back, image);
+    EXPECT_EQ(back.pixel(0, 0)[1], 0);  // first row stays first
+    EXPECT_EQ(back.pixel(0, 2)[1], 200);
+  }
 }
 
 TEST(Png, SameImageGivesSameFileBytes) {

@@ -1,10 +1,11 @@
 // Proxy lines are the silhouette's rectangle grown by their half-pixel margin, and are refused for
 // capsules that reach the eye plane. The coverage quadratics give the silhouette that a ray-to-axis
-// distance gives.
+// distance gives, and the ray-hit forms the first hit that marching along the ray gives.
 #include "render/proxy.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -213,6 +214,125 @@ TEST(CoverageQuadratics, MatchTheRayToAxisDistance) {
     // Both answers were asked for often.
     EXPECT_GT(covered, 1000);
     EXPECT_GT(uncovered, 1000);
+  }
+}
+
+// capsule.frag's first_hit_from_forms in double precision from the float coefficients: the ray
+// parameter t of window_ray's origin + t direction through q.
+double first_hit_from_forms(const CoverageQuadratics& k, const RayHitForms& h, const Capsule& c,
+                            const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                            const Eigen::Vector2d& q) {
+  const Eigen::Vector2d d = q - k.origin.cast<double>();
+  auto coverage = [&](int i) {
+    const float* e = &k.coefficients[std::size_t(6 * i)];
+    return e[0] + d.x() * (e[1] + d.x() * e[3] + d.y() * e[4]) + d.y() * (e[2] + d.y() * e[5]);
+  };
+  const auto& f = h.coefficients;
+  const Eigen::Vector3d a = c.a.cast<double>(), b = c.b.cast<double>(), ba = b - a;
+  const double baba = ba.squaredNorm();
+  const double axis_k2 = f[0] + d.x() * (f[1] + d.x() * f[3] + d.y() * f[4]) +
+                         d.y() * (f[2] + d.y() * f[5]);
+  const double axis_k1 = f[6] + d.x() * f[7] + d.y() * f[8];
+  const double along = ba.dot(direction), ray_k2 = direction.squaredNorm();
+  const bool tube = axis_k2 > 1e-7 * baba * ray_k2;
+  const double t_tube = (-axis_k1 - std::sqrt(std::max(baba * coverage(2), 0.0))) / axis_k2;
+  const double axial = f[9] + d.x() * f[10] + d.y() * f[11] + t_tube * along;
+  const bool cap_a = tube ? axial <= 0.0 : along > 0.0;
+  const double end = coverage(cap_a ? 0 : 1);
+  const double end_k1 = (origin - (cap_a ? a : b)).dot(direction);
+  const double t_end = (-end_k1 - std::sqrt(std::max(end, 0.0))) / ray_k2;
+  return tube && axial > 0.0 && axial < baba ? t_tube : t_end;
+}
+
+// Distance [b] from x to the segment [a, b].
+double to_segment(const Capsule& c, const Eigen::Vector3d& x) {
+  const Eigen::Vector3d a = c.a.cast<double>(), ba = (c.b - c.a).cast<double>();
+  const double s = ba.squaredNorm() > 0 ? std::clamp((x - a).dot(ba) / ba.squaredNorm(), 0.0, 1.0)
+                                        : 0.0;
+  return (x - a - s * ba).norm();
+}
+
+// Random capsules (some nearly end-on, one exactly, one of zero length) and window points
+// around each, in both projections. Marching along the ray (the distance to the axis segment is
+// convex along it: its minimum by ternary search, then the first crossing of the radius by
+// bisection towards the viewer) gives the first hit independently. Where the ray passes within
+// 0.98 radii of the axis, the forms' hit lies within 1e-3 b of it; float coefficients at
+// distances of ~400 b from the eye leave ~1e-4 b, and the margin keeps grazing rays (whose hit
+// moves fast with the discriminant) out. Where it misses by up to a radius, the forms give the
+// ray's point nearest to the axis segment (the silhouette seen from that pixel centre): its
+// distance from the axis within 1e-3 b of the least, and the point within 1e-2 b of the ternary
+// search's, which finds it only to ~1e-3 b where the distance is flat.
+TEST(RayHitForms, GiveTheFirstHitAndTheNearestPointOfAMiss) {
+  const Eigen::Vector3d edges = Eigen::Vector3d::Constant(225);
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::normal_distribution<double> normal;
+  for (const View view : {View::iso, View::flow_gradient}) {
+    const Camera camera = fit_camera(
+        view, edges, Eigen::AlignedBox3f(Eigen::Vector3f::Zero(), Eigen::Vector3f::Constant(225)),
+        image_size, image_size);
+    const WindowRays rays = window_rays(camera, image_size, image_size);
+    int hits = 0, misses = 0;
+    for (int n = 0; n < 60; ++n) {
+      const Eigen::Vector3d centre(225 * uniform(rng), 225 * uniform(rng), 225 * uniform(rng));
+      Eigen::Vector3d p = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+      if (n % 10 == 1) p = (0.01 * p - camera.forward.cast<double>()).normalized();
+      if (n == 3) p = camera.forward.cast<double>();
+      const double half_length = n == 2 ? 0.0 : 15.0;
+      const Capsule capsule{(centre - half_length * p).cast<float>(),
+                            (centre + half_length * p).cast<float>(), 2.0f, Eigen::Vector3f::Ones(),
+                            false};
+      const Eigen::Vector2d middle = to_window(camera, centre);
+      const CoverageQuadratics k = coverage_quadratics(capsule, camera, rays, middle);
+      const RayHitForms h = ray_hit_forms(capsule, camera, rays, middle);
+      for (int i = 0; i < 200; ++i) {
+        const Eigen::Vector2d q =
+            middle + Eigen::Vector2d(40.0 * (2.0 * uniform(rng) - 1.0), 40.0 * (2.0 * uniform(rng) - 1.0));
+        const Eigen::Vector3d far = rays.far_origin + q.x() * rays.far_dx + q.y() * rays.far_dy;
+        const Eigen::Vector3d origin = camera.orthographic ? far : camera.eye.cast<double>();
+        const Eigen::Vector3d direction =
+            camera.orthographic ? camera.forward.cast<double>().normalized() : far - origin;
+        auto at = [&](double t) { return Eigen::Vector3d(origin + t * direction); };
+        auto gap = [&](double t) { return to_segment(capsule, at(t)); };
+        // The capsule's stretch of the ray, and the point nearest to the axis in it.
+        const double t_centre = (centre - origin).dot(direction) / direction.squaredNorm();
+        const double reach = 40.0 / direction.norm();
+        double lo = t_centre - reach, hi = t_centre + reach;
+        for (int j = 0; j < 200; ++j) {
+          const double m1 = lo + (hi - lo) / 3.0, m2 = hi - (hi - lo) / 3.0;
+          if (gap(m1) < gap(m2))
+            hi = m2;
+          else
+            lo = m1;
+        }
+        const double t_nearest = 0.5 * (lo + hi), nearest = gap(t_nearest);
+        const double t = first_hit_from_forms(k, h, capsule, origin, direction, q);
+        if (nearest < 0.98 * 2.0) {
+          double outside = t_centre - reach, inside = t_nearest;  // the viewer's side first
+          for (int j = 0; j < 200; ++j) {
+            const double m = 0.5 * (outside + inside);
+            if (gap(m) > 2.0)
+              outside = m;
+            else
+              inside = m;
+          }
+          EXPECT_LT((at(t) - at(inside)).norm(), 1e-3)
+              << "view " << int(view) << ", capsule " << n << ", ray " << nearest << " from the axis";
+          ++hits;
+        } else if (nearest > 2.0 && nearest < 4.0) {
+          EXPECT_LT(std::abs(gap(t) - nearest), 1e-3)
+              << "view " << int(view) << ", capsule " << n << ", a miss by " << nearest - 2.0;
+          // Seen end-on, the whole stretch along the axis is nearest; the forms take the end
+          // that the ray meets first.
+          if (n != 3) {
+            EXPECT_LT((at(t) - at(t_nearest)).norm(), 1e-2) << "capsule " << n;
+          }
+          ++misses;
+        }
+      }
+    }
+    EXPECT_GT(hits, 300);
+    EXPECT_GT(misses, 300);
   }
 }
 
