@@ -170,35 +170,49 @@ bool covered_by_quadratics(const CoverageQuadratics& k, const Eigen::Vector2d& q
   return f(0) >= 0 || f(1) >= 0 || (f(2) >= 0 && f(3) >= 0 && f(4) >= 0);
 }
 
+// The cameras of the coverage and hit tests: a 225 b cube in a picture of image_size^2.
+Camera cube_camera(View view) {
+  return fit_camera(view, Eigen::Vector3d::Constant(225),
+                    Eigen::AlignedBox3f(Eigen::Vector3f::Zero(), Eigen::Vector3f::Constant(225)),
+                    image_size, image_size);
+}
+
+// Random capsules of radius 2 b and length 30 b, centred in the 225 b cube: every tenth (from
+// the second) nearly end-on to the camera, the fourth exactly (a box edge, orthographic), the
+// third of zero length.
+struct RandomCapsules {
+  explicit RandomCapsules(std::uint64_t seed) : rng(seed) {}
+  Capsule next(int n, const Camera& camera, Eigen::Vector3d& centre) {
+    centre = Eigen::Vector3d(225 * uniform(rng), 225 * uniform(rng), 225 * uniform(rng));
+    Eigen::Vector3d p = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+    if (n % 10 == 1) p = (0.01 * p - camera.forward.cast<double>()).normalized();
+    if (n == 3) p = camera.forward.cast<double>();
+    const double half_length = n == 2 ? 0.0 : 15.0;
+    return {(centre - half_length * p).cast<float>(), (centre + half_length * p).cast<float>(), 2.0f,
+            Eigen::Vector3f::Ones(), false};
+  }
+  std::mt19937_64 rng;
+  std::uniform_real_distribution<double> uniform{0.0, 1.0};
+  std::normal_distribution<double> normal;
+};
+
 // Random capsules (some seen nearly end-on, one exactly, one of zero length) and random window
 // points around each: wherever the ray passes farther than 1e-4 radii from the capsule's
 // surface, the quadratics must say covered exactly when the distance is below the radius. Float
 // coefficients put the boundary within about 1e-6 radii of the true one (the shader's own
 // ray-casting is no closer), so 1e-4 leaves a factor of 100.
 TEST(CoverageQuadratics, MatchTheRayToAxisDistance) {
-  const Eigen::Vector3d edges = Eigen::Vector3d::Constant(225);
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
-  std::normal_distribution<double> normal;
+  RandomCapsules random(11);
+  std::uniform_real_distribution<double>& uniform = random.uniform;
+  std::mt19937_64& rng = random.rng;
   for (const View view : {View::iso, View::flow_gradient}) {
-    const Camera camera = fit_camera(
-        view, edges, Eigen::AlignedBox3f(Eigen::Vector3f::Zero(), Eigen::Vector3f::Constant(225)),
-        image_size, image_size);
+    const Camera camera = cube_camera(view);
     const WindowRays rays = window_rays(camera, image_size, image_size);
     int covered = 0, uncovered = 0;
     for (int n = 0; n < 60; ++n) {
-      const Eigen::Vector3d centre(225 * uniform(rng), 225 * uniform(rng), 225 * uniform(rng));
-      Eigen::Vector3d p = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
-      if (n % 10 == 1) p = (0.01 * p - camera.forward.cast<double>()).normalized();  // nearly
-      if (n == 3) p = camera.forward.cast<double>();  // exactly end-on (a box edge, orthographic)
-      const double half_length = n == 2 ? 0.0 : 15.0;
-      const Capsule capsule{(centre - half_length * p).cast<float>(),
-                            (centre + half_length * p).cast<float>(), 2.0f, Eigen::Vector3f::Ones(),
-                            false};
-      const Eigen::Vector4d clip =
-          camera.projection.cast<double>() * camera.view.cast<double>() * centre.homogeneous();
-      const Eigen::Vector2d middle((clip.x() / clip.w() + 1.0) * 0.5 * image_size,
-                                   (clip.y() / clip.w() + 1.0) * 0.5 * image_size);
+      Eigen::Vector3d centre;
+      const Capsule capsule = random.next(n, camera, centre);
+      const Eigen::Vector2d middle = to_window(camera, centre);
       const CoverageQuadratics k = coverage_quadratics(capsule, camera, rays, middle);
       for (int i = 0; i < 400; ++i) {
         const Eigen::Vector2d q = middle + Eigen::Vector2d(80.0 * (2.0 * uniform(rng) - 1.0),
@@ -263,25 +277,16 @@ double to_segment(const Capsule& c, const Eigen::Vector3d& x) {
 // distance from the axis within 1e-3 b of the least, and the point within 1e-2 b of the ternary
 // search's, which finds it only to ~1e-3 b where the distance is flat.
 TEST(RayHitForms, GiveTheFirstHitAndTheNearestPointOfAMiss) {
-  const Eigen::Vector3d edges = Eigen::Vector3d::Constant(225);
-  std::mt19937_64 rng(23);
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
-  std::normal_distribution<double> normal;
+  RandomCapsules random(23);
+  std::uniform_real_distribution<double>& uniform = random.uniform;
+  std::mt19937_64& rng = random.rng;
   for (const View view : {View::iso, View::flow_gradient}) {
-    const Camera camera = fit_camera(
-        view, edges, Eigen::AlignedBox3f(Eigen::Vector3f::Zero(), Eigen::Vector3f::Constant(225)),
-        image_size, image_size);
+    const Camera camera = cube_camera(view);
     const WindowRays rays = window_rays(camera, image_size, image_size);
     int hits = 0, misses = 0;
     for (int n = 0; n < 60; ++n) {
-      const Eigen::Vector3d centre(225 * uniform(rng), 225 * uniform(rng), 225 * uniform(rng));
-      Eigen::Vector3d p = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
-      if (n % 10 == 1) p = (0.01 * p - camera.forward.cast<double>()).normalized();
-      if (n == 3) p = camera.forward.cast<double>();
-      const double half_length = n == 2 ? 0.0 : 15.0;
-      const Capsule capsule{(centre - half_length * p).cast<float>(),
-                            (centre + half_length * p).cast<float>(), 2.0f, Eigen::Vector3f::Ones(),
-                            false};
+      Eigen::Vector3d centre;
+      const Capsule capsule = random.next(n, camera, centre);
       const Eigen::Vector2d middle = to_window(camera, centre);
       const CoverageQuadratics k = coverage_quadratics(capsule, camera, rays, middle);
       const RayHitForms h = ray_hit_forms(capsule, camera, rays, middle);
