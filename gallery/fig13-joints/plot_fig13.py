@@ -11,7 +11,10 @@ Writes g_r.png (Fig. 13: g(r) of the fiber centres per case) and summary.json (e
 the claims); with --render FLOCSIM also last_frame_<case>.png, the last frame of each case's first
 run in three views, coloured by floc (`flocsim render --view panel --color floc`). An interim
 table (`flocsim sweep collect DIR --partial`) is drawn as far as it goes; the claims of its
-missing cases are left undecided.
+missing cases are left undecided. With --carry SUMMARY, a case that has no finished runs in
+this sweep folder but has them in SUMMARY (an earlier summary.json, whose runs' folder was lost
+with its machine) keeps that point's statistics, marked `carried`; its g(r) is not in the plot
+(summary.json keeps no g(r) bins), so --g-r-file names the plot of this folder's cases alone.
 
 The claims' rules, fixed before the runs were made:
 - "flocculates" / "homogeneous" (also "relatively homogeneous", "no longer flocculates"): the
@@ -21,6 +24,7 @@ The claims' rules, fixed before the runs were made:
 """
 import argparse
 import glob
+import json
 import math
 import os
 import re
@@ -133,20 +137,32 @@ def main():
     ap.add_argument("sweep_dir", help="the sweep of sweeps/fig13_joints.toml")
     ap.add_argument("--out", required=True)
     ap.add_argument("--render", metavar="FLOCSIM", help="also draw each case's last frame with this flocsim")
+    ap.add_argument("--carry", metavar="SUMMARY",
+                    help="keep the finished cases of this earlier summary.json that this folder lacks")
+    ap.add_argument("--g-r-file", default="g_r.png", help="file name of the g(r) plot in --out")
     a = ap.parse_args()
+    carried = []
+    if a.carry:
+        with open(a.carry) as f:
+            carried = [dict(p, carried=True) for p in json.load(f)["points"] if p.get("seeds")]
     os.makedirs(a.out, exist_ok=True)
     sweep, points = sweep_table.study_points(
         a.sweep_dir, "sweeps/fig13_joints.toml",
         ["fiber.joint", "fiber.stiffness", "fiber.stiffness_hard", "contact.mu_stat"])
     for p in points:
         p["case"] = case_of(p)
+    have = {p["case"] for p in points if p["seeds"]}
+    points = [p for p in points if p["seeds"] or p["case"] not in {c["case"] for c in carried}]
+    points += [c for c in carried if c["case"] not in have]
+    kept = {p["point"] for p in points if p["seeds"]}
+    sweep["missing_points"] = [m for m in sweep.get("missing_points", []) if m not in kept]
     order = {c[0]: k for k, c in enumerate(CASES)}
     points.sort(key=lambda p: order.get(p["case"], len(CASES)))
-    sweep_table.plot_g_r(points, os.path.join(a.out, "g_r.png"),
+    sweep_table.plot_g_r([p for p in points if "g_r" in p], os.path.join(a.out, a.g_r_file),
                          "Fig. 13: (N_seg, r_p, nL^3, theta_eq, phi_eq, mu_kin) = (5, 75, 20, 0.6, 0, 0)",
                          lambda p: p["case"], dashed=lambda p: p["fiber.joint"] != "pin")
     if a.render:
-        render_last_frames(a.render, a.sweep_dir, points, a.out)
+        render_last_frames(a.render, a.sweep_dir, [p for p in points if not p.get("carried")], a.out)
     claims = claims_of(points)
     sweep_table.write_summary(
         a.out, "fig13", "Fig. 13: anisotropic bending", sweep, points,
