@@ -351,6 +351,13 @@ std::vector<std::string> render_frames(const std::string& file, const std::strin
   using clock = std::chrono::steady_clock;
   const auto t_start = clock::now();
   SharedCount drawn;
+  auto print_progress = [&] {
+    const std::int64_t done = drawn.get();
+    const double elapsed = std::chrono::duration<double>(clock::now() - t_start).count();
+    const double fps = double(done) / std::max(elapsed, 1e-9);
+    fmt::print(stderr, "\r  frame {} / {}  ({:.1f} frames/s, ETA {:.0f} s)   ", done, count, fps,
+               fps > 0.0 ? double(count - done) / fps : 0.0);
+  };
 
   // Draws frames shard, shard + process_count, ...: while frame k is drawn here (the GL context
   // lives on this thread), the next is read (and unwrapped) on one worker thread and the
@@ -371,13 +378,7 @@ std::vector<std::string> render_frames(const std::string& file, const std::strin
         render::write_png(path, image, png);
         drawn.add();
       });
-      if (tty && shard == 0) {
-        const std::int64_t done = drawn.get();
-        const double elapsed = std::chrono::duration<double>(clock::now() - t_start).count();
-        const double fps = double(done) / std::max(elapsed, 1e-9);
-        fmt::print(stderr, "\r  frame {} / {}  ({:.1f} frames/s, ETA {:.0f} s)   ", done, count,
-                   fps, fps > 0.0 ? double(count - done) / fps : 0.0);
-      }
+      if (tty && shard == 0) print_progress();
     }
     if (encoding.valid()) encoding.get();
   };
@@ -404,7 +405,10 @@ std::vector<std::string> render_frames(const std::string& file, const std::strin
   }
   draw_shard(0);
   const int failed = workers.wait_all();
-  if (tty) fmt::print(stderr, "\n");
+  if (tty) {
+    print_progress();
+    fmt::print(stderr, "\n");
+  }
   if (failed > 0)
     throw std::runtime_error(fmt::format("{} of {} renderer processes failed (their messages above)",
                                          failed, process_count));
