@@ -264,8 +264,8 @@ struct Renderer::Gl {
     glUseProgram(p);
     glUniformMatrix4fv(glGetUniformLocation(p, "view_projection"), 1, GL_FALSE,
                        view_projection.data());
-    // Perspective: the clip (z, w) of eye + t (far point - eye) is depth_at_eye + t depth_along_ray
-    // for every window position, as all far points have the same clip (z, w).
+    // Perspective: the clip (z, w) of eye + t (far point - eye) is clip_eye + t (clip_far -
+    // clip_eye) for every window position, as all far points have the same clip (z, w).
     const Eigen::Matrix4d view_projection_d =
         camera.projection.cast<double>() * camera.view.cast<double>();
     const Eigen::Vector4d clip_eye = view_projection_d * camera.eye.cast<double>().homogeneous();

@@ -4,7 +4,9 @@
 // Antialiasing without sample-rate shading: the silhouette of a capsule is exactly the set of
 // rays passing within its radius of the axis segment, a cheap test made for every MSAA sample of
 // the pixel to form gl_SampleMask; the full intersection, lighting and depth are computed once
-// per pixel (at the centre, or at a covered sample when the centre misses).
+// per pixel: with several samples and no cut, at the centre (where only samples are covered, at
+// the silhouette point nearest to the centre's ray); otherwise at the centre, or at a covered
+// sample when the centre misses.
 //
 // The renderer defines, one program per combination (llvmpipe runs both sides of a branch for a
 // block of fragments, and unrolls loops of constant length):
